@@ -1,0 +1,28 @@
+cmake_minimum_required(VERSION 3.25)
+project(shadediff VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SHADEDIFF_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SHADEDIFF_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# One INTERFACE target carries the warning flags for every module.
+add_library(shadediff_warnings INTERFACE)
+add_library(shadediff::warnings ALIAS shadediff_warnings)
+target_compile_options(shadediff_warnings INTERFACE -Wall -Wextra)
+
+include(cmake/dependencies.cmake)
+include(cmake/embed.cmake)
+
+add_subdirectory(src)
+add_subdirectory(src/cli)
+
+if(SHADEDIFF_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

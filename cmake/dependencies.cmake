@@ -1,0 +1,21 @@
+# Third-party libraries, all from Debian packages (scripts/setup installs them).
+
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(CLI11 QUIET)  # header-only; Debian ships no config for 2.1
+
+# OIIO 2.4's exported target lists /usr/include/opencv4, which Debian does not
+# ship unless OpenCV is installed: point it at /usr/include only.
+foreach(_oiio_target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
+    if(TARGET ${_oiio_target})
+        set_target_properties(${_oiio_target} PROPERTIES
+            INTERFACE_INCLUDE_DIRECTORIES "/usr/include"
+            INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "")
+    endif()
+endforeach()
+
+# Header-only libraries without (usable) CMake configs.
+find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)

@@ -1,0 +1,24 @@
+# shadediff::core — scene model, loaders, primitives, camera, frame I/O, and
+# (src/shading) the one shading model shared by both renderers.
+
+file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB builtin_scene_files CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/scenes/*.json
+     ${PROJECT_SOURCE_DIR}/scenes/models/*)
+
+set(embedded_scenes_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
+shadediff_embed_files(OUTPUT ${embedded_scenes_cpp} NAMESPACE shadediff::builtin
+                      BASE ${PROJECT_SOURCE_DIR}/scenes FILES ${builtin_scene_files})
+set(embedded_schema_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_schema.cpp)
+shadediff_embed_files(OUTPUT ${embedded_schema_cpp} NAMESPACE shadediff::schema
+                      BASE ${CMAKE_CURRENT_SOURCE_DIR}
+                      FILES ${CMAKE_CURRENT_SOURCE_DIR}/scene.schema.json)
+
+add_library(shadediff_core STATIC ${core_sources} ${embedded_scenes_cpp} ${embedded_schema_cpp})
+add_library(shadediff::core ALIAS shadediff_core)
+target_include_directories(shadediff_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(shadediff_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
+target_link_libraries(shadediff_core
+    PUBLIC glm::glm
+    PRIVATE shadediff::warnings nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
+            OpenImageIO::OpenImageIO)

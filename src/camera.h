@@ -1,0 +1,48 @@
+// The one camera model both renderers use: the GL matrices and the primary
+// rays come from the same numbers, so the two images line up pixel for pixel.
+//
+// Conventions (DESIGN.md): pixel (x, y) has column x from the left and row y
+// from the top; its centre is at NDC (2(x + 0.5)/W - 1, 1 - 2(y + 0.5)/H).
+// Continuous pixel coordinates (px, py) put that centre at (x + 0.5, y + 0.5).
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include "src/scene.h"
+
+namespace shadediff {
+
+struct Ray {
+    glm::vec3 origin;     // world space: the eye
+    glm::vec3 direction;  // world space, unit length
+    float tMin;           // world units along direction: where the ray crosses the near plane
+    float tMax;           // world units along direction: where it crosses the far plane
+};
+
+struct CameraModel {
+    glm::mat4 viewFromWorld;  // gluLookAt
+    glm::mat4 clipFromView;   // gluPerspective (GL clip space, NDC z in [-1, 1])
+    glm::mat4 clipFromWorld;  // clipFromView * viewFromWorld
+    glm::mat4 worldFromView;  // inverse of viewFromWorld (exact: rigid transform)
+    glm::vec3 eye;            // world space
+    float tanHalfFovY;        // tan(fov_y / 2)
+    float aspect;             // width / height
+    float near, far;          // eye-space distances
+    int width, height;        // pixels
+
+    // The ray through continuous pixel coordinates (px, py); the centre of
+    // pixel (x, y) is (x + 0.5, y + 0.5).
+    Ray primaryRay(float px, float py) const;
+
+    // Where a world-space point lands, in continuous pixel coordinates
+    // (through clipFromWorld, the way OpenGL's viewport transform does it).
+    glm::vec2 project(const glm::vec3& world) const;
+
+    // Eye-space depth (distance along the view axis, positive in front).
+    float viewDepth(const glm::vec3& world) const;
+};
+
+// Validates nothing: the scene loader already did. width/height in pixels.
+CameraModel makeCameraModel(const Camera& camera, int width, int height);
+
+}  // namespace shadediff

@@ -1,0 +1,30 @@
+#include "src/cli/commands.h"
+
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "src/cli/common.h"
+#include "src/cli/scene_commands.h"
+
+namespace shadediff::cli {
+namespace {
+std::map<CLI::App*, std::function<int()>>& handlers() {
+    static std::map<CLI::App*, std::function<int()>> h;
+    return h;
+}
+}  // namespace
+
+void registerCommands(CLI::App& app) {
+    for (auto& [sub, run] : registerSceneCommands(app)) handlers()[sub] = std::move(run);
+}
+
+int runSelected(CLI::App& app) {
+    for (CLI::App* sub : app.get_subcommands())
+        if (auto it = handlers().find(sub); it != handlers().end()) return it->second();
+    return 64;
+}
+
+}  // namespace shadediff::cli

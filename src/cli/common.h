@@ -1,0 +1,22 @@
+// What every subcommand shares.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "src/scene.h"
+
+namespace shadediff::cli {
+
+// A registered subcommand and what runs it; the function returns the exit code.
+using Command = std::pair<CLI::App*, std::function<int()>>;
+
+// Loads a scene argument (a path, or the name of a built-in scene), printing
+// its warnings to stderr. Throws Error(BadInput) when it is neither.
+Scene loadSceneArgument(const std::string& arg);
+
+}  // namespace shadediff::cli

@@ -1,0 +1,39 @@
+// shadediff: the command line. Parses, calls the modules, prints. The only
+// catch of shadediff::Error is here; it maps the error's kind to the exit code.
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "src/cli/commands.h"
+#include "src/error.h"
+
+int main(int argc, char** argv) {
+    using namespace shadediff;
+    CLI::App app{
+        "shadediff: render a scene by ray casting and by rasterization with the same "
+        "Phong / Blinn-Phong model, and show where and why they differ."};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "shadediff 0.1.0");
+    cli::registerCommands(app);
+    try {
+        try {
+            app.parse(argc, argv);
+        } catch (const CLI::Success& e) {
+            return app.exit(e);
+        } catch (const CLI::ParseError& e) {
+            app.exit(e);
+            return int(ExitCode::Usage);
+        }
+        return cli::runSelected(app);
+    } catch (const Error& e) {
+        std::fflush(stdout);
+        std::cerr << "shadediff: " << e.what() << "\n";
+        return int(e.code());
+    } catch (const std::exception& e) {
+        std::fflush(stdout);
+        std::cerr << "shadediff: internal error: " << e.what() << "\n";
+        return int(ExitCode::RenderFailure);
+    }
+}

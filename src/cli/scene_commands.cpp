@@ -1,0 +1,102 @@
+#include "src/cli/scene_commands.h"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "src/files.h"
+#include "src/scene_loader.h"
+
+namespace shadediff::cli {
+namespace {
+
+std::string fmt(glm::vec3 v) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "(%g, %g, %g)", v.x, v.y, v.z);
+    return buf;
+}
+
+int listScenes() {
+    std::size_t width = 0;
+    std::vector<std::pair<std::string, std::string>> rows;
+    for (const BuiltinScene& s : builtinScenes()) {
+        Scene scene = loadScene(s.path);
+        rows.emplace_back(s.name, scene.description);
+        width = std::max(width, s.name.size());
+    }
+    for (const auto& [name, description] : rows)
+        std::printf("%-*s  %s\n", int(width), name.c_str(), description.c_str());
+    return 0;
+}
+
+const char* lightName(LightType t) {
+    return t == LightType::Point ? "point" : t == LightType::Directional ? "directional" : "spot";
+}
+
+int checkScene(const std::string& arg) {
+    Scene s = loadSceneArgument(arg);
+    std::printf("scene %s (%s)\n", s.name.c_str(), s.file.c_str());
+    if (!s.description.empty()) std::printf("  %s\n", s.description.c_str());
+    const Camera& c = s.camera;
+    std::printf("image %dx%d, background %s\n", s.image.width, s.image.height,
+                fmt(s.image.background).c_str());
+    std::printf("camera at %s looking at %s, up %s, fov_y %g deg, near %g, far %g\n",
+                fmt(c.position).c_str(), fmt(c.target).c_str(), fmt(c.up).c_str(), c.fovYDeg,
+                c.near, c.far);
+    std::printf("render %s shading, %s reflection, spp %d, msaa %d, %s\n",
+                toString(s.render.shading), toString(s.render.reflection), s.render.spp,
+                s.render.msaa, s.render.twoSided ? "two-sided" : "one-sided");
+    std::printf("lights %zu, ambient %s\n", s.lights.size(), fmt(s.ambient).c_str());
+    for (std::size_t i = 0; i < s.lights.size(); ++i) {
+        const Light& l = s.lights[i];
+        std::printf("  [%zu] %-11s", i, lightName(l.type));
+        if (l.type != LightType::Directional) std::printf(" at %s", fmt(l.position).c_str());
+        if (l.type != LightType::Point) std::printf(" towards %s", fmt(l.direction).c_str());
+        std::printf(", Id %s, Is %s", fmt(l.diffuse).c_str(), fmt(l.specular).c_str());
+        if (l.type != LightType::Directional)
+            std::printf(", attenuation %s", fmt(l.attenuation).c_str());
+        if (l.type == LightType::Spot) {
+            std::printf(", cutoff %g deg", l.cutoffDeg);
+            if (l.falloff == SpotFalloff::Smoothstep) std::printf(", inner %g deg", l.innerDeg);
+            if (l.falloff == SpotFalloff::Exponent) std::printf(", exponent %g", l.exponent);
+        }
+        std::printf("\n");
+    }
+    std::printf("materials %zu\n", s.materials.size());
+    for (const Material& m : s.materials) {
+        std::printf("  %-20s ka %s kd %s ks %s ns %g d %g illum %d%s%s\n", m.name.c_str(),
+                    fmt(m.ka).c_str(), fmt(m.kd).c_str(), fmt(m.ks).c_str(), m.ns, m.d, m.illum,
+                    m.mapKd.empty() ? "" : " map_kd ", m.mapKd.c_str());
+    }
+    std::printf("objects %zu, triangles %zu\n", s.objects.size(), s.triangleCount());
+    for (std::size_t i = 0; i < s.objects.size(); ++i) {
+        const Object& o = s.objects[i];
+        std::printf("  [%zu] %-8s %-16s %8zu triangles %7zu vertices", i, toString(o.type),
+                    o.name.c_str(), o.mesh.triangles.size(), o.mesh.positions.size());
+        if (o.sphere) std::printf(", analytic r %g", o.sphere->radius);
+        if (!o.file.empty()) std::printf(", %s", o.file.c_str());
+        std::printf("\n");
+    }
+    Bounds b = bounds(s);
+    if (!b.empty()) std::printf("bounds %s .. %s\n", fmt(b.min).c_str(), fmt(b.max).c_str());
+    if (!s.warnings.empty()) std::printf("warnings %zu (on stderr)\n", s.warnings.size());
+    return 0;
+}
+
+}  // namespace
+
+std::vector<Command> registerSceneCommands(CLI::App& app) {
+    std::vector<Command> out;
+    CLI::App* scenes = app.add_subcommand("scenes", "List the built-in scenes");
+    out.emplace_back(scenes, listScenes);
+
+    CLI::App* check = app.add_subcommand("check",
+                                         "Validate a scene; print its objects, "
+                                         "triangles, lights and materials");
+    auto scene = std::make_shared<std::string>();
+    check->add_option("SCENE", *scene, "Scene file or built-in scene name")->required();
+    out.emplace_back(check, [scene] { return checkScene(*scene); });
+    return out;
+}
+
+}  // namespace shadediff::cli

@@ -1,0 +1,10 @@
+// `shadediff scenes` and `shadediff check`.
+#pragma once
+
+#include "src/cli/common.h"
+
+namespace shadediff::cli {
+
+std::vector<Command> registerSceneCommands(CLI::App& app);
+
+}  // namespace shadediff::cli

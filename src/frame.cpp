@@ -1,0 +1,483 @@
+// Frame file I/O through OpenImageIO 2.4.
+//
+// Conventions, shared by writeFrame and readFrame:
+// - Alpha is stored as it is in Frame::rgba: never encoded, never
+//   (un)premultiplied. OIIO by default divides RGB by alpha when it writes PNG
+//   (even without a declared alpha channel) and multiplies when it reads PNG
+//   or TIFF; "oiio:UnassociatedAlpha" = 1 on both sides switches that off.
+// - 8-bit files hold sRGB-encoded colour computed here with srgbEncode, not
+//   with ImageBufAlgo::colorconvert: OIIO 2.4's built-in "linear" -> "sRGB"
+//   uses a fast pow approximation (errors up to ~7e-6) that rounds ~0.05% of
+//   values to the neighbouring byte, and it would change with $OCIO.
+// - EXR keeps everything, bit-exact: float32 R G B A [Z] [N.X N.Y N.Z]
+//   [id.object id.primitive (uint32)], zip (lossless) compression.
+// - Writes encode the whole file in memory, write it to a temporary beside
+//   the target and rename that onto the target (no fsync: atomic, not durable).
+#include "src/frame.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <new>
+#include <string_view>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "src/error.h"
+
+namespace shadediff {
+
+void Frame::allocateAovs() {
+    const std::size_t n = pixelCount();
+    depth.assign(n, std::numeric_limits<float>::infinity());
+    normal.assign(n, glm::vec3(0.0f));
+    objectId.assign(n, kNoHit);
+    primitiveId.assign(n, kNoHit);
+}
+
+// IEC 61966-2-1. Computed in double so the float result is correctly rounded
+// in practice. Outside [0, 1] the pieces of the curve are simply extended
+// (negative inputs use the linear segment); NaN stays NaN.
+float srgbEncode(float linear) {
+    const double x = linear;
+    if (x <= 0.0031308) return float(12.92 * x);
+    return float(1.055 * std::pow(x, 1.0 / 2.4) - 0.055);
+}
+
+float srgbDecode(float encoded) {
+    const double e = encoded;
+    if (e <= 0.04045) return float(e / 12.92);
+    return float(std::pow((e + 0.055) / 1.055, 2.4));
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+using OIIO::ImageSpec;
+using OIIO::TypeDesc;
+
+// Channel names of shadediff's AOVs in EXR files.
+constexpr const char* kDepthChannel = "Z";
+constexpr const char* kNormalChannels[3] = {"N.X", "N.Y", "N.Z"};
+constexpr const char* kObjectIdChannel = "id.object";
+constexpr const char* kPrimitiveIdChannel = "id.primitive";
+
+// How a file format is written.
+struct OutputFormat {
+    const char* extension;  // lower case, with the dot
+    bool srgb8;             // true: 8-bit sRGB-encoded; false: float32 linear
+    int channels;           // 3 (RGB) or 4 (RGBA)
+    bool aovs;              // AOVs become extra channels (EXR only)
+};
+
+constexpr OutputFormat kOutputFormats[] = {
+    {".exr", false, 4, true},   {".png", true, 4, false},  {".tif", false, 4, false},
+    {".tiff", false, 4, false}, {".hdr", false, 3, false},  // RGBE: OIIO refuses alpha
+    {".bmp", true, 4, false},   {".jpg", true, 3, false},   // JPEG has no alpha
+    {".jpeg", true, 3, false},
+};
+
+std::string lowerCase(std::string s) {
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+bool startsWithNoCase(std::string_view s, std::string_view prefix) {
+    return s.size() >= prefix.size() &&
+           lowerCase(std::string(s.substr(0, prefix.size()))) == lowerCase(std::string(prefix));
+}
+
+// OIIO error text as one line; never empty.
+std::string oneLine(std::string reason) {
+    while (!reason.empty() && std::isspace(static_cast<unsigned char>(reason.back())))
+        reason.pop_back();
+    std::string out;
+    for (char c : reason) {
+        if (c == '\n')
+            out += "; ";
+        else
+            out += c;
+    }
+    return out.empty() ? "unknown error" : out;
+}
+
+Error writeError(const std::string& path, const std::string& reason) {
+    return Error(ExitCode::BadInput, "cannot write " + path + ": " + reason);
+}
+
+Error readError(const std::string& path, const std::string& reason) {
+    return Error(ExitCode::BadInput, "cannot read " + path + ": " + oneLine(reason));
+}
+
+// A linear value as an sRGB-encoded byte: clamped to [0, 1] (NaN -> 0), then
+// round(255 * srgbEncode(v)).
+std::uint8_t encodeByte(float v) {
+    if (!(v > 0.0f)) return 0;
+    if (v >= 1.0f) return 255;
+    return std::uint8_t(std::lround(255.0f * srgbEncode(v)));
+}
+
+// A linear (alpha) value as a byte: clamped to [0, 1] (NaN -> 0), not encoded.
+std::uint8_t linearByte(float v) {
+    if (!(v > 0.0f)) return 0;
+    if (v >= 1.0f) return 255;
+    return std::uint8_t(std::lround(255.0f * v));
+}
+
+void checkFrame(const Frame& frame, const std::string& path) {
+    const std::size_t n = frame.pixelCount();
+    auto planeOk = [n](std::size_t size) { return size == 0 || size == n; };
+    if (frame.width <= 0 || frame.height <= 0)
+        throw writeError(path, "empty frame (" + std::to_string(frame.width) + "x" +
+                                   std::to_string(frame.height) + ")");
+    if (frame.rgba.size() != n || !planeOk(frame.depth.size()) || !planeOk(frame.normal.size()) ||
+        !planeOk(frame.objectId.size()) || !planeOk(frame.primitiveId.size()))
+        throw writeError(path, "invalid frame: a pixel plane does not have width*height entries");
+}
+
+// Deletes the file at `path` when destroyed, unless release()d.
+class TemporaryFile {
+public:
+    explicit TemporaryFile(fs::path path) : path_(std::move(path)) {}
+    TemporaryFile(const TemporaryFile&) = delete;
+    TemporaryFile& operator=(const TemporaryFile&) = delete;
+    ~TemporaryFile() {
+        if (armed_) {
+            std::error_code ignored;
+            fs::remove(path_, ignored);
+        }
+    }
+    const fs::path& path() const { return path_; }
+    void release() { armed_ = false; }
+
+private:
+    fs::path path_;
+    bool armed_ = true;
+};
+
+// ".NAME.tmp-PID-COUNTER.EXT" beside `target`: hidden, unique within and
+// across processes, and keeping the extension.
+fs::path temporaryPathFor(const fs::path& target, const std::string& extension) {
+    static std::atomic<unsigned long> counter{0};
+    const std::string name = "." + target.filename().string() + ".tmp-" +
+                             std::to_string(::getpid()) + "-" + std::to_string(counter++) +
+                             extension;
+    return target.parent_path() / name;
+}
+
+// Encodes `pixels` (interleaved, in the spec's per-channel native formats) as
+// a file of the format named by `extension`, in memory. Returns the empty
+// string or OIIO's reason for the failure.
+//
+// In memory because OIIO 2.4's PNG writer ignores failed writes (a full disk
+// gives a truncated file and success); the bytes are written by writeAll.
+std::string encodeImage(const std::string& extension, const ImageSpec& spec, const void* pixels,
+                        std::vector<unsigned char>& encoded) {
+    OIIO::Filesystem::IOVecOutput memory(encoded);  // outlives `out`
+    std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(extension.substr(1));
+    if (!out) return oneLine(OIIO::geterror());
+    if (!out->set_ioproxy(&memory)) return "cannot encode " + extension + " in memory";
+    if (!out->open("image" + extension, spec)) return oneLine(out->geterror());
+    // TypeUnknown: the buffer is in the native per-channel formats.
+    bool ok = out->write_image(TypeDesc::UNKNOWN, pixels);
+    ok = out->close() && ok;
+    // Always fetched: OIIO also leaves messages after success, e.g. the TIFF
+    // writer's "failed TIFFWriteCustomDirectory() of the Exif data".
+    const std::string reason = out->geterror();
+    return ok ? std::string() : oneLine(reason);
+}
+
+// Writes all of `bytes` to the open file `fd` and closes it. Returns the
+// empty string or the reason for the failure.
+std::string writeAll(int fd, const std::vector<unsigned char>& bytes) {
+    std::size_t done = 0;
+    std::string reason;
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            reason = n < 0 ? std::strerror(errno) : "write made no progress";
+            break;
+        }
+        done += std::size_t(n);
+    }
+    if (::close(fd) != 0 && reason.empty()) reason = std::strerror(errno);
+    return reason;
+}
+
+// The EXR channels: R G B A, then each AOV present. Every channel is 4 bytes
+// (float32 or uint32), so one interleaved buffer of 32-bit words holds them.
+ImageSpec exrSpec(const Frame& frame, std::vector<std::uint32_t>& words) {
+    std::vector<std::string> names = {"R", "G", "B", "A"};
+    if (frame.hasDepth()) names.push_back(kDepthChannel);
+    if (frame.hasNormal())
+        names.insert(names.end(), std::begin(kNormalChannels), std::end(kNormalChannels));
+    const std::size_t floatChannels = names.size();
+    if (!frame.objectId.empty()) names.push_back(kObjectIdChannel);
+    if (!frame.primitiveId.empty()) names.push_back(kPrimitiveIdChannel);
+
+    const std::size_t nch = names.size();
+    ImageSpec spec(frame.width, frame.height, int(nch), OIIO::TypeFloat);
+    spec.channelnames = names;
+    spec.alpha_channel = 3;
+    spec.z_channel = frame.hasDepth() ? 4 : -1;
+    if (nch > floatChannels) {
+        spec.channelformats.assign(nch, OIIO::TypeFloat);
+        for (std::size_t c = floatChannels; c < nch; ++c) spec.channelformats[c] = OIIO::TypeUInt32;
+    }
+    spec.attribute("compression", "zip");
+
+    words.resize(frame.pixelCount() * nch);
+    for (std::size_t i = 0; i < frame.pixelCount(); ++i) {
+        std::uint32_t* w = &words[i * nch];
+        for (int c = 0; c < 4; ++c) *w++ = std::bit_cast<std::uint32_t>(frame.rgba[i][c]);
+        if (frame.hasDepth()) *w++ = std::bit_cast<std::uint32_t>(frame.depth[i]);
+        if (frame.hasNormal())
+            for (int c = 0; c < 3; ++c) *w++ = std::bit_cast<std::uint32_t>(frame.normal[i][c]);
+        if (!frame.objectId.empty()) *w++ = frame.objectId[i];
+        if (!frame.primitiveId.empty()) *w++ = frame.primitiveId[i];
+    }
+    return spec;
+}
+
+}  // namespace
+
+void writeFrame(const Frame& frame, const std::string& path) {
+    const std::string extension = lowerCase(fs::path(path).extension().string());
+    const OutputFormat* format = nullptr;
+    for (const OutputFormat& f : kOutputFormats)
+        if (extension == f.extension) format = &f;
+    if (!format) {
+        if (extension.empty()) throw writeError(path, "no file extension (use .exr or .png)");
+        throw writeError(path, "unknown image format \"" + fs::path(path).extension().string() +
+                                   "\" (use .exr or .png)");
+    }
+    checkFrame(frame, path);
+
+    // Pixels in the file's layout.
+    const std::size_t n = frame.pixelCount();
+    const int nch = format->channels;
+    ImageSpec spec;
+    std::vector<std::uint32_t> words;
+    std::vector<float> floats;
+    std::vector<std::uint8_t> bytes;
+    const void* pixels = nullptr;
+    if (format->aovs) {
+        spec = exrSpec(frame, words);
+        pixels = words.data();
+    } else if (format->srgb8) {
+        spec = ImageSpec(frame.width, frame.height, nch, OIIO::TypeUInt8);
+        spec.attribute("oiio:ColorSpace", "sRGB");
+        spec.attribute("oiio:UnassociatedAlpha", 1);
+        bytes.resize(n * nch);
+        for (std::size_t i = 0; i < n; ++i) {
+            for (int c = 0; c < 3; ++c) bytes[i * nch + c] = encodeByte(frame.rgba[i][c]);
+            if (nch == 4) bytes[i * nch + 3] = linearByte(frame.rgba[i].a);
+        }
+        pixels = bytes.data();
+    } else {
+        spec = ImageSpec(frame.width, frame.height, nch, OIIO::TypeFloat);
+        spec.attribute("oiio:ColorSpace", "linear");
+        spec.attribute("oiio:UnassociatedAlpha", 1);
+        spec.attribute("compression", "zip");
+        floats.resize(n * nch);
+        for (std::size_t i = 0; i < n; ++i)
+            for (int c = 0; c < nch; ++c) floats[i * nch + c] = frame.rgba[i][c];
+        pixels = floats.data();
+    }
+
+    std::vector<unsigned char> encoded;
+    const std::string reason = encodeImage(extension, spec, pixels, encoded);
+    if (!reason.empty()) throw writeError(path, reason);
+
+    const fs::path tmp = temporaryPathFor(fs::path(path), extension);
+    // O_EXCL: never truncate a file that is not ours.
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) throw writeError(path, std::strerror(errno));
+    TemporaryFile temporary(tmp);  // from here on removed on any failure
+    const std::string writeFailure = writeAll(fd, encoded);
+    if (!writeFailure.empty()) throw writeError(path, writeFailure);
+    std::error_code ec;
+    fs::rename(tmp, fs::path(path), ec);
+    if (ec) throw writeError(path, ec.message());
+    temporary.release();
+}
+
+namespace {
+
+// Converts a channel value to an id: integers are taken as they are, floats
+// are truncated; negative, non-finite or too large values become kNoHit.
+std::uint32_t toId(double v) {
+    if (!(v >= 0.0) || v >= 4294967296.0) return kNoHit;
+    return std::uint32_t(v);
+}
+
+template <typename T>
+void widenIds(OIIO::ImageInput& in, int channel, TypeDesc type, std::vector<std::uint32_t>& ids,
+              const std::string& path) {
+    std::vector<T> values(ids.size());
+    // Requesting the channel's own type: no OIIO conversion (which would
+    // rescale integers to the full range of the requested type).
+    if (!in.read_image(0, 0, channel, channel + 1, type, values.data()))
+        throw readError(path, in.geterror());
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = toId(double(values[i]));
+}
+
+// Reads one id channel of any type into `ids` (already sized).
+void readIds(OIIO::ImageInput& in, int channel, std::vector<std::uint32_t>& ids,
+             const std::string& path) {
+    switch (in.spec().channelformat(channel).basetype) {
+        case TypeDesc::UINT8:
+            widenIds<std::uint8_t>(in, channel, TypeDesc::UINT8, ids, path);
+            break;
+        case TypeDesc::INT8:
+            widenIds<std::int8_t>(in, channel, TypeDesc::INT8, ids, path);
+            break;
+        case TypeDesc::UINT16:
+            widenIds<std::uint16_t>(in, channel, TypeDesc::UINT16, ids, path);
+            break;
+        case TypeDesc::INT16:
+            widenIds<std::int16_t>(in, channel, TypeDesc::INT16, ids, path);
+            break;
+        case TypeDesc::UINT32:
+            widenIds<std::uint32_t>(in, channel, TypeDesc::UINT32, ids, path);
+            break;
+        case TypeDesc::INT32:
+            widenIds<std::int32_t>(in, channel, TypeDesc::INT32, ids, path);
+            break;
+        default:
+            widenIds<float>(in, channel, TypeDesc::FLOAT, ids, path);
+            break;  // half, float, double...
+    }
+}
+
+bool isFloatType(TypeDesc t) {
+    return t.basetype == TypeDesc::HALF || t.basetype == TypeDesc::FLOAT ||
+           t.basetype == TypeDesc::DOUBLE;
+}
+
+// The decoding to linear that a colour channel of `spec` needs: 0 none, a
+// negative value sRGB, a positive value that power (gamma).
+double colourDecoding(const ImageSpec& spec, int channel) {
+    if (isFloatType(spec.channelformat(channel))) return 0.0;  // float files are linear
+    const std::string space = spec.get_string_attribute("oiio:ColorSpace");
+    if (startsWithNoCase(space, "linear")) return 0.0;
+    if (startsWithNoCase(space, "GammaCorrected")) {
+        double gamma = spec.get_float_attribute("oiio:Gamma", 0.0f);
+        if (!(gamma > 0.0)) gamma = std::atof(space.c_str() + std::strlen("GammaCorrected"));
+        if (gamma > 0.0) return gamma;
+    }
+    return -1.0;  // "sRGB", unspecified or anything else
+}
+
+}  // namespace
+
+// Colour: channels R G B, else Y, else the first three (or the one, then
+// replicated) channels that are not alpha or an AOV. Float (half, float,
+// double) files are taken as linear. Integer files (UINT8, UINT16, ...;
+// normalised to [0, 1] by OIIO) are decoded to linear: by srgbDecode when
+// oiio:ColorSpace is "sRGB", unset or unknown; by v^gamma when it is
+// "GammaCorrected<gamma>" (PNG gAMA); not at all when it is "linear". Alpha
+// is never decoded, and is 1 when the file has none. Only subimage 0 is read.
+Frame readFrame(const std::string& path) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw readError(path, "is a directory");
+    if (!fs::exists(path, ec) && !ec) throw readError(path, "no such file");
+
+    ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);  // alpha as stored, see top
+    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path, &config);
+    if (!in) throw readError(path, OIIO::geterror());
+    const ImageSpec spec = in->spec();
+    if (spec.deep) throw readError(path, "deep images are not supported");
+    if (spec.width <= 0 || spec.height <= 0 || spec.depth != 1 || spec.nchannels <= 0)
+        throw readError(path, "unsupported image size " + std::to_string(spec.width) + "x" +
+                                  std::to_string(spec.height) + "x" + std::to_string(spec.depth) +
+                                  " with " + std::to_string(spec.nchannels) + " channels");
+
+    // Which channel is what.
+    const int nch = spec.nchannels;
+    int alpha = spec.alpha_channel >= 0 ? spec.alpha_channel : spec.channelindex("A");
+    const int depth = spec.channelindex(kDepthChannel);
+    int normal[3];
+    for (int c = 0; c < 3; ++c) normal[c] = spec.channelindex(kNormalChannels[c]);
+    const bool hasNormal = normal[0] >= 0 && normal[1] >= 0 && normal[2] >= 0;
+    const int objectId = spec.channelindex(kObjectIdChannel);
+    const int primitiveId = spec.channelindex(kPrimitiveIdChannel);
+    int colour[3] = {spec.channelindex("R"), spec.channelindex("G"), spec.channelindex("B")};
+    if (colour[0] < 0 || colour[1] < 0 || colour[2] < 0) {
+        std::vector<int> rest;  // channels that are not alpha or an AOV
+        for (int c = 0; c < nch; ++c) {
+            const bool aov = c == depth || c == objectId || c == primitiveId ||
+                             (hasNormal && (c == normal[0] || c == normal[1] || c == normal[2]));
+            if (c != alpha && !aov) rest.push_back(c);
+        }
+        const int y = spec.channelindex("Y");
+        if (y >= 0 && y != alpha)
+            colour[0] = colour[1] = colour[2] = y;  // luminance (+ chroma ignored)
+        else if (rest.size() >= 3)
+            std::copy_n(rest.begin(), 3, colour);
+        else if (!rest.empty())
+            colour[0] = colour[1] = colour[2] = rest[0];  // greyscale
+        else
+            throw readError(path, "no colour channels");
+    }
+
+    Frame frame;
+    std::vector<float> pixels;
+    try {
+        frame = Frame(spec.width, spec.height);
+        pixels.resize(frame.pixelCount() * nch);
+    } catch (const std::bad_alloc&) {
+        throw readError(path, "image too large (" + std::to_string(spec.width) + "x" +
+                                  std::to_string(spec.height) + ")");
+    }
+    // Integer channels arrive normalised to [0, 1].
+    if (!in->read_image(0, 0, 0, nch, OIIO::TypeFloat, pixels.data()))
+        throw readError(path, in->geterror());
+
+    const double decoding = colourDecoding(spec, colour[0]);
+    auto decode = [decoding](float v) {
+        if (decoding < 0.0) return srgbDecode(v);
+        if (decoding > 0.0) return float(std::pow(double(v), decoding));
+        return v;
+    };
+    const std::size_t n = frame.pixelCount();
+    for (std::size_t i = 0; i < n; ++i) {
+        const float* p = &pixels[i * nch];
+        for (int c = 0; c < 3; ++c) frame.rgba[i][c] = decode(p[colour[c]]);
+        frame.rgba[i].a = alpha >= 0 ? p[alpha] : 1.0f;
+    }
+    if (depth >= 0) {
+        frame.depth.resize(n);
+        for (std::size_t i = 0; i < n; ++i) frame.depth[i] = pixels[i * nch + depth];
+    }
+    if (hasNormal) {
+        frame.normal.resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 3; ++c) frame.normal[i][c] = pixels[i * nch + normal[c]];
+    }
+    if (objectId >= 0) {
+        frame.objectId.resize(n);
+        readIds(*in, objectId, frame.objectId, path);
+    }
+    if (primitiveId >= 0) {
+        frame.primitiveId.resize(n);
+        readIds(*in, primitiveId, frame.primitiveId, path);
+    }
+    return frame;
+}
+
+}  // namespace shadediff

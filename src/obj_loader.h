@@ -1,0 +1,32 @@
+// Wavefront OBJ + MTL through tinyobjloader, with the checks tinyobjloader
+// leaves to its caller: non-finite positions and out-of-range indices are
+// errors naming the file and line; missing normals are computed from
+// area-weighted face normals, respecting smoothing groups.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "src/scene.h"
+
+namespace shadediff {
+
+// Mesh::materials value of a face that named no (known) material.
+inline constexpr std::uint32_t kNoMaterial = 0xFFFFFFFFu;
+
+struct ObjMesh {
+    Mesh mesh;                            // object space; materials index into `materials`
+    std::vector<Material> materials;      // from the MTL files, in file order
+    std::vector<std::string> warnings;    // "FILE:LINE: text" (line 0 when unknown)
+    std::size_t degenerateTriangles = 0;  // zero-area faces left out of normal averaging
+};
+
+// `path` may be a disk path or a "builtin:" path (files.h). Polygons are
+// triangulated. Smoothing: faces with the file's own normals keep them;
+// otherwise faces in the same non-zero smoothing group share averaged
+// normals, `s off`/`s 0` faces are faceted, and a file with no `s` statement
+// at all is treated as one smooth group (most scanned meshes have none).
+ObjMesh loadObj(const std::string& path);
+
+}  // namespace shadediff

@@ -1,0 +1,591 @@
+#include "src/scene_loader.h"
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <regex>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validator.hpp>
+
+#include "src/files.h"
+#include "src/json_locations.h"
+#include "src/obj_loader.h"
+#include "src/primitives.h"
+
+namespace shadediff {
+namespace {
+
+using json = nlohmann::json;
+
+// ---- schema validation ------------------------------------------------------
+
+const valijson::Schema& sceneSchema() {
+    static const std::unique_ptr<valijson::Schema> schema = [] {
+        auto s = std::make_unique<valijson::Schema>();
+        json doc = json::parse(sceneSchemaText());
+        valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
+        valijson::adapters::NlohmannJsonAdapter adapter(doc);
+        parser.populateSchema(adapter, *s);
+        return s;
+    }();
+    return *schema;
+}
+
+// valijson's context ["<root>", "[objects]", "[0]"] as a JSON pointer,
+// resolved against the document so "[0]" is an index in arrays, a key in objects.
+std::string contextPointer(const std::vector<std::string>& context, const json& doc) {
+    std::string pointer;
+    const json* node = &doc;
+    for (std::size_t i = 1; i < context.size(); ++i) {
+        const std::string& c = context[i];
+        std::string token =
+            c.size() >= 2 && c.front() == '[' && c.back() == ']' ? c.substr(1, c.size() - 2) : c;
+        pointer = jsonPointerAppend(pointer, token);
+        if (node && node->is_object() && node->contains(token)) {
+            node = &(*node)[token];
+        } else if (node && node->is_array()) {
+            std::size_t index = std::strtoul(token.c_str(), nullptr, 10);
+            node = index < node->size() ? &(*node)[index] : nullptr;
+        } else {
+            node = nullptr;
+        }
+    }
+    return pointer;
+}
+
+// Schema keywords that wrap another failure; the wrapped one is the useful one.
+bool isWrapperMessage(const std::string& d) { return d.rfind("Failed to validate", 0) == 0; }
+
+std::string describeJson(const json& v) {
+    std::string s = v.dump();
+    return s.size() > 40 ? s.substr(0, 37) + "..." : s;
+}
+
+// Every "enum" in the schema, by the property name it constrains ("type"
+// twice: lights and objects, told apart by the path).
+std::string enumChoices(const std::string& pointer) {
+    static const std::vector<std::pair<std::string, std::string>> table = [] {
+        std::vector<std::pair<std::string, std::string>> out;
+        std::function<void(const json&)> walk = [&](const json& node) {
+            if (!node.is_object()) return;
+            if (node.contains("properties"))
+                for (const auto& [key, sub] : node["properties"].items())
+                    if (sub.is_object() && sub.contains("enum")) {
+                        std::string list;
+                        for (const json& v : sub["enum"])
+                            list += (list.empty() ? "" : ", ") + v.dump();
+                        out.emplace_back(key, list);
+                    }
+            for (const auto& [key, sub] : node.items()) walk(sub);
+        };
+        walk(json::parse(sceneSchemaText()));
+        return out;
+    }();
+    std::string key = pointer.substr(pointer.rfind('/') + 1);
+    std::vector<std::string> matches;
+    for (const auto& [k, list] : table)
+        if (k == key) matches.push_back(list);
+    if (matches.empty()) return "";
+    if (key == "type" && matches.size() > 1)
+        for (const std::string& m : matches)
+            if ((pointer.rfind("/lights/", 0) == 0) == (m.find("\"spot\"") != std::string::npos))
+                return m;
+    return matches.front();
+}
+
+// "3.000000" -> "3".
+std::string trimNumber(std::string s) {
+    if (s.find('.') == std::string::npos) return s;
+    while (!s.empty() && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+    return s;
+}
+
+const char* jsonTypeName(const json& v) {
+    switch (v.type()) {
+        case json::value_t::object:
+            return "an object";
+        case json::value_t::array:
+            return "an array";
+        case json::value_t::string:
+            return "a string";
+        case json::value_t::boolean:
+            return "a boolean";
+        case json::value_t::null:
+            return "null";
+        case json::value_t::number_integer:
+        case json::value_t::number_unsigned:
+            return "an integer";
+        default:
+            return "a number";
+    }
+}
+
+// valijson's description rewritten for people, quoting the user's value.
+std::string describeSchemaError(const std::string& d, const std::string& pointer,
+                                const json* value) {
+    std::smatch m;
+    std::string got = value ? describeJson(*value) : "";
+    static const std::regex bound(
+        "Expected number (greater|less) than( or equal to)? (-?[0-9.e+]+)");
+    if (std::regex_search(d, m, bound)) {
+        std::string op = std::string(m[1] == "greater" ? ">" : "<") + (m[2].matched ? "=" : "");
+        return "must be " + op + " " + trimNumber(m[3]) + ", got " + got;
+    }
+    static const std::regex items("Array should contain no (fewer|more) than ([0-9]+) elements");
+    if (std::regex_search(d, m, items))
+        return std::string("expected ") + (m[1] == "fewer" ? "at least " : "at most ") +
+               std::string(m[2]) + " elements, got " + std::to_string(value ? value->size() : 0);
+    static const std::regex required("Missing required property '(.*)'");
+    if (std::regex_search(d, m, required))
+        return "missing required key \"" + std::string(m[1]) + "\"";
+    if (d.find("enum values") != std::string::npos) {
+        std::string choices = enumChoices(pointer);
+        return got + " is not one of " + (choices.empty() ? "the allowed values" : choices);
+    }
+    if (d.find("'type' constraint") != std::string::npos)
+        return std::string("has the wrong type: ") + (value ? jsonTypeName(*value) : "") + " " +
+               got;
+    if (d.find("string length") != std::string::npos || d.find("minLength") != std::string::npos)
+        return "must not be empty";
+    return d + (got.empty() ? "" : " (value: " + got + ")");
+}
+
+// The one error we report: the most specific one valijson found.
+[[noreturn]] void throwSchemaError(const valijson::ValidationResults& results, const json& doc,
+                                   const JsonLocations& where) {
+    const valijson::ValidationResults::Error* best = nullptr;
+    for (const auto& e : results) {
+        if (isWrapperMessage(e.description)) continue;
+        if (!best || e.context.size() > best->context.size()) best = &e;
+    }
+    if (!best) best = &*results.begin();
+    std::string pointer = contextPointer(best->context, doc);
+    std::string display = pointer.empty() ? "the top level" : pointer;
+    const std::string& d = best->description;
+    static const std::regex unknownKey(
+        "could not be validated using 'properties' or "
+        "'additionalProperties' constraints: '(.*)'\\.");
+    std::smatch m;
+    if (std::regex_search(d, m, unknownKey)) {
+        std::string key = m[1];
+        std::string member = jsonPointerAppend(pointer, key);
+        throwBadInput(where.key(member), "unknown key \"" + key + "\" in " + display);
+    }
+    const json* value = nullptr;
+    if (json::json_pointer ptr(pointer); doc.contains(ptr)) value = &doc[ptr];
+    throwBadInput(where.value(pointer), display + ": " + describeSchemaError(d, pointer, value));
+}
+
+// ---- reading validated values ---------------------------------------------------
+
+// A JSON object with its pointer, so checks after the schema can still point
+// at the offending line.
+struct Node {
+    const json& j;
+    std::string pointer;
+    const JsonLocations& where;
+
+    bool has(const char* key) const { return j.is_object() && j.contains(key); }
+    Node operator[](const char* key) const {
+        return {j.at(key), jsonPointerAppend(pointer, key), where};
+    }
+    Node operator[](std::size_t i) const {
+        return {j.at(i), jsonPointerAppend(pointer, std::to_string(i)), where};
+    }
+    SourceLocation loc() const { return where.value(pointer); }
+    // Errors name the JSON path, then what is wrong.
+    [[noreturn]] void fail(const std::string& message) const {
+        throwBadInput(loc(), (pointer.empty() ? "the top level" : pointer) + ": " + message);
+    }
+
+    float number(const char* key, float fallback) const {
+        if (!has(key)) return fallback;
+        float v = j.at(key).get<float>();
+        if (!std::isfinite(v)) (*this)[key].fail("out of float range: " + describeJson(j.at(key)));
+        return v;
+    }
+    int integer(const char* key, int fallback) const {
+        return has(key) ? j.at(key).get<int>() : fallback;
+    }
+    bool boolean(const char* key, bool fallback) const {
+        return has(key) ? j.at(key).get<bool>() : fallback;
+    }
+    std::string string(const char* key, const std::string& fallback) const {
+        return has(key) ? j.at(key).get<std::string>() : fallback;
+    }
+    glm::vec3 vec3(const char* key, glm::vec3 fallback) const {
+        if (!has(key)) return fallback;
+        const json& a = j.at(key);
+        glm::vec3 v(a[0].get<float>(), a[1].get<float>(), a[2].get<float>());
+        if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+            (*this)[key].fail("out of float range: " + describeJson(a));
+        return v;
+    }
+};
+
+std::string quoteList(const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "\"" : ", \"") + n + "\"";
+    return out;
+}
+
+bool parallel(glm::vec3 a, glm::vec3 b) {
+    return glm::length(glm::cross(a, b)) <= 1e-6f * glm::length(a) * glm::length(b);
+}
+
+Camera readCamera(const Node& n) {
+    Camera c;
+    if (!n.has("camera")) return c;
+    Node cam = n["camera"];
+    c.position = cam.vec3("position", c.position);
+    c.target = cam.vec3("target", c.target);
+    c.up = cam.vec3("up", c.up);
+    c.fovYDeg = cam.number("fov_y_deg", c.fovYDeg);
+    c.near = cam.number("near", c.near);
+    c.far = cam.number("far", c.far);
+    if (c.near >= c.far) {
+        Node at = cam.has("far") ? cam["far"] : cam["near"];
+        at.fail("near (" + describeJson(c.near) + ") must be less than far (" +
+                describeJson(c.far) + ")");
+    }
+    glm::vec3 view = c.target - c.position;
+    if (glm::length(view) == 0.0f)
+        (cam.has("target") ? cam["target"] : cam).fail("target equals the camera position");
+    if (glm::length(c.up) == 0.0f) (cam.has("up") ? cam["up"] : cam).fail("up is zero");
+    if (parallel(c.up, view))
+        (cam.has("up") ? cam["up"] : cam)
+            .fail("up " + describeJson(std::vector<float>{c.up.x, c.up.y, c.up.z}) +
+                  " is parallel to the view direction (target - position)");
+    return c;
+}
+
+Light readLight(const Node& n) {
+    Light l;
+    l.where = n.loc();
+    std::string type = n.string("type", "point");
+    l.type = type == "point"         ? LightType::Point
+             : type == "directional" ? LightType::Directional
+                                     : LightType::Spot;
+    glm::vec3 color = n.vec3("color", glm::vec3(1.0f));
+    float intensity = n.number("intensity", 1.0f);
+    l.diffuse = n.vec3("diffuse", color) * intensity;
+    l.specular = n.vec3("specular", color) * intensity;
+    l.position = n.vec3("position", l.position);
+    if (n.has("direction")) {
+        glm::vec3 d = n.vec3("direction", l.direction);
+        if (glm::length(d) == 0.0f) n["direction"].fail("direction is zero");
+        l.direction = glm::normalize(d);
+    }
+    if (n.has("attenuation")) {
+        l.attenuation = n.vec3("attenuation", l.attenuation);
+        if (l.attenuation == glm::vec3(0.0f))
+            n["attenuation"].fail(
+                "attenuation (kc, kl, kq) is all zero: the light would be infinite");
+    }
+    if (l.type == LightType::Spot) {
+        l.cutoffDeg = n.number("cutoff_deg", l.cutoffDeg);
+        if (n.has("inner_deg") && n.has("exponent"))
+            n["exponent"].fail("a spot light takes inner_deg or exponent, not both");
+        if (n.has("inner_deg")) {
+            l.falloff = SpotFalloff::Smoothstep;
+            l.innerDeg = n.number("inner_deg", 0.0f);
+            if (l.innerDeg > l.cutoffDeg)
+                n["inner_deg"].fail("inner_deg (" + describeJson(l.innerDeg) +
+                                    ") must not exceed cutoff_deg (" + describeJson(l.cutoffDeg) +
+                                    ")");
+        } else if (n.has("exponent")) {
+            l.falloff = SpotFalloff::Exponent;
+            l.exponent = n.number("exponent", 0.0f);
+        }
+    }
+    return l;
+}
+
+Material readMaterial(const std::string& name, const Node& n, const std::string& sceneFile) {
+    Material m;
+    m.name = name;
+    m.where = n.where.key(n.pointer);
+    m.kd = n.vec3("kd", m.kd);
+    m.ka = n.vec3("ka", m.kd);
+    m.ks = n.vec3("ks", m.ks);
+    m.ns = n.number("ns", m.ns);
+    m.d = n.number("d", m.d);
+    m.illum = n.integer("illum", m.illum);
+    if (n.has("map_kd")) {
+        m.mapKd = resolveRelative(sceneFile, n.string("map_kd", ""));
+        if (!fileExists(m.mapKd)) n["map_kd"].fail("cannot read texture " + m.mapKd);
+    }
+    return m;
+}
+
+Transform readTransform(const Node& object) {
+    Transform t;
+    if (!object.has("transform")) return t;
+    Node n = object["transform"];
+    t.translate = n.vec3("translate", t.translate);
+    t.rotateDeg = n.vec3("rotate_deg", t.rotateDeg);
+    if (n.has("scale")) {
+        const json& s = n.j.at("scale");
+        t.scale = s.is_number() ? glm::vec3(s.get<float>()) : n.vec3("scale", t.scale);
+        if (t.scale.x == 0.0f || t.scale.y == 0.0f || t.scale.z == 0.0f)
+            n["scale"].fail("scale must not be zero on any axis: " + describeJson(s));
+    }
+    return t;
+}
+
+ObjectType objectType(const std::string& s) {
+    if (s == "plane") return ObjectType::Plane;
+    if (s == "cube") return ObjectType::Cube;
+    if (s == "sphere") return ObjectType::Sphere;
+    if (s == "cylinder") return ObjectType::Cylinder;
+    if (s == "torus") return ObjectType::Torus;
+    if (s == "teapot") return ObjectType::Teapot;
+    return ObjectType::Mesh;
+}
+
+void checkTriangleBudget(const Node& n, std::size_t triangles) {
+    if (triangles > kMaxObjectTriangles)
+        n.fail("object would have " + std::to_string(triangles) + " triangles (limit " +
+               std::to_string(kMaxObjectTriangles) + ")");
+}
+
+// Index of material `name` in scene.materials, or an error listing the known ones.
+std::uint32_t materialIndex(const Scene& scene, const Node& at, const std::string& name) {
+    std::vector<std::string> known;
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+        if (scene.materials[i].name == name) return std::uint32_t(i);
+        if (scene.materials[i].where.file == scene.file) known.push_back(scene.materials[i].name);
+    }
+    at.fail("unknown material \"" + name + "\"" +
+            (known.empty() ? std::string(" (the scene defines none)")
+                           : " (known: " + quoteList(known) + ")"));
+}
+
+Object readObject(Scene& scene, const Node& n, std::size_t index) {
+    Object o;
+    o.type = objectType(n.string("type", "mesh"));
+    o.name = n.string("name", std::string(toString(o.type)) + "#" + std::to_string(index));
+    o.where = n.loc();
+    o.transform = readTransform(n);
+    std::uint32_t material = 0;
+    if (n.has("material")) material = materialIndex(scene, n["material"], n.string("material", ""));
+
+    switch (o.type) {
+        case ObjectType::Plane: {
+            glm::vec2 size(1.0f);
+            if (n.has("size")) size = {n.j["size"][0].get<float>(), n.j["size"][1].get<float>()};
+            int s = n.integer("subdivisions", 1);
+            checkTriangleBudget(n, planeTriangles(s));
+            o.mesh = makePlane(size, s);
+            break;
+        }
+        case ObjectType::Cube: {
+            glm::vec3 size(1.0f);
+            if (n.has("size"))
+                size = n.j["size"].is_number() ? glm::vec3(n.j["size"].get<float>())
+                                               : n.vec3("size", size);
+            o.mesh = makeCube(size);
+            break;
+        }
+        case ObjectType::Sphere: {
+            glm::vec3 centre = n.vec3("center", glm::vec3(0.0f));
+            float radius = n.number("radius", 1.0f);
+            int segments = n.integer("segments", 32), rings = n.integer("rings", 16);
+            checkTriangleBudget(n, sphereTriangles(segments, rings));
+            o.mesh = makeSphere(radius, segments, rings);
+            for (glm::vec3& p : o.mesh.positions) p += centre;
+            // Kept analytic when worldFromObject is a similarity (uniform |scale|).
+            glm::vec3 s = glm::abs(o.transform.scale);
+            if (s.x == s.y && s.y == s.z) {
+                glm::vec3 c = glm::vec3(worldFromObject(o.transform) * glm::vec4(centre, 1.0f));
+                o.sphere = AnalyticSphere{c, radius * s.x};
+            } else {
+                scene.warnings.push_back(formatDiagnostic(
+                    n.loc(), "sphere \"" + o.name +
+                                 "\" has a non-uniform scale: exact mode shades its "
+                                 "tessellation, not an analytic ellipsoid"));
+            }
+            break;
+        }
+        case ObjectType::Cylinder: {
+            int segments = n.integer("segments", 32);
+            bool caps = n.boolean("caps", true);
+            checkTriangleBudget(n, cylinderTriangles(segments, caps));
+            o.mesh =
+                makeCylinder(n.number("radius", 0.5f), n.number("height", 1.0f), segments, caps);
+            break;
+        }
+        case ObjectType::Torus: {
+            int segments = n.integer("segments", 48), rings = n.integer("rings", 24);
+            float major = n.number("major_radius", 1.0f), minor = n.number("minor_radius", 0.25f);
+            if (minor > major)
+                n["minor_radius"].fail("minor_radius (" + describeJson(minor) +
+                                       ") must not exceed major_radius (" + describeJson(major) +
+                                       "): the torus would intersect itself");
+            checkTriangleBudget(n, torusTriangles(segments, rings));
+            o.mesh = makeTorus(major, minor, segments, rings);
+            break;
+        }
+        case ObjectType::Teapot: {
+            int t = n.integer("tessellation", 8);
+            checkTriangleBudget(n, teapotTriangles(t));
+            o.mesh = makeTeapot(t);
+            break;
+        }
+        case ObjectType::Mesh: {
+            o.file = resolveRelative(scene.file, n.string("file", ""));
+            if (!fileExists(o.file)) n["file"].fail("cannot read mesh " + o.file);
+            ObjMesh obj = loadObj(o.file);
+            for (std::string& w : obj.warnings) scene.warnings.push_back(std::move(w));
+            if (obj.mesh.triangles.empty())
+                scene.warnings.push_back(
+                    formatDiagnostic(n["file"].loc(), "mesh " + o.file + " has no triangles"));
+            // MTL materials join the scene's list as "FILE:NAME".
+            std::vector<std::uint32_t> remap(obj.materials.size());
+            std::string stem = std::filesystem::path(o.file).filename().string();
+            for (std::size_t i = 0; i < obj.materials.size(); ++i) {
+                Material m = std::move(obj.materials[i]);
+                m.name = stem + ":" + m.name;
+                remap[i] = std::uint32_t(scene.materials.size());
+                scene.materials.push_back(std::move(m));
+            }
+            o.mesh = std::move(obj.mesh);
+            bool override = n.has("material");
+            for (std::uint32_t& id : o.mesh.materials)
+                id = (override || id == kNoMaterial || id >= remap.size()) ? material : remap[id];
+            break;
+        }
+    }
+    if (o.type != ObjectType::Mesh) o.mesh.materials.assign(o.mesh.triangles.size(), material);
+    transformMesh(o.mesh, worldFromObject(o.transform));
+    return o;
+}
+
+template <typename E>
+E enumValue(const Node& n, const char* key, E fallback,
+            std::initializer_list<std::pair<const char*, E>> names) {
+    if (!n.has(key)) return fallback;
+    std::string s = n.string(key, "");
+    for (const auto& [name, value] : names)
+        if (s == name) return value;
+    return fallback;  // the schema admits only the names above
+}
+
+RenderSettings readRender(const Node& root) {
+    RenderSettings r;
+    if (!root.has("render")) return r;
+    Node n = root["render"];
+    r.reflection =
+        enumValue(n, "reflection", r.reflection,
+                  {{"phong", Reflection::Phong}, {"blinn-phong", Reflection::BlinnPhong}});
+    r.shading = enumValue(n, "shading", r.shading,
+                          {{"flat", Shading::Flat},
+                           {"gouraud", Shading::Gouraud},
+                           {"phong", Shading::Phong},
+                           {"exact", Shading::Exact}});
+    r.interpolation =
+        enumValue(n, "interpolation", r.interpolation,
+                  {{"perspective", Interpolation::Perspective}, {"screen", Interpolation::Screen}});
+    r.spp = n.integer("spp", r.spp);
+    r.msaa = n.integer("msaa", r.msaa);
+    r.twoSided = n.boolean("two_sided", r.twoSided);
+    return r;
+}
+
+// nlohmann's parse_error text without its "[json.exception...] parse error
+// at line L, column C: " prefix (we print our own location).
+std::string parseErrorText(const json::parse_error& e) {
+    std::string s = e.what();
+    static const std::regex prefix(
+        R"(^\[json\.exception\.[a-z_]+\.[0-9]+\] parse error( at line [0-9]+, column [0-9]+)?: )");
+    return "invalid JSON: " + std::regex_replace(s, prefix, "");
+}
+
+}  // namespace
+
+Scene loadScene(const std::string& path) { return loadSceneFromText(path, readFile(path)); }
+
+Scene loadSceneFromText(const std::string& path, const std::string& text) {
+    json doc;
+    try {
+        doc = json::parse(text);
+    } catch (const json::parse_error& e) {
+        // e.byte is the 1-based index of the last character read.
+        int line = 1, column = 1;
+        for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+            if (text[i] == '\n') {
+                ++line;
+                column = 1;
+            } else {
+                ++column;
+            }
+        }
+        throwBadInput({path, line, column}, parseErrorText(e));
+    }
+    JsonLocations where(path, text);
+    if (!doc.is_object()) throwBadInput(where.value(""), "a scene file must be a JSON object");
+    if (doc.contains("version") && doc["version"] != 1)
+        throwBadInput(where.value("/version"), "unsupported scene version " +
+                                                   describeJson(doc["version"]) +
+                                                   " (this shadediff reads version 1)");
+    {
+        valijson::Validator validator;
+        valijson::ValidationResults results;
+        valijson::adapters::NlohmannJsonAdapter target(doc);
+        if (!validator.validate(sceneSchema(), target, &results))
+            throwSchemaError(results, doc, where);
+    }
+
+    Node root{doc, "", where};
+    Scene scene;
+    scene.file = path;
+    scene.name = root.string(
+        "name", std::filesystem::path(isBuiltinPath(path) ? path.substr(8) : path).stem().string());
+    scene.description = root.string("description", "");
+    if (root.has("image")) {
+        Node image = root["image"];
+        scene.image.width = image.integer("width", scene.image.width);
+        scene.image.height = image.integer("height", scene.image.height);
+        scene.image.background = image.vec3("background", scene.image.background);
+    }
+    scene.camera = readCamera(root);
+    scene.ambient = root.vec3("ambient", scene.ambient);
+    if (root.has("lights")) {
+        Node lights = root["lights"];
+        for (std::size_t i = 0; i < lights.j.size(); ++i)
+            scene.lights.push_back(readLight(lights[i]));
+    }
+
+    Material fallback;
+    fallback.name = "default";
+    fallback.where = {path, 0, 0};
+    scene.materials.push_back(fallback);
+    if (root.has("materials")) {
+        Node materials = root["materials"];
+        for (const auto& [name, value] : materials.j.items()) {
+            Node m{value, jsonPointerAppend(materials.pointer, name), where};
+            Material mat = readMaterial(name, m, path);
+            if (name == "default")
+                scene.materials[0] = std::move(mat);
+            else
+                scene.materials.push_back(std::move(mat));
+        }
+    }
+    scene.render = readRender(root);
+
+    Node objects = root["objects"];
+    for (std::size_t i = 0; i < objects.j.size(); ++i)
+        scene.objects.push_back(readObject(scene, objects[i], i));
+    if (scene.objects.empty())
+        scene.warnings.push_back(formatDiagnostic(objects.loc(), "the scene has no objects"));
+    return scene;
+}
+
+}  // namespace shadediff

@@ -1,0 +1,92 @@
+// The shadediff executable: output, exit codes and error format.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+struct CliRun {
+    int code;
+    std::string out;  // stdout and stderr (2>&1), or stderr alone with errOnly
+};
+
+CliRun run(const std::string& args, bool errOnly = false) {
+    std::string cmd =
+        std::string(SHADEDIFF_CLI) + " " + args + (errOnly ? " 2>&1 >/dev/null" : " 2>&1");
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf;
+    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+    int status = pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(Cli, ScenesListsEveryBuiltinSceneWithItsDescription) {
+    CliRun r = run("scenes");
+    EXPECT_EQ(r.code, 0);
+    for (const char* name :
+         {"sphere-point", "gouraud-highlight", "spot-plane", "teapot", "cornell-box"})
+        EXPECT_NE(r.out.find(name), std::string::npos) << name;
+    EXPECT_NE(r.out.find("Gouraud shading evaluates the model only at the four corners"),
+              std::string::npos);
+}
+
+TEST(Cli, CheckPrintsTheSummary) {
+    CliRun r = run("check gouraud-highlight");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("scene gouraud-highlight (builtin:gouraud-highlight.json)"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("objects 1, triangles 2"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("lights 1"), std::string::npos);
+    EXPECT_NE(r.out.find("bounds (-2, 0, -2) .. (2, 0, 2)"), std::string::npos) << r.out;
+}
+
+TEST(Cli, CheckAcceptsAPathAndAMeshScene) {
+    CliRun r = run(std::string("check ") + SHADEDIFF_SOURCE_DIR + "/scenes/cornell-box.json");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("triangles 32"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("cornell-box.obj:red"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BadSceneIsExit4WithFileLineColumn) {
+    std::filesystem::path f = std::filesystem::temp_directory_path() / "shadediff_cli_bad.json";
+    std::ofstream(f) << "{\"objects\": [\n  {\"type\": \"sphere\", \"radius\": -1}\n]}\n";
+    CliRun r = run("check " + f.string(), true);
+    EXPECT_EQ(r.code, 4);
+    EXPECT_EQ(r.out,
+              "shadediff: " + f.string() + ":2:32: /objects/0/radius: must be > 0, got -1\n");
+    std::filesystem::remove(f);
+}
+
+TEST(Cli, UnknownSceneIsExit4AndListsBuiltins) {
+    CliRun r = run("check no-such-scene", true);
+    EXPECT_EQ(r.code, 4);
+    EXPECT_NE(r.out.find("shadediff: no scene file or built-in scene \"no-such-scene\""),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("gouraud-highlight"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsAreExit64) {
+    EXPECT_EQ(run("").code, 64);
+    EXPECT_EQ(run("frobnicate").code, 64);
+    EXPECT_EQ(run("check").code, 64);
+    EXPECT_EQ(run("check a b").code, 64);
+}
+
+TEST(Cli, HelpListsOnlyCommandsThatExist) {
+    CliRun r = run("--help");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("scenes"), std::string::npos);
+    EXPECT_NE(r.out.find("check"), std::string::npos);
+    for (const char* future : {"sweep", "stability"})
+        EXPECT_EQ(r.out.find(future), std::string::npos) << future;
+}
+
+}  // namespace

@@ -1,0 +1,322 @@
+// Scene files: every default, every class of error (message text and line),
+// and the built-in scenes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "src/files.h"
+#include "src/primitives.h"
+#include "src/scene_loader.h"
+
+namespace shadediff {
+namespace {
+
+Scene load(const std::string& text) { return loadSceneFromText("test.json", text); }
+
+TEST(SceneLoader, EveryDefault) {
+    Scene s = load(R"({"objects": [{"type": "sphere"}]})");
+    EXPECT_EQ(s.version, 1);
+    EXPECT_EQ(s.name, "test");
+    EXPECT_EQ(s.description, "");
+    EXPECT_EQ(s.image.width, 512);
+    EXPECT_EQ(s.image.height, 512);
+    EXPECT_EQ(s.image.background, glm::vec3(0.0f));
+    EXPECT_EQ(s.camera.position, glm::vec3(0, 0, 5));
+    EXPECT_EQ(s.camera.target, glm::vec3(0, 0, 0));
+    EXPECT_EQ(s.camera.up, glm::vec3(0, 1, 0));
+    EXPECT_FLOAT_EQ(s.camera.fovYDeg, 45.0f);
+    EXPECT_FLOAT_EQ(s.camera.near, 0.1f);
+    EXPECT_FLOAT_EQ(s.camera.far, 100.0f);
+    EXPECT_EQ(s.ambient, glm::vec3(0.05f));
+    EXPECT_TRUE(s.lights.empty());
+    EXPECT_EQ(s.render.reflection, Reflection::BlinnPhong);
+    EXPECT_EQ(s.render.shading, Shading::Phong);
+    EXPECT_EQ(s.render.interpolation, Interpolation::Perspective);
+    EXPECT_EQ(s.render.spp, 1);
+    EXPECT_EQ(s.render.msaa, 1);
+    EXPECT_TRUE(s.render.twoSided);
+    ASSERT_EQ(s.materials.size(), 1u);
+    const Material& m = s.materials[0];
+    EXPECT_EQ(m.name, "default");
+    EXPECT_EQ(m.kd, glm::vec3(0.8f));
+    EXPECT_EQ(m.ka, glm::vec3(0.8f));
+    EXPECT_EQ(m.ks, glm::vec3(0.5f));
+    EXPECT_FLOAT_EQ(m.ns, 32.0f);
+    EXPECT_FLOAT_EQ(m.d, 1.0f);
+    EXPECT_EQ(m.illum, 2);
+    ASSERT_EQ(s.objects.size(), 1u);
+    const Object& o = s.objects[0];
+    EXPECT_EQ(o.name, "sphere#0");
+    EXPECT_EQ(o.mesh.triangles.size(), sphereTriangles(32, 16));
+    ASSERT_TRUE(o.sphere.has_value());
+    EXPECT_EQ(o.sphere->center, glm::vec3(0.0f));
+    EXPECT_FLOAT_EQ(o.sphere->radius, 1.0f);
+    EXPECT_EQ(o.mesh.materials, std::vector<std::uint32_t>(o.mesh.triangles.size(), 0u));
+}
+
+TEST(SceneLoader, PrimitiveDefaults) {
+    Scene s = load(R"({"objects": [{"type": "plane"}, {"type": "cube"}, {"type": "cylinder"},
+                                   {"type": "torus"}, {"type": "teapot"}]})");
+    ASSERT_EQ(s.objects.size(), 5u);
+    EXPECT_EQ(s.objects[0].mesh.triangles.size(), planeTriangles(1));
+    EXPECT_EQ(s.objects[1].mesh.triangles.size(), kCubeTriangles);
+    EXPECT_EQ(s.objects[2].mesh.triangles.size(), cylinderTriangles(32, true));
+    EXPECT_EQ(s.objects[3].mesh.triangles.size(), torusTriangles(48, 24));
+    EXPECT_EQ(s.objects[4].mesh.triangles.size(), teapotTriangles(8));
+    Bounds plane = bounds(s.objects[0].mesh);
+    EXPECT_EQ(plane.min, glm::vec3(-0.5f, 0.0f, -0.5f));
+    EXPECT_EQ(plane.max, glm::vec3(0.5f, 0.0f, 0.5f));
+    Bounds cyl = bounds(s.objects[2].mesh);
+    EXPECT_NEAR(cyl.max.y - cyl.min.y, 1.0f, 1e-6f);
+    EXPECT_NEAR(cyl.max.x, 0.5f, 1e-6f);
+}
+
+TEST(SceneLoader, LightsAndMaterials) {
+    Scene s = load(R"({
+      "lights": [
+        {"type": "point", "position": [1, 2, 3], "color": [1, 0.5, 0], "intensity": 2},
+        {"type": "directional", "direction": [0, 0, -2], "diffuse": [0.1, 0.2, 0.3]},
+        {"type": "spot", "position": [0, 1, 0], "direction": [0, -1, 0], "cutoff_deg": 20,
+         "inner_deg": 10, "attenuation": [1, 0, 0]},
+        {"type": "spot", "position": [0, 1, 0], "direction": [0, -1, 0], "exponent": 4}
+      ],
+      "materials": {"m": {"kd": [0.1, 0.2, 0.3], "ns": 7, "d": 0.5, "illum": 1}},
+      "objects": [{"type": "cube", "material": "m"}]})");
+    ASSERT_EQ(s.lights.size(), 4u);
+    EXPECT_EQ(s.lights[0].type, LightType::Point);
+    EXPECT_EQ(s.lights[0].diffuse, glm::vec3(2, 1, 0));
+    EXPECT_EQ(s.lights[0].specular, glm::vec3(2, 1, 0));
+    EXPECT_EQ(s.lights[0].attenuation, glm::vec3(0, 0, 1));
+    EXPECT_EQ(s.lights[0].where.line, 3);
+    EXPECT_EQ(s.lights[1].direction, glm::vec3(0, 0, -1));  // normalised
+    EXPECT_EQ(s.lights[1].diffuse, glm::vec3(0.1f, 0.2f, 0.3f));
+    EXPECT_EQ(s.lights[1].specular, glm::vec3(1.0f));  // colour default
+    EXPECT_EQ(s.lights[2].falloff, SpotFalloff::Smoothstep);
+    EXPECT_FLOAT_EQ(s.lights[2].cutoffDeg, 20.0f);
+    EXPECT_FLOAT_EQ(s.lights[2].innerDeg, 10.0f);
+    EXPECT_EQ(s.lights[2].attenuation, glm::vec3(1, 0, 0));
+    EXPECT_EQ(s.lights[3].falloff, SpotFalloff::Exponent);
+    EXPECT_FLOAT_EQ(s.lights[3].cutoffDeg, 30.0f);
+    EXPECT_FLOAT_EQ(s.lights[3].exponent, 4.0f);
+    ASSERT_EQ(s.materials.size(), 2u);
+    EXPECT_EQ(s.materials[1].name, "m");
+    EXPECT_EQ(s.materials[1].ka, s.materials[1].kd);  // ka defaults to kd
+    EXPECT_EQ(s.materials[1].illum, 1);
+    EXPECT_EQ(s.objects[0].mesh.materials[0], 1u);
+}
+
+TEST(SceneLoader, TransformsApplyScaleRotateTranslate) {
+    Scene s = load(R"({"objects": [{"type": "sphere", "radius": 1, "center": [1, 0, 0],
+        "transform": {"translate": [0, 0, 5], "rotate_deg": [0, 90, 0], "scale": 2}}]})");
+    const Object& o = s.objects[0];
+    ASSERT_TRUE(o.sphere.has_value());
+    // centre (1,0,0) scaled to (2,0,0), rotated 90 deg about Y to (0,0,-2), moved to (0,0,3).
+    EXPECT_NEAR(o.sphere->center.x, 0.0f, 1e-5f);
+    EXPECT_NEAR(o.sphere->center.z, 3.0f, 1e-5f);
+    EXPECT_FLOAT_EQ(o.sphere->radius, 2.0f);
+    for (std::size_t i = 0; i < o.mesh.positions.size(); ++i) {
+        EXPECT_NEAR(glm::length(o.mesh.positions[i] - o.sphere->center), 2.0f, 1e-5f);
+        EXPECT_NEAR(glm::length(o.mesh.normals[i]), 1.0f, 1e-5f);
+    }
+    Scene e = load(R"({"objects": [{"type": "sphere", "transform": {"scale": [1, 2, 1]}}]})");
+    EXPECT_FALSE(e.objects[0].sphere.has_value());
+    ASSERT_EQ(e.warnings.size(), 1u);
+    EXPECT_NE(e.warnings[0].find("non-uniform scale"), std::string::npos);
+}
+
+TEST(SceneLoader, BuiltinScenesAllValid) {
+    std::vector<BuiltinScene> scenes = builtinScenes();
+    ASSERT_GE(scenes.size(), 5u);
+    for (const BuiltinScene& b : scenes) {
+        SCOPED_TRACE(b.name);
+        Scene s = loadScene(b.path);
+        EXPECT_EQ(s.name, b.name);
+        EXPECT_FALSE(s.description.empty());
+        EXPECT_GT(s.triangleCount(), 0u);
+        EXPECT_FALSE(s.lights.empty());
+        EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+    }
+    for (const char* name :
+         {"sphere-point", "gouraud-highlight", "spot-plane", "teapot", "cornell-box"})
+        EXPECT_TRUE(resolveSceneArgument(name).has_value()) << name;
+}
+
+TEST(SceneLoader, BuiltinSceneMatchesItsFile) {
+    // The embedded copy is the committed file: same parse, same triangles.
+    std::string file = std::string(SHADEDIFF_SOURCE_DIR) + "/scenes/cornell-box.json";
+    Scene disk = loadScene(file), builtin = loadScene("builtin:cornell-box.json");
+    EXPECT_EQ(disk.triangleCount(), builtin.triangleCount());
+    EXPECT_EQ(disk.materials.size(), builtin.materials.size());
+    EXPECT_EQ(disk.triangleCount(), 32u);  // 6 walls + lamp + 2 blocks x 5 faces, 2 each
+}
+
+TEST(SceneLoader, MeshPathsAreRelativeToTheSceneFile) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::temp_directory_path() / ("shadediff_scene_" + std::to_string(::getpid()));
+    fs::create_directories(dir / "sub");
+    std::ofstream(dir / "sub" / "tri.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    std::ofstream(dir / "s.json") << R"({"objects": [{"type": "mesh", "file": "sub/tri.obj"}]})";
+    Scene s = loadScene((dir / "s.json").string());
+    ASSERT_EQ(s.objects.size(), 1u);
+    EXPECT_EQ(s.objects[0].mesh.triangles.size(), 1u);
+    EXPECT_EQ(s.objects[0].file, (dir / "sub" / "tri.obj").string());
+    fs::remove_all(dir);
+}
+
+// One bad input per class of message: the text, the line it points at.
+struct BadScene {
+    const char* name;
+    const char* text;
+    int line;
+    const char* message;  // the whole message after "test.json:LINE:COL: "
+};
+
+void PrintTo(const BadScene& c, std::ostream* os) { *os << c.name; }
+
+class SceneErrors : public testing::TestWithParam<BadScene> {};
+
+TEST_P(SceneErrors, NamesFileLineAndPath) {
+    const BadScene& c = GetParam();
+    try {
+        load(c.text);
+        FAIL() << "no error for " << c.name;
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ExitCode::BadInput);
+        EXPECT_EQ(e.where().file, "test.json");
+        EXPECT_EQ(e.where().line, c.line) << e.what();
+        EXPECT_EQ(e.message(), c.message);
+        EXPECT_EQ(std::string(e.what()).rfind("test.json:" + std::to_string(c.line) + ":", 0), 0u);
+    }
+}
+
+const BadScene kBadScenes[] = {
+    {"InvalidJson", "{\"objects\": [\n  {\"type\": \"cube\",}\n]}", 2,
+     "invalid JSON: syntax error while parsing object key - unexpected '}'; expected string "
+     "literal"},
+    {"EmptyFile", "", 1,
+     "invalid JSON: syntax error while parsing value - unexpected end of input; expected '[', '{', "
+     "or a literal"},
+    {"NotAnObject", "[1, 2]", 1, "a scene file must be a JSON object"},
+    {"DuplicateKey", "{\"objects\": [],\n \"objects\": []}", 2, "duplicate key \"objects\""},
+    {"UnsupportedVersion", "{\"version\": 2, \"objects\": []}", 1,
+     "unsupported scene version 2 (this shadediff reads version 1)"},
+    {"MissingObjects", "{\"lights\": []}", 1, "the top level: missing required key \"objects\""},
+    {"UnknownTopLevelKey", "{\"objects\": [],\n\"camrea\": {}}", 2,
+     "unknown key \"camrea\" in the top level"},
+    {"UnknownObjectKey", "{\"objects\": [\n{\"type\": \"sphere\",\n \"radiuss\": 2}]}", 3,
+     "unknown key \"radiuss\" in /objects/0"},
+    {"KeyOfAnotherLightType",
+     "{\"lights\": [{\"type\": \"point\", \"position\": [0, 0, 0],\n"
+     "\"cutoff_deg\": 3}], \"objects\": []}",
+     2, "unknown key \"cutoff_deg\" in /lights/0"},
+    {"NegativeRadius", "{\"objects\": [{\"type\": \"sphere\",\n \"radius\": -1}]}", 2,
+     "/objects/0/radius: must be > 0, got -1"},
+    {"NegativeSize", "{\"objects\": [{\"type\": \"plane\",\n \"size\": [1, -2]}]}", 2,
+     "/objects/0/size/1: must be > 0, got -2"},
+    {"FovTooLarge", "{\"camera\": {\"fov_y_deg\": 180}, \"objects\": []}", 1,
+     "/camera/fov_y_deg: must be < 180, got 180"},
+    {"FovZero", "{\"camera\": {\"fov_y_deg\": 0}, \"objects\": []}", 1,
+     "/camera/fov_y_deg: must be > 0, got 0"},
+    {"NearNotBeforeFar", "{\"camera\": {\"near\": 5,\n \"far\": 1}, \"objects\": []}", 2,
+     "/camera/far: near (5.0) must be less than far (1.0)"},
+    {"TargetAtEye",
+     "{\"camera\": {\"position\": [1, 1, 1],\n \"target\": [1, 1, 1]}, "
+     "\"objects\": []}",
+     2, "/camera/target: target equals the camera position"},
+    {"UpParallelToView",
+     "{\"camera\": {\"position\": [0, 5, 0], \"target\": [0, 0, 0],\n"
+     "\"up\": [0, 2, 0]}, \"objects\": []}",
+     2, "/camera/up: up [0.0,2.0,0.0] is parallel to the view direction (target - position)"},
+    {"ZeroLightDirection",
+     "{\"lights\": [{\"type\": \"directional\",\n \"direction\": [0, 0, 0]}], "
+     "\"objects\": []}",
+     2, "/lights/0/direction: direction is zero"},
+    {"MissingLightDirection", "{\"lights\": [\n{\"type\": \"directional\"}], \"objects\": []}", 2,
+     "/lights/0: missing required key \"direction\""},
+    {"AttenuationAllZero",
+     "{\"lights\": [{\"type\": \"point\", \"position\": [0, 1, 0],\n"
+     "\"attenuation\": [0, 0, 0]}], \"objects\": []}",
+     2, "/lights/0/attenuation: attenuation (kc, kl, kq) is all zero: the light would be infinite"},
+    {"NegativeAttenuation",
+     "{\"lights\": [{\"type\": \"point\", \"position\": [0, 1, 0],\n"
+     "\"attenuation\": [0, -1, 0]}], \"objects\": []}",
+     2, "/lights/0/attenuation/1: must be >= 0, got -1"},
+    {"InnerBeyondCutoff",
+     "{\"lights\": [{\"type\": \"spot\", \"position\": [0, 1, 0], "
+     "\"direction\": [0, -1, 0],\n\"cutoff_deg\": 10, \"inner_deg\": 20}], \"objects\": []}",
+     2, "/lights/0/inner_deg: inner_deg (20.0) must not exceed cutoff_deg (10.0)"},
+    {"InnerAndExponent",
+     "{\"lights\": [{\"type\": \"spot\", \"position\": [0, 1, 0], "
+     "\"direction\": [0, -1, 0],\n\"inner_deg\": 5, \"exponent\": 2}], \"objects\": []}",
+     2, "/lights/0/exponent: a spot light takes inner_deg or exponent, not both"},
+    {"CutoffBeyond90",
+     "{\"lights\": [{\"type\": \"spot\", \"position\": [0, 1, 0], "
+     "\"direction\": [0, -1, 0],\n\"cutoff_deg\": 120}], \"objects\": []}",
+     2, "/lights/0/cutoff_deg: must be <= 90, got 120"},
+    {"NegativeIntensity",
+     "{\"lights\": [{\"type\": \"point\", \"position\": [0, 1, 0],\n"
+     "\"intensity\": -3}], \"objects\": []}",
+     2, "/lights/0/intensity: must be >= 0, got -3"},
+    {"UnknownLightType", "{\"lights\": [{\n\"type\": \"area\"}], \"objects\": []}", 2,
+     "/lights/0/type: \"area\" is not one of \"point\", \"directional\", \"spot\""},
+    {"NegativeNs", "{\"materials\": {\"m\": {\n\"ns\": -1}}, \"objects\": []}", 2,
+     "/materials/m/ns: must be >= 0, got -1"},
+    {"OpacityAboveOne", "{\"materials\": {\"m\": {\n\"d\": 1.5}}, \"objects\": []}", 2,
+     "/materials/m/d: must be <= 1, got 1.5"},
+    {"NegativeReflectance", "{\"materials\": {\"m\": {\n\"kd\": [0.5, -0.1, 0]}}, \"objects\": []}",
+     2, "/materials/m/kd/1: must be >= 0, got -0.1"},
+    {"MissingTexture", "{\"materials\": {\"m\": {\n\"map_kd\": \"no-such.bmp\"}}, \"objects\": []}",
+     2, "/materials/m/map_kd: cannot read texture no-such.bmp"},
+    {"UnknownMaterial",
+     "{\"materials\": {\"white\": {}},\n\"objects\": [{\"type\": \"cube\", "
+     "\"material\": \"whit\"}]}",
+     2, "/objects/0/material: unknown material \"whit\" (known: \"default\", \"white\")"},
+    {"UnknownObjectType", "{\"objects\": [{\n\"type\": \"cone\"}]}", 2,
+     "/objects/0/type: \"cone\" is not one of \"plane\", \"cube\", \"sphere\", \"cylinder\", "
+     "\"torus\", \"teapot\", \"mesh\""},
+    {"TooFewSegments", "{\"objects\": [{\"type\": \"sphere\",\n\"segments\": 2}]}", 2,
+     "/objects/0/segments: must be >= 3, got 2"},
+    {"TooFewRings", "{\"objects\": [{\"type\": \"torus\",\n\"rings\": 1}]}", 2,
+     "/objects/0/rings: must be >= 3, got 1"},
+    {"ZeroSubdivisions", "{\"objects\": [{\"type\": \"plane\",\n\"subdivisions\": 0}]}", 2,
+     "/objects/0/subdivisions: must be >= 1, got 0"},
+    {"FractionalSegments", "{\"objects\": [{\"type\": \"cylinder\",\n\"segments\": 3.5}]}", 2,
+     "/objects/0/segments: has the wrong type: a number 3.5"},
+    {"WrongType", "{\"objects\": [{\"type\": \"sphere\",\n\"radius\": \"big\"}]}", 2,
+     "/objects/0/radius: has the wrong type: a string \"big\""},
+    {"ShortVector", "{\"camera\": {\n\"position\": [0, 1]}, \"objects\": []}", 2,
+     "/camera/position: expected at least 3 elements, got 2"},
+    {"OutOfFloatRange", "{\"objects\": [{\"type\": \"sphere\",\n\"radius\": 1e300}]}", 2,
+     "/objects/0/radius: out of float range: 1e+300"},
+    {"ZeroScale", "{\"objects\": [{\"type\": \"cube\", \"transform\": {\n\"scale\": 0}}]}", 2,
+     "/objects/0/transform/scale: scale must not be zero on any axis: 0"},
+    {"TorusSelfIntersecting",
+     "{\"objects\": [{\"type\": \"torus\", \"major_radius\": 1,\n"
+     "\"minor_radius\": 2}]}",
+     2,
+     "/objects/0/minor_radius: minor_radius (2.0) must not exceed major_radius (1.0): the torus "
+     "would intersect itself"},
+    {"TooManyTriangles",
+     "{\"objects\": [\n{\"type\": \"sphere\", \"segments\": 65536, "
+     "\"rings\": 65536}]}",
+     2, "/objects/0: object would have 8589803520 triangles (limit 67108864)"},
+    {"MissingMeshFile", "{\"objects\": [{\"type\": \"mesh\",\n\"file\": \"nope.obj\"}]}", 2,
+     "/objects/0/file: cannot read mesh nope.obj"},
+    {"MeshWithoutFile", "{\"objects\": [\n{\"type\": \"mesh\"}]}", 2,
+     "/objects/0: missing required key \"file\""},
+    {"BadMsaa", "{\"render\": {\n\"msaa\": 3}, \"objects\": []}", 2,
+     "/render/msaa: 3 is not one of 1, 2, 4, 8, 16"},
+    {"BadShading", "{\"render\": {\n\"shading\": \"smooth\"}, \"objects\": []}", 2,
+     "/render/shading: \"smooth\" is not one of \"flat\", \"gouraud\", \"phong\", \"exact\""},
+    {"ZeroWidth", "{\"image\": {\n\"width\": 0}, \"objects\": []}", 2,
+     "/image/width: must be >= 1, got 0"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Corpus, SceneErrors, testing::ValuesIn(kBadScenes),
+                         [](const testing::TestParamInfo<BadScene>& info) {
+                             return std::string(info.param.name);
+                         });
+
+}  // namespace
+}  // namespace shadediff
