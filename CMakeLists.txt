@@ -20,6 +20,7 @@ include(cmake/dependencies.cmake)
 include(cmake/embed.cmake)
 
 add_subdirectory(src)
+add_subdirectory(raytrace)
 add_subdirectory(src/cli)
 
 if(SHADEDIFF_BUILD_TESTS)

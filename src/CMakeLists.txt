@@ -1,7 +1,8 @@
 # shadediff::core — scene model, loaders, primitives, camera, frame I/O, and
 # (src/shading) the one shading model shared by both renderers.
 
-file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/shading/*.cpp)
 file(GLOB builtin_scene_files CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/scenes/*.json
      ${PROJECT_SOURCE_DIR}/scenes/models/*)
@@ -14,7 +15,13 @@ shadediff_embed_files(OUTPUT ${embedded_schema_cpp} NAMESPACE shadediff::schema
                       BASE ${CMAKE_CURRENT_SOURCE_DIR}
                       FILES ${CMAKE_CURRENT_SOURCE_DIR}/scene.schema.json)
 
-add_library(shadediff_core STATIC ${core_sources} ${embedded_scenes_cpp} ${embedded_schema_cpp})
+set(embedded_shaders_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+shadediff_embed_files(OUTPUT ${embedded_shaders_cpp} NAMESPACE shadediff::shaders
+                      BASE ${CMAKE_CURRENT_SOURCE_DIR}/shading
+                      FILES ${CMAKE_CURRENT_SOURCE_DIR}/shading/model.glsl)
+
+add_library(shadediff_core STATIC ${core_sources} ${embedded_scenes_cpp} ${embedded_schema_cpp}
+            ${embedded_shaders_cpp})
 add_library(shadediff::core ALIAS shadediff_core)
 target_include_directories(shadediff_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(shadediff_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})

@@ -6,6 +6,8 @@
 // Continuous pixel coordinates (px, py) put that centre at (x + 0.5, y + 0.5).
 #pragma once
 
+#include <vector>
+
 #include <glm/glm.hpp>
 
 #include "src/scene.h"
@@ -41,6 +43,14 @@ struct CameraModel {
     // Eye-space depth (distance along the view axis, positive in front).
     float viewDepth(const glm::vec3& world) const;
 };
+
+// The N sample positions inside a pixel, as offsets in [0, 1)^2 from its
+// top-left corner (x right, y down), shared by both renderers. N = 1 is the
+// centre. N = 2, 4, 8, 16 are the Direct3D / Vulkan standard multisample
+// patterns (what Mesa's llvmpipe uses for MSAA). Other N: a k x k grid of
+// stratum centres when N = k^2, else N-rooks strata (x_i = (i + 0.5)/N) with
+// y from the base-2 radical inverse of i. Deterministic: the same every run.
+std::vector<glm::vec2> samplePattern(int n);
 
 // Validates nothing: the scene loader already did. width/height in pixels.
 CameraModel makeCameraModel(const Camera& camera, int width, int height);

@@ -254,16 +254,30 @@ ImageSpec exrSpec(const Frame& frame, std::vector<std::uint32_t>& words) {
 
 }  // namespace
 
-void writeFrame(const Frame& frame, const std::string& path) {
+namespace {
+// The format `path`'s extension names; throws for an unknown one.
+const OutputFormat& outputFormat(const std::string& path) {
     const std::string extension = lowerCase(fs::path(path).extension().string());
-    const OutputFormat* format = nullptr;
     for (const OutputFormat& f : kOutputFormats)
-        if (extension == f.extension) format = &f;
-    if (!format) {
-        if (extension.empty()) throw writeError(path, "no file extension (use .exr or .png)");
-        throw writeError(path, "unknown image format \"" + fs::path(path).extension().string() +
-                                   "\" (use .exr or .png)");
-    }
+        if (extension == f.extension) return f;
+    if (extension.empty()) throw writeError(path, "no file extension (use .exr or .png)");
+    throw writeError(path, "unknown image format \"" + fs::path(path).extension().string() +
+                               "\" (use .exr or .png)");
+}
+}  // namespace
+
+void checkOutputPath(const std::string& path) {
+    outputFormat(path);
+    std::error_code ec;
+    fs::path dir = fs::path(path).parent_path();
+    if (dir.empty()) dir = ".";
+    if (!fs::is_directory(dir, ec)) throw writeError(path, "no such directory " + dir.string());
+    if (fs::is_directory(path, ec)) throw writeError(path, "is a directory");
+}
+
+void writeFrame(const Frame& frame, const std::string& path) {
+    const OutputFormat* format = &outputFormat(path);
+    const std::string extension = format->extension;
     checkFrame(frame, path);
 
     // Pixels in the file's layout.

@@ -45,6 +45,10 @@ struct Frame {
 // that cannot be written.
 void writeFrame(const Frame& frame, const std::string& path);
 
+// Throws what writeFrame would for a bad extension, a missing directory or a
+// directory in the way: lets a command fail before a long render, not after.
+void checkOutputPath(const std::string& path);
+
 // Reads any image OIIO reads. RGB(A) channels become rgba (alpha 1 when
 // absent; greyscale is replicated); shadediff's AOV channels are read back
 // when present. 8-bit sRGB files (PNG, JPEG, BMP...) are decoded to linear.

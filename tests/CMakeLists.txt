@@ -4,7 +4,7 @@ include(GoogleTest)
 # One test program; each tests/*_test.cpp holds the tests of one module part.
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(shadediff_tests ${test_sources})
-target_link_libraries(shadediff_tests PRIVATE shadediff::core shadediff::warnings
+target_link_libraries(shadediff_tests PRIVATE shadediff::core shadediff::raytrace shadediff::warnings
                       GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO)
 target_compile_definitions(shadediff_tests PRIVATE
     SHADEDIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

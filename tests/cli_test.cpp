@@ -90,3 +90,39 @@ TEST(Cli, HelpListsOnlyCommandsThatExist) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliRender, WritesAnExrWithAovsAndReportsTimes) {
+    std::filesystem::path out = std::filesystem::temp_directory_path() /
+                                ("shadediff_cli_render_" + std::to_string(getpid()) + ".exr");
+    CliRun r =
+        run("render sphere-point --size 32x24 --spp 2 --threads 1 --time -o " + out.string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("scene build"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("Mrays/s"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("wrote " + out.string() + " (32x24, raytrace, phong shading"),
+              std::string::npos)
+        << r.out;
+    EXPECT_TRUE(std::filesystem::exists(out));
+    std::filesystem::remove(out);
+}
+
+TEST(CliRender, BadOutputFailsBeforeRendering) {
+    CliRun r = run("render sphere-point -o /tmp/shadediff-no-such-dir/x.exr", true);
+    EXPECT_EQ(r.code, 4);
+    EXPECT_NE(r.out.find("cannot write /tmp/shadediff-no-such-dir/x.exr"), std::string::npos)
+        << r.out;
+    r = run("render sphere-point -o /tmp/x.tga", true);
+    EXPECT_EQ(r.code, 4);
+    EXPECT_NE(r.out.find("unknown image format \".tga\""), std::string::npos) << r.out;
+}
+
+TEST(CliRender, UsageErrors) {
+    EXPECT_EQ(run("render sphere-point -o /tmp/x.png --size 32").code, 64);
+    EXPECT_EQ(run("render sphere-point -o /tmp/x.png --shading smooth").code, 64);
+    EXPECT_EQ(run("render sphere-point -o /tmp/x.png --spp 0").code, 64);
+    EXPECT_EQ(run("render sphere-point").code, 64);  // no -o
+}
+
+}  // namespace

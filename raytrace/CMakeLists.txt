@@ -1,0 +1,9 @@
+# shadediff::raytrace — the reference renderer (Embree 3 + TBB).
+find_package(embree 3.13 REQUIRED)
+find_package(TBB REQUIRED)
+
+add_library(shadediff_raytrace STATIC raytracer.cpp)
+add_library(shadediff::raytrace ALIAS shadediff_raytrace)
+target_link_libraries(shadediff_raytrace
+    PUBLIC shadediff::core
+    PRIVATE shadediff::warnings embree TBB::tbb)

@@ -1,0 +1,418 @@
+#include "raytrace/raytracer.h"
+
+#include <embree3/rtcore.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "src/camera.h"
+#include "src/error.h"
+#include "src/shading/model.h"
+
+namespace shadediff::raytrace {
+namespace {
+
+using namespace shading::f32;
+using shading::toShadingLight;
+using shading::toShadingMaterial;
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Embree wants denormals flushed on every thread that traverses.
+void setFlushToZero() {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+}
+
+// Owns the Embree device and scene; turns Embree errors into Error.
+class EmbreeScene {
+public:
+    EmbreeScene(const Scene& scene, bool exactSpheres, int threads) {
+        std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
+        device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
+        if (!device_)
+            throw Error(ExitCode::RenderFailure, "raytrace: cannot create the Embree device: " +
+                                                     errorName(rtcGetDeviceError(nullptr)));
+        rtcSetDeviceErrorFunction(device_, &EmbreeScene::onError, this);
+        scene_ = rtcNewScene(device_);
+        // Robust traversal: no ray slips through a shared edge (watertight),
+        // at a small cost. Medium quality: a one-shot render of ~1M rays
+        // amortises the SAH build (low is meant for per-frame rebuilds).
+        rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+        rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
+        for (std::size_t id = 0; id < scene.objects.size(); ++id) {
+            const Object& o = scene.objects[id];
+            RTCGeometry g =
+                exactSpheres && o.sphere ? sphereGeometry(*o.sphere) : meshGeometry(o.mesh);
+            if (!g) continue;
+            rtcCommitGeometry(g);
+            rtcAttachGeometryByID(scene_, g, unsigned(id));
+            rtcReleaseGeometry(g);
+        }
+        rtcCommitScene(scene_);
+        check("building the scene");
+    }
+    ~EmbreeScene() {
+        if (scene_) rtcReleaseScene(scene_);
+        if (device_) rtcReleaseDevice(device_);
+    }
+    EmbreeScene(const EmbreeScene&) = delete;
+    EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+    RTCScene handle() const { return scene_; }
+
+    void check(const char* what) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!error_.empty())
+            throw Error(ExitCode::RenderFailure,
+                        "raytrace: Embree failed " + std::string(what) + ": " + error_);
+    }
+
+private:
+    static std::string errorName(RTCError e) {
+        switch (e) {
+            case RTC_ERROR_NONE:
+                return "no error";
+            case RTC_ERROR_INVALID_ARGUMENT:
+                return "invalid argument";
+            case RTC_ERROR_INVALID_OPERATION:
+                return "invalid operation";
+            case RTC_ERROR_OUT_OF_MEMORY:
+                return "out of memory";
+            case RTC_ERROR_UNSUPPORTED_CPU:
+                return "unsupported CPU";
+            case RTC_ERROR_CANCELLED:
+                return "cancelled";
+            default:
+                return "unknown error";
+        }
+    }
+    static void onError(void* self, RTCError code, const char* message) {
+        auto* s = static_cast<EmbreeScene*>(self);
+        std::lock_guard<std::mutex> lock(s->mutex_);
+        if (s->error_.empty())
+            s->error_ = errorName(code) + (message ? std::string(" (") + message + ")" : "");
+    }
+
+    RTCGeometry meshGeometry(const Mesh& mesh) {
+        if (mesh.triangles.empty() || mesh.positions.empty()) return nullptr;
+        RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                              RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                              mesh.positions.size()));
+        auto* t = static_cast<unsigned*>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(unsigned), mesh.triangles.size()));
+        if (!v || !t) {
+            rtcReleaseGeometry(g);
+            check("allocating a mesh");
+            return nullptr;
+        }
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+            for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.positions[i][k];
+        for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
+            for (int k = 0; k < 3; ++k) t[3 * i + k] = mesh.triangles[i][k];
+        return g;
+    }
+
+    RTCGeometry sphereGeometry(const AnalyticSphere& s) {
+        RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+            g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+        if (!v) {
+            rtcReleaseGeometry(g);
+            check("allocating a sphere");
+            return nullptr;
+        }
+        v[0] = s.center.x, v[1] = s.center.y, v[2] = s.center.z, v[3] = s.radius;
+        return g;
+    }
+
+    RTCDevice device_ = nullptr;
+    RTCScene scene_ = nullptr;
+    std::mutex mutex_;
+    std::string error_;
+};
+
+// Colours that gouraud and flat shading compute once per render: per vertex
+// (gouraud) or per triangle (flat), for the front and the back side.
+struct PrecomputedColours {
+    std::vector<glm::vec3> front, back;
+};
+
+// Everything a hit needs, prepared once per render.
+class Shader {
+public:
+    Shader(const Scene& scene, const Options& options, const CameraModel& camera)
+        : scene_(scene), settings_(options.render), eye_(camera.eye) {
+        for (const Light& l : scene.lights) lights_.push_back(toShadingLight<ShadingLight>(l));
+        for (const Material& m : scene.materials)
+            materials_.push_back(toShadingMaterial<ShadingMaterial>(m));
+        reflection_ = shading::reflectionId(settings_.reflection);
+        if (settings_.shading == Shading::Gouraud || settings_.shading == Shading::Flat)
+            precompute();
+    }
+
+    // The model at P with unit normal N (already facing-corrected).
+    glm::vec3 shade(glm::vec3 P, glm::vec3 N, std::uint32_t material) const {
+        const ShadingMaterial& m = materials_[material < materials_.size() ? material : 0];
+        Vec3 V = safeNormalize(eye_ - P, N);
+        Vec3 c = ambientTerm(m, scene_.ambient);
+        for (const ShadingLight& l : lights_) c += shadeLight(P, N, V, m, l, reflection_);
+        return finish(c);
+    }
+
+    const PrecomputedColours& colours(std::size_t object) const { return colours_[object]; }
+
+private:
+    void precompute() {
+        colours_.resize(scene_.objects.size());
+        tbb::parallel_for(std::size_t(0), scene_.objects.size(), [&](std::size_t id) {
+            setFlushToZero();
+            const Mesh& mesh = scene_.objects[id].mesh;
+            PrecomputedColours& out = colours_[id];
+            if (settings_.shading == Shading::Gouraud) {
+                // A vertex takes the material of (one of) its triangles.
+                std::vector<std::uint32_t> vertexMaterial(mesh.positions.size(), 0);
+                for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+                    for (int k = 0; k < 3; ++k)
+                        vertexMaterial[mesh.triangles[t][k]] = mesh.materials[t];
+                out.front.resize(mesh.positions.size());
+                out.back.resize(mesh.positions.size());
+                for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+                    glm::vec3 n = mesh.normals[v];
+                    out.front[v] =
+                        shade(mesh.positions[v], facingNormal(n, false, settings_.twoSided),
+                              vertexMaterial[v]);
+                    out.back[v] =
+                        shade(mesh.positions[v], facingNormal(n, true, settings_.twoSided),
+                              vertexMaterial[v]);
+                }
+            } else {
+                out.front.resize(mesh.triangles.size());
+                out.back.resize(mesh.triangles.size());
+                for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+                    const glm::uvec3& tri = mesh.triangles[t];
+                    glm::vec3 a = mesh.positions[tri.x], b = mesh.positions[tri.y],
+                              c = mesh.positions[tri.z];
+                    glm::vec3 centroid = (a + b + c) / 3.0f;
+                    glm::vec3 n = safeNormalize(glm::cross(b - a, c - a), glm::vec3(0, 1, 0));
+                    out.front[t] = shade(centroid, facingNormal(n, false, settings_.twoSided),
+                                         mesh.materials[t]);
+                    out.back[t] = shade(centroid, facingNormal(n, true, settings_.twoSided),
+                                        mesh.materials[t]);
+                }
+            }
+        });
+    }
+
+    const Scene& scene_;
+    RenderSettings settings_;
+    glm::vec3 eye_;
+    int reflection_;
+    std::vector<ShadingLight> lights_;
+    std::vector<ShadingMaterial> materials_;
+    std::vector<PrecomputedColours> colours_;
+};
+
+struct Sample {
+    glm::vec3 colour;
+    bool hit = false;
+    float depth = std::numeric_limits<float>::infinity();
+    glm::vec3 normal{0.0f};
+    std::uint32_t objectId = kNoHit, primitiveId = kNoHit;
+};
+
+class Tracer {
+public:
+    Tracer(const Scene& scene, const Options& options, const CameraModel& camera,
+           const EmbreeScene& embree, const Shader& shader)
+        : scene_(scene),
+          settings_(options.render),
+          camera_(camera),
+          embree_(embree),
+          shader_(shader) {}
+
+    Sample trace(float px, float py) const {
+        Ray ray = camera_.primaryRay(px, py);
+        RTCRayHit rh;
+        rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y, rh.ray.org_z = ray.origin.z;
+        rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y,
+        rh.ray.dir_z = ray.direction.z;
+        rh.ray.tnear = ray.tMin;
+        rh.ray.tfar = ray.tMax;
+        rh.ray.time = 0.0f;
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.ray.id = 0;
+        rh.ray.flags = 0;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        rtcIntersect1(embree_.handle(), &context, &rh);
+
+        Sample s;
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+            s.colour = scene_.image.background;
+            return s;
+        }
+        s.hit = true;
+        s.objectId = rh.hit.geomID;
+        s.primitiveId = rh.hit.primID;
+        const Object& object = scene_.objects[rh.hit.geomID];
+        const glm::vec3 P = object.sphere && settings_.shading == Shading::Exact
+                                ? shadeSphere(object, ray, rh, s)
+                                : shadeTriangle(object, ray, rh, s);
+        s.depth = camera_.viewDepth(P);
+        return s;
+    }
+
+private:
+    // Each shades the hit into `s` and returns the world-space hit point.
+    // The exact surface of an analytic sphere: the point on the ray, the radial normal.
+    glm::vec3 shadeSphere(const Object& o, const Ray& ray, const RTCRayHit& rh, Sample& s) const {
+        glm::vec3 P = ray.origin + rh.ray.tfar * ray.direction;
+        glm::vec3 radial = safeNormalize(P - o.sphere->center, -ray.direction);
+        bool back = glm::dot(radial, ray.direction) > 0.0f;
+        glm::vec3 N = facingNormal(radial, back, settings_.twoSided);
+        s.primitiveId = 0;
+        s.normal = N;
+        s.colour = shader_.shade(P, N, o.mesh.materials.empty() ? 0 : o.mesh.materials[0]);
+        return P;
+    }
+
+    glm::vec3 shadeTriangle(const Object& o, const Ray& ray, const RTCRayHit& rh, Sample& s) const {
+        const Mesh& m = o.mesh;
+        const std::uint32_t t = rh.hit.primID;
+        const glm::uvec3 tri = m.triangles[t];
+        // Embree's barycentrics: P = (1 - u - v) p0 + u p1 + v p2, perspective-correct
+        // by construction (they are the hit's world-space barycentrics).
+        const glm::vec3 b(1.0f - rh.hit.u - rh.hit.v, rh.hit.u, rh.hit.v);
+        const glm::vec3 p0 = m.positions[tri.x], p1 = m.positions[tri.y], p2 = m.positions[tri.z];
+        const glm::vec3 P = b.x * p0 + b.y * p1 + b.z * p2;
+        const glm::vec3 ng = glm::cross(p1 - p0, p2 - p0);
+        const bool back = glm::dot(ng, ray.direction) > 0.0f;
+        const glm::vec3 face = safeNormalize(ng, -ray.direction);
+        const glm::vec3 smooth = safeNormalize(
+            b.x * m.normals[tri.x] + b.y * m.normals[tri.y] + b.z * m.normals[tri.z], face);
+        switch (settings_.shading) {
+            case Shading::Flat: {
+                const PrecomputedColours& c = shader_.colours(rh.hit.geomID);
+                s.colour = back ? c.back[t] : c.front[t];
+                s.normal = facingNormal(face, back, settings_.twoSided);
+                break;
+            }
+            case Shading::Gouraud: {
+                const PrecomputedColours& c = shader_.colours(rh.hit.geomID);
+                const std::vector<glm::vec3>& vc = back ? c.back : c.front;
+                glm::vec3 w = b;
+                if (settings_.interpolation == Interpolation::Screen) {
+                    // noperspective: weights linear in screen space, b_i / w_i renormalised
+                    // (w_i = the vertex's eye-space depth, the clip-space w).
+                    w = b / glm::vec3(camera_.viewDepth(p0), camera_.viewDepth(p1),
+                                      camera_.viewDepth(p2));
+                    w /= (w.x + w.y + w.z);
+                }
+                s.colour = w.x * vc[tri.x] + w.y * vc[tri.y] + w.z * vc[tri.z];
+                s.normal = facingNormal(smooth, back, settings_.twoSided);
+                break;
+            }
+            case Shading::Phong:
+            case Shading::Exact: {
+                glm::vec3 N = facingNormal(smooth, back, settings_.twoSided);
+                s.normal = N;
+                s.colour = shader_.shade(P, N, m.materials[t]);
+                break;
+            }
+        }
+        return P;
+    }
+
+    const Scene& scene_;
+    RenderSettings settings_;
+    const CameraModel& camera_;
+    const EmbreeScene& embree_;
+    const Shader& shader_;
+};
+
+}  // namespace
+
+Frame render(const Scene& scene, const Options& options, Timings* timings) {
+    const int width = options.width > 0 ? options.width : scene.image.width;
+    const int height = options.height > 0 ? options.height : scene.image.height;
+    std::optional<tbb::global_control> limit;
+    if (options.threads > 0)
+        limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(options.threads));
+    setFlushToZero();
+
+    Clock::time_point start = Clock::now();
+    const CameraModel camera = makeCameraModel(scene.camera, width, height);
+    EmbreeScene embree(scene, options.render.shading == Shading::Exact, options.threads);
+    Shader shader(scene, options, camera);
+    if (timings) timings->sceneBuildSeconds = secondsSince(start);
+
+    start = Clock::now();
+    Frame frame(width, height);
+    frame.allocateAovs();
+    const std::vector<glm::vec2> pattern = samplePattern(std::max(1, options.render.spp));
+    const bool centreInPattern = pattern.size() == 1;
+    Tracer tracer(scene, options, camera, embree, shader);
+
+    constexpr int kTile = 16;
+    const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
+    const int tileCount = tilesX * tilesY;
+    std::atomic<int> done{0};
+    std::mutex progressMutex;
+    tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1),
+                      [&](const tbb::blocked_range<int>& r) {
+                          setFlushToZero();
+                          for (int tile = r.begin(); tile != r.end(); ++tile) {
+                              const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
+                              for (int y = y0; y < std::min(y0 + kTile, height); ++y) {
+                                  for (int x = x0; x < std::min(x0 + kTile, width); ++x) {
+                                      // Box filter: the plain mean of the samples, in pattern
+                                      // order.
+                                      glm::vec3 sum(0.0f);
+                                      Sample centre;
+                                      for (const glm::vec2& o : pattern) {
+                                          Sample s = tracer.trace(float(x) + o.x, float(y) + o.y);
+                                          sum += s.colour;
+                                          if (centreInPattern) centre = s;
+                                      }
+                                      if (!centreInPattern)
+                                          centre = tracer.trace(float(x) + 0.5f, float(y) + 0.5f);
+                                      const std::size_t i = frame.index(x, y);
+                                      frame.rgba[i] = glm::vec4(sum / float(pattern.size()), 1.0f);
+                                      frame.depth[i] = centre.depth;
+                                      frame.normal[i] = centre.normal;
+                                      frame.objectId[i] = centre.objectId;
+                                      frame.primitiveId[i] = centre.primitiveId;
+                                  }
+                              }
+                              int finished = ++done;
+                              if (options.progress) {
+                                  std::lock_guard<std::mutex> lock(progressMutex);
+                                  options.progress(double(finished) / double(tileCount));
+                              }
+                          }
+                      });
+    embree.check("tracing rays");
+    if (timings) {
+        timings->renderSeconds = secondsSince(start);
+        timings->rays = std::size_t(width) * height * (pattern.size() + (centreInPattern ? 0 : 1));
+    }
+    return frame;
+}
+
+}  // namespace shadediff::raytrace

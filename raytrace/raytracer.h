@@ -1,0 +1,34 @@
+// The reference renderer: Embree ray casting, one primary ray per sample,
+// the shading model of src/shading evaluated at each hit (or, for gouraud and
+// flat, at the vertices / centroids once per render and interpolated).
+#pragma once
+
+#include <functional>
+
+#include "src/frame.h"
+#include "src/scene.h"
+
+namespace shadediff::raytrace {
+
+struct Options {
+    RenderSettings render;  // shading, reflection, spp, interpolation, twoSided (msaa unused)
+    int width = 0;          // pixels; 0 = the scene's image size
+    int height = 0;         // pixels; 0 = the scene's image size
+    int threads = 0;        // worker threads; 0 = all cores
+    // Called with the finished fraction in [0, 1] as tiles complete; calls are
+    // serialised but may come from any worker thread.
+    std::function<void(double)> progress;
+};
+
+struct Timings {
+    double sceneBuildSeconds = 0.0;  // Embree device + BVH build + per-vertex/face colours
+    double renderSeconds = 0.0;      // casting and shading every pixel
+    std::size_t rays = 0;            // primary rays cast
+};
+
+// Renders `scene` into a frame of linear RGBA with every AOV. Alpha is 1
+// (misses show the scene's background; coverage is in the object id). AOVs (depth, normal, ids) are
+// those of the ray through the pixel centre. Throws Error(RenderFailure) when Embree fails.
+Frame render(const Scene& scene, const Options& options, Timings* timings = nullptr);
+
+}  // namespace shadediff::raytrace

@@ -1,0 +1,101 @@
+#include "src/cli/render_command.h"
+
+#include <cstdio>
+#include <memory>
+#include <regex>
+
+#include "raytrace/raytracer.h"
+#include "src/cli/progress.h"
+#include "src/error.h"
+#include "src/frame.h"
+
+namespace shadediff::cli {
+namespace {
+
+struct RenderArgs {
+    std::string scene;
+    std::string output;
+    std::string renderer = "raytrace";
+    std::string shading, reflection, interpolation, size;
+    int spp = 0;  // 0: the scene's
+    int threads = 0;
+    bool time = false;
+};
+
+// --size WxH; throws a usage error for anything else.
+void parseSize(const std::string& s, int& width, int& height) {
+    static const std::regex re("([0-9]{1,5})x([0-9]{1,5})");
+    std::smatch m;
+    if (!std::regex_match(s, m, re) || std::stoi(m[1]) < 1 || std::stoi(m[2]) < 1 ||
+        std::stoi(m[1]) > 16384 || std::stoi(m[2]) > 16384)
+        throw Error(ExitCode::Usage,
+                    "--size: expected WxH with 1 <= W, H <= 16384, got \"" + s + "\"");
+    width = std::stoi(m[1]);
+    height = std::stoi(m[2]);
+}
+
+int render(const RenderArgs& a) {
+    checkOutputPath(a.output);
+    Scene scene = loadSceneArgument(a.scene);
+    RenderSettings settings = scene.render;
+    if (!a.shading.empty())
+        settings.shading = a.shading == "flat"      ? Shading::Flat
+                           : a.shading == "gouraud" ? Shading::Gouraud
+                           : a.shading == "phong"   ? Shading::Phong
+                                                    : Shading::Exact;
+    if (!a.reflection.empty())
+        settings.reflection = a.reflection == "phong" ? Reflection::Phong : Reflection::BlinnPhong;
+    if (!a.interpolation.empty())
+        settings.interpolation =
+            a.interpolation == "screen" ? Interpolation::Screen : Interpolation::Perspective;
+    if (a.spp > 0) settings.spp = a.spp;
+
+    raytrace::Options options;
+    options.render = settings;
+    options.threads = a.threads;
+    if (!a.size.empty()) parseSize(a.size, options.width, options.height);
+    ProgressBar bar("raytrace " + scene.name);
+    options.progress = [&bar](double f) { bar.update(f); };
+    raytrace::Timings timings;
+    Frame frame = raytrace::render(scene, options, &timings);
+    writeFrame(frame, a.output);
+    if (a.time) {
+        std::printf(
+            "scene build %.3f s\nrender      %.3f s  (%zu rays, %.2f Mrays/s)\n",
+            timings.sceneBuildSeconds, timings.renderSeconds, timings.rays,
+            timings.renderSeconds > 0 ? double(timings.rays) / timings.renderSeconds / 1e6 : 0.0);
+    }
+    std::printf("wrote %s (%dx%d, %s, %s shading, %s)\n", a.output.c_str(), frame.width,
+                frame.height, a.renderer.c_str(), toString(settings.shading),
+                toString(settings.reflection));
+    return 0;
+}
+
+}  // namespace
+
+std::vector<Command> registerRenderCommands(CLI::App& app) {
+    auto a = std::make_shared<RenderArgs>();
+    CLI::App* cmd =
+        app.add_subcommand("render", "Render a scene into an image (EXR with AOVs, or PNG)");
+    cmd->add_option("SCENE", a->scene, "Scene file or built-in scene name")->required();
+    cmd->add_option("-o,--output", a->output, "Output image: .exr (float + AOVs) or .png (sRGB)")
+        ->required();
+    cmd->add_option("--renderer", a->renderer, "Renderer")
+        ->check(CLI::IsMember({"raytrace"}))
+        ->default_str("raytrace");
+    cmd->add_option("--shading", a->shading, "Shading mode (default: the scene's)")
+        ->check(CLI::IsMember({"flat", "gouraud", "phong", "exact"}));
+    cmd->add_option("--reflection", a->reflection, "Reflection model (default: the scene's)")
+        ->check(CLI::IsMember({"phong", "blinn-phong"}));
+    cmd->add_option("--interpolation", a->interpolation,
+                    "Gouraud colour interpolation (default: the scene's)")
+        ->check(CLI::IsMember({"perspective", "screen"}));
+    cmd->add_option("--spp", a->spp, "Ray-traced samples per pixel")->check(CLI::Range(1, 4096));
+    cmd->add_option("--size", a->size, "Image size WxH (default: the scene's)");
+    cmd->add_option("--threads", a->threads, "Worker threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
+    cmd->add_flag("--time", a->time, "Print scene build and render times");
+    return {{cmd, [a] { return render(*a); }}};
+}
+
+}  // namespace shadediff::cli

@@ -1,0 +1,10 @@
+// `shadediff render`: one scene, one renderer, one image.
+#pragma once
+
+#include "src/cli/common.h"
+
+namespace shadediff::cli {
+
+std::vector<Command> registerRenderCommands(CLI::App& app);
+
+}  // namespace shadediff::cli
