@@ -23,6 +23,10 @@ add_subdirectory(src)
 add_subdirectory(raytrace)
 add_subdirectory(src/cli)
 
+if(SHADEDIFF_BUILD_BENCH)
+    add_subdirectory(bench)
+endif()
+
 if(SHADEDIFF_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)

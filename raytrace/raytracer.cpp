@@ -244,45 +244,66 @@ public:
           embree_(embree),
           shader_(shader) {}
 
-    Sample trace(float px, float py) const {
-        Ray ray = camera_.primaryRay(px, py);
-        RTCRayHit rh;
-        rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y, rh.ray.org_z = ray.origin.z;
-        rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y,
-        rh.ray.dir_z = ray.direction.z;
-        rh.ray.tnear = ray.tMin;
-        rh.ray.tfar = ray.tMax;
-        rh.ray.time = 0.0f;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.ray.id = 0;
-        rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    // Up to 16 coherent rays as one packet (primary rays from a 4x4 pixel
+    // block traverse the BVH together, which is where packets pay).
+    void trace16(const glm::vec2* pixel, int count, Sample* out) const {
+        alignas(64) RTCRayHit16 rh;
+        alignas(64) int valid[16];
+        Ray rays[16];
+        for (int i = 0; i < 16; ++i) {
+            valid[i] = i < count ? -1 : 0;
+            Ray r = i < count ? camera_.primaryRay(pixel[i].x, pixel[i].y) : Ray{};
+            rays[i] = r;
+            rh.ray.org_x[i] = r.origin.x, rh.ray.org_y[i] = r.origin.y,
+            rh.ray.org_z[i] = r.origin.z;
+            rh.ray.dir_x[i] = r.direction.x, rh.ray.dir_y[i] = r.direction.y,
+            rh.ray.dir_z[i] = r.direction.z;
+            rh.ray.tnear[i] = r.tMin;
+            rh.ray.tfar[i] = r.tMax;
+            rh.ray.time[i] = 0.0f;
+            rh.ray.mask[i] = 0xFFFFFFFFu;
+            rh.ray.id[i] = unsigned(i);
+            rh.ray.flags[i] = 0;
+            rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        }
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
-        rtcIntersect1(embree_.handle(), &context, &rh);
+        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        rtcIntersect16(valid, embree_.handle(), &context, &rh);
+        for (int i = 0; i < count; ++i)
+            out[i] = shade(rays[i], {rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
+                                     rh.ray.tfar[i]});
+    }
 
+private:
+    struct Hit {
+        unsigned geomID, primID;
+        float u, v;  // Embree's barycentrics
+        float t;     // world units along the ray
+    };
+
+    Sample shade(const Ray& ray, const Hit& hit) const {
         Sample s;
-        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+        if (hit.geomID == RTC_INVALID_GEOMETRY_ID) {
             s.colour = scene_.image.background;
             return s;
         }
         s.hit = true;
-        s.objectId = rh.hit.geomID;
-        s.primitiveId = rh.hit.primID;
-        const Object& object = scene_.objects[rh.hit.geomID];
+        s.objectId = hit.geomID;
+        s.primitiveId = hit.primID;
+        const Object& object = scene_.objects[hit.geomID];
         const glm::vec3 P = object.sphere && settings_.shading == Shading::Exact
-                                ? shadeSphere(object, ray, rh, s)
-                                : shadeTriangle(object, ray, rh, s);
+                                ? shadeSphere(object, ray, hit, s)
+                                : shadeTriangle(object, ray, hit, s);
         s.depth = camera_.viewDepth(P);
         return s;
     }
 
-private:
     // Each shades the hit into `s` and returns the world-space hit point.
     // The exact surface of an analytic sphere: the point on the ray, the radial normal.
-    glm::vec3 shadeSphere(const Object& o, const Ray& ray, const RTCRayHit& rh, Sample& s) const {
-        glm::vec3 P = ray.origin + rh.ray.tfar * ray.direction;
+    glm::vec3 shadeSphere(const Object& o, const Ray& ray, const Hit& hit, Sample& s) const {
+        glm::vec3 P = ray.origin + hit.t * ray.direction;
         glm::vec3 radial = safeNormalize(P - o.sphere->center, -ray.direction);
         bool back = glm::dot(radial, ray.direction) > 0.0f;
         glm::vec3 N = facingNormal(radial, back, settings_.twoSided);
@@ -292,13 +313,13 @@ private:
         return P;
     }
 
-    glm::vec3 shadeTriangle(const Object& o, const Ray& ray, const RTCRayHit& rh, Sample& s) const {
+    glm::vec3 shadeTriangle(const Object& o, const Ray& ray, const Hit& hit, Sample& s) const {
         const Mesh& m = o.mesh;
-        const std::uint32_t t = rh.hit.primID;
+        const std::uint32_t t = hit.primID;
         const glm::uvec3 tri = m.triangles[t];
         // Embree's barycentrics: P = (1 - u - v) p0 + u p1 + v p2, perspective-correct
         // by construction (they are the hit's world-space barycentrics).
-        const glm::vec3 b(1.0f - rh.hit.u - rh.hit.v, rh.hit.u, rh.hit.v);
+        const glm::vec3 b(1.0f - hit.u - hit.v, hit.u, hit.v);
         const glm::vec3 p0 = m.positions[tri.x], p1 = m.positions[tri.y], p2 = m.positions[tri.z];
         const glm::vec3 P = b.x * p0 + b.y * p1 + b.z * p2;
         const glm::vec3 ng = glm::cross(p1 - p0, p2 - p0);
@@ -308,13 +329,13 @@ private:
             b.x * m.normals[tri.x] + b.y * m.normals[tri.y] + b.z * m.normals[tri.z], face);
         switch (settings_.shading) {
             case Shading::Flat: {
-                const PrecomputedColours& c = shader_.colours(rh.hit.geomID);
+                const PrecomputedColours& c = shader_.colours(hit.geomID);
                 s.colour = back ? c.back[t] : c.front[t];
                 s.normal = facingNormal(face, back, settings_.twoSided);
                 break;
             }
             case Shading::Gouraud: {
-                const PrecomputedColours& c = shader_.colours(rh.hit.geomID);
+                const PrecomputedColours& c = shader_.colours(hit.geomID);
                 const std::vector<glm::vec3>& vc = back ? c.back : c.front;
                 glm::vec3 w = b;
                 if (settings_.interpolation == Interpolation::Screen) {
@@ -362,9 +383,9 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
     Shader shader(scene, options, camera);
     if (timings) timings->sceneBuildSeconds = secondsSince(start);
 
-    start = Clock::now();
     Frame frame(width, height);
     frame.allocateAovs();
+    start = Clock::now();
     const std::vector<glm::vec2> pattern = samplePattern(std::max(1, options.render.spp));
     const bool centreInPattern = pattern.size() == 1;
     Tracer tracer(scene, options, camera, embree, shader);
@@ -374,39 +395,53 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
     const int tileCount = tilesX * tilesY;
     std::atomic<int> done{0};
     std::mutex progressMutex;
-    tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1),
-                      [&](const tbb::blocked_range<int>& r) {
-                          setFlushToZero();
-                          for (int tile = r.begin(); tile != r.end(); ++tile) {
-                              const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
-                              for (int y = y0; y < std::min(y0 + kTile, height); ++y) {
-                                  for (int x = x0; x < std::min(x0 + kTile, width); ++x) {
-                                      // Box filter: the plain mean of the samples, in pattern
-                                      // order.
-                                      glm::vec3 sum(0.0f);
-                                      Sample centre;
-                                      for (const glm::vec2& o : pattern) {
-                                          Sample s = tracer.trace(float(x) + o.x, float(y) + o.y);
-                                          sum += s.colour;
-                                          if (centreInPattern) centre = s;
-                                      }
-                                      if (!centreInPattern)
-                                          centre = tracer.trace(float(x) + 0.5f, float(y) + 0.5f);
-                                      const std::size_t i = frame.index(x, y);
-                                      frame.rgba[i] = glm::vec4(sum / float(pattern.size()), 1.0f);
-                                      frame.depth[i] = centre.depth;
-                                      frame.normal[i] = centre.normal;
-                                      frame.objectId[i] = centre.objectId;
-                                      frame.primitiveId[i] = centre.primitiveId;
-                                  }
-                              }
-                              int finished = ++done;
-                              if (options.progress) {
-                                  std::lock_guard<std::mutex> lock(progressMutex);
-                                  options.progress(double(finished) / double(tileCount));
-                              }
-                          }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, tileCount, 1), [&](const tbb::blocked_range<int>& r) {
+            setFlushToZero();
+            for (int tile = r.begin(); tile != r.end(); ++tile) {
+                const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
+                const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
+                for (int by = y0; by < y1; by += 4) {
+                    for (int bx = x0; bx < x1; bx += 4) {
+                        // A 4x4 pixel block (clipped at the image edge) as packets of
+                        // 16 rays, one packet per sample position.
+                        int count = 0;
+                        glm::ivec2 pixels[16];
+                        for (int y = by; y < std::min(by + 4, y1); ++y)
+                            for (int x = bx; x < std::min(bx + 4, x1); ++x)
+                                pixels[count++] = {x, y};
+                        glm::vec3 sum[16] = {};
+                        Sample samples[16], centre[16];
+                        glm::vec2 at[16];
+                        for (std::size_t k = 0; k < pattern.size(); ++k) {
+                            for (int i = 0; i < count; ++i)
+                                at[i] = glm::vec2(pixels[i]) + pattern[k];
+                            tracer.trace16(at, count, samples);
+                            // Box filter: the plain mean of the samples, in pattern order.
+                            for (int i = 0; i < count; ++i) sum[i] += samples[i].colour;
+                            if (centreInPattern) std::copy(samples, samples + count, centre);
+                        }
+                        if (!centreInPattern) {
+                            for (int i = 0; i < count; ++i) at[i] = glm::vec2(pixels[i]) + 0.5f;
+                            tracer.trace16(at, count, centre);
+                        }
+                        for (int i = 0; i < count; ++i) {
+                            const std::size_t p = frame.index(pixels[i].x, pixels[i].y);
+                            frame.rgba[p] = glm::vec4(sum[i] / float(pattern.size()), 1.0f);
+                            frame.depth[p] = centre[i].depth;
+                            frame.normal[p] = centre[i].normal;
+                            frame.objectId[p] = centre[i].objectId;
+                            frame.primitiveId[p] = centre[i].primitiveId;
+                        }
+                    }
+                }
+                int finished = ++done;
+                if (options.progress) {
+                    std::lock_guard<std::mutex> lock(progressMutex);
+                    options.progress(double(finished) / double(tileCount));
+                }
+            }
+        });
     embree.check("tracing rays");
     if (timings) {
         timings->renderSeconds = secondsSince(start);

@@ -1,0 +1,5 @@
+# Benchmarks: speed is measured here, never in tests. bench/run runs them all.
+add_executable(raytrace_bench raytrace_bench.cpp)
+target_link_libraries(raytrace_bench PRIVATE shadediff::core shadediff::raytrace shadediff::warnings)
+target_compile_definitions(raytrace_bench PRIVATE
+    SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
