@@ -15,12 +15,18 @@ option(SHADEDIFF_BUILD_BENCH "Build the Google Benchmark programs" ON)
 add_library(shadediff_warnings INTERFACE)
 add_library(shadediff::warnings ALIAS shadediff_warnings)
 target_compile_options(shadediff_warnings INTERFACE -Wall -Wextra)
+# GCC 12's -Wrestrict fires inside libstdc++'s own std::string concatenation
+# (GCC bug 105329, a false positive); it is not about our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(shadediff_warnings INTERFACE -Wno-restrict)
+endif()
 
 include(cmake/dependencies.cmake)
 include(cmake/embed.cmake)
 
 add_subdirectory(src)
 add_subdirectory(raytrace)
+add_subdirectory(raster)
 add_subdirectory(src/cli)
 
 if(SHADEDIFF_BUILD_BENCH)

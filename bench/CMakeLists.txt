@@ -3,3 +3,9 @@ add_executable(raytrace_bench raytrace_bench.cpp)
 target_link_libraries(raytrace_bench PRIVATE shadediff::core shadediff::raytrace shadediff::warnings)
 target_compile_definitions(raytrace_bench PRIVATE
     SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
+
+add_executable(raster_bench raster_bench.cpp)
+target_link_libraries(raster_bench PRIVATE shadediff::core shadediff::raster shadediff_glad
+                      shadediff::warnings)
+target_compile_definitions(raster_bench PRIVATE
+    SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")

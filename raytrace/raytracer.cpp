@@ -183,11 +183,7 @@ private:
             const Mesh& mesh = scene_.objects[id].mesh;
             PrecomputedColours& out = colours_[id];
             if (settings_.shading == Shading::Gouraud) {
-                // A vertex takes the material of (one of) its triangles.
-                std::vector<std::uint32_t> vertexMaterial(mesh.positions.size(), 0);
-                for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-                    for (int k = 0; k < 3; ++k)
-                        vertexMaterial[mesh.triangles[t][k]] = mesh.materials[t];
+                const std::vector<std::uint32_t> vertexMaterial = vertexMaterials(mesh);
                 out.front.resize(mesh.positions.size());
                 out.back.resize(mesh.positions.size());
                 for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
@@ -386,8 +382,10 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
     Frame frame(width, height);
     frame.allocateAovs();
     start = Clock::now();
-    const std::vector<glm::vec2> pattern = samplePattern(std::max(1, options.render.spp));
-    const bool centreInPattern = pattern.size() == 1;
+    const std::vector<glm::vec2> pattern = options.samplePositions.empty()
+                                               ? samplePattern(std::max(1, options.render.spp))
+                                               : options.samplePositions;
+    const bool centreInPattern = pattern.size() == 1 && pattern[0] == glm::vec2(0.5f);
     Tracer tracer(scene, options, camera, embree, shader);
 
     constexpr int kTile = 16;

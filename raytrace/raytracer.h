@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <vector>
 
 #include "src/frame.h"
 #include "src/scene.h"
@@ -15,6 +16,10 @@ struct Options {
     int width = 0;          // pixels; 0 = the scene's image size
     int height = 0;         // pixels; 0 = the scene's image size
     int threads = 0;        // worker threads; 0 = all cores
+    // Sample positions inside the pixel (offsets in [0, 1)^2 from its top-left,
+    // y down), overriding samplePattern(spp): e.g. the positions the GL reports
+    // for its MSAA (raster::Rasterizer::samplePositions), for an exact twin.
+    std::vector<glm::vec2> samplePositions;
     // Called with the finished fraction in [0, 1] as tiles complete; calls are
     // serialised but may come from any worker thread.
     std::function<void(double)> progress;

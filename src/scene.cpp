@@ -65,6 +65,13 @@ Bounds bounds(const Mesh& mesh) {
     return b;
 }
 
+std::vector<std::uint32_t> vertexMaterials(const Mesh& mesh) {
+    std::vector<std::uint32_t> out(mesh.positions.size(), 0);
+    for (std::size_t t = 0; t < mesh.triangles.size() && t < mesh.materials.size(); ++t)
+        for (int k = 0; k < 3; ++k) out[mesh.triangles[t][k]] = mesh.materials[t];
+    return out;
+}
+
 Bounds bounds(const Scene& scene) {
     Bounds b;
     for (const Object& o : scene.objects)

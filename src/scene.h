@@ -155,6 +155,11 @@ struct Bounds {
     }
 };
 Bounds bounds(const Mesh& mesh);
+
+// The material each vertex is shaded with where the model runs per vertex
+// (gouraud): that of the last triangle, in index order, that uses the vertex.
+// Both renderers use this rule.
+std::vector<std::uint32_t> vertexMaterials(const Mesh& mesh);
 Bounds bounds(const Scene& scene);
 
 }  // namespace shadediff

@@ -4,12 +4,15 @@ include(GoogleTest)
 # One test program; each tests/*_test.cpp holds the tests of one module part.
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(shadediff_tests ${test_sources})
-target_link_libraries(shadediff_tests PRIVATE shadediff::core shadediff::raytrace shadediff::warnings
+target_link_libraries(shadediff_tests PRIVATE shadediff::core shadediff::raytrace shadediff::raster shadediff::warnings
                       GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO)
 target_compile_definitions(shadediff_tests PRIVATE
     SHADEDIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models"
     SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
 add_dependencies(shadediff_tests shadediff)
+# A test that calls GTEST_SKIP (no GL context on the machine) is reported by
+# ctest as skipped, never as passed.
 gtest_discover_tests(shadediff_tests DISCOVERY_TIMEOUT 60
-                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                     PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

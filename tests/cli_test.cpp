@@ -126,3 +126,47 @@ TEST(CliRender, UsageErrors) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliRender, RasterWritesAnExrAndReportsSetupDrawReadback) {
+    std::filesystem::path out = std::filesystem::temp_directory_path() /
+                                ("shadediff_cli_raster_" + std::to_string(getpid()) + ".exr");
+    CliRun r =
+        run("render teapot --renderer raster --shading flat --msaa 4 --size 40x30 --time -o " +
+            out.string());
+    if (r.code == 5 && r.out.find("cannot create") != std::string::npos)
+        GTEST_SKIP() << "no GL context: " << r.out;
+    EXPECT_EQ(r.code, 0) << r.out;
+    for (const char* line : {"osmesa: 4.5", "setup ", "draw ", "(4 samples)", "readback "})
+        EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+    EXPECT_NE(r.out.find("(40x30, raster, flat shading"), std::string::npos) << r.out;
+    EXPECT_TRUE(std::filesystem::exists(out));
+    std::filesystem::remove(out);
+}
+
+TEST(CliRender, RasterRejectsAnUnknownBackend) {
+    EXPECT_EQ(run("render teapot --renderer raster --gl-backend glx -o /tmp/x.png").code, 64);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliRender, NoGlContextIsExit5NamingTheBackend) {
+    // glvnd with no vendor library: EGL cannot give a display at all.
+    const std::string cmd = "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json " +
+                            std::string(SHADEDIFF_CLI) +
+                            " render teapot --renderer raster --gl-backend egl -o "
+                            "/tmp/shadediff_noctx.png 2>&1 >/dev/null";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    int status = pclose(p);
+    EXPECT_EQ(WEXITSTATUS(status), 5) << out;
+    EXPECT_EQ(out.rfind("shadediff: raster: cannot create an EGL context: ", 0), 0u) << out;
+    EXPECT_FALSE(std::filesystem::exists("/tmp/shadediff_noctx.png"));
+}
+
+}  // namespace

@@ -1,0 +1,352 @@
+#include "raster/program.h"
+
+#include <glad/gl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "raster/gl_check.h"
+#include "src/error.h"
+#include "src/shading/model.h"
+
+namespace shadediff::raster {
+namespace {
+
+// A float as GLSL source that reads back to the same bits (9 significant digits).
+std::string glslFloat(float v) {
+    if (std::isinf(v)) return v > 0 ? "(1.0 / 0.0)" : "(-1.0 / 0.0)";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", double(v));
+    std::string s = buf;
+    if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+    return s;
+}
+
+std::string glslVec3(glm::vec3 v) {
+    return "vec3(" + glslFloat(v.x) + ", " + glslFloat(v.y) + ", " + glslFloat(v.z) + ")";
+}
+
+// "const ShadingLight SD_LIGHT0 = ShadingLight(...);", the same values the ray
+// tracer converts with toShadingLight.
+std::string lightConstant(const Light& light, std::size_t index) {
+    const shading::f32::ShadingLight l = shading::toShadingLight<shading::f32::ShadingLight>(light);
+    std::ostringstream s;
+    s << "const ShadingLight SD_LIGHT" << index << " = ShadingLight(" << l.type << ", "
+      << glslVec3(l.position) << ", " << glslVec3(l.direction) << ", " << glslVec3(l.diffuse)
+      << ", " << glslVec3(l.specular) << ", " << glslVec3(l.attenuation) << ", " << l.falloff
+      << ", " << glslFloat(l.cosCutoff) << ", " << glslFloat(l.cosInner) << ", "
+      << glslFloat(l.exponent) << ");\n";
+    return s.str();
+}
+
+// The part every stage shares: the model, the scene's constants, the
+// material and light data, and sdShade, the twin of the ray tracer's
+// Shader::shade (ambient first, then each light in scene order).
+std::string commonSource(const Scene& scene, const RenderSettings& settings, bool shadeHere) {
+    std::ostringstream s;
+    s << "#define Real float\n#define Vec3 vec3\n"
+      << shading::modelSource() << "\n// ---- generated for scene \"" << scene.name << "\"\n"
+      << "const bool SD_TWO_SIDED = " << (settings.twoSided ? "true" : "false") << ";\n"
+      << "const int SD_REFLECTION = "
+      << (settings.reflection == Reflection::Phong ? "SD_REFLECTION_PHONG" : "SD_REFLECTION_BLINN")
+      << ";\n";
+    if (!shadeHere) return s.str();
+    const std::size_t n = scene.lights.size();
+    s << "const int SD_LIGHT_COUNT = " << n << ";\n";
+    // Each light's parameters are compile-time constants too: the compiler
+    // folds what this light does not use (spot cone, attenuation terms).
+    for (std::size_t i = 0; i < n; ++i) s << lightConstant(scene.lights[i], i);
+    s << R"(uniform vec3 u_eye;
+uniform vec3 u_ambient;
+struct MaterialRecord { vec4 ka; vec4 kd; vec4 ks; vec4 nsIllum; };
+layout(std430, binding = 0) readonly buffer Materials { MaterialRecord sd_materials[]; };
+layout(std430, binding = 1) readonly buffer TriangleMaterials { uint sd_triangleMaterial[]; };
+uniform uint u_triangleBase;
+ShadingMaterial sdMaterial(uint index) {
+    MaterialRecord r = sd_materials[index];
+    ShadingMaterial m;
+    m.ka = r.ka.xyz; m.kd = r.kd.xyz; m.ks = r.ks.xyz; m.ns = r.nsIllum.x;
+    m.illum = int(r.nsIllum.y);
+    return m;
+}
+vec3 sdShade(vec3 P, vec3 N, ShadingMaterial m) {
+    vec3 V = safeNormalize(u_eye - P, N);
+    vec3 c = ambientTerm(m, u_ambient);
+)";
+    for (std::size_t i = 0; i < n; ++i) {
+        const char* fn = scene.lights[i].type == LightType::Point         ? "shadePoint(P, "
+                         : scene.lights[i].type == LightType::Directional ? "shadeDirectional("
+                                                                          : "shadeSpot(P, ";
+        s << "    c += " << fn << "N, V, m, SD_LIGHT" << i << ", SD_REFLECTION);\n";
+    }
+    s << "    return finish(c);\n}\n";
+    return s.str();
+}
+
+const char* kVertexInputs = R"(layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in uint a_material;
+uniform mat4 u_clipFromWorld;
+)";
+
+const char* kFragmentOutputs = R"(layout(location = 0) out vec4 o_colour;
+layout(location = 1) out uint o_object;
+layout(location = 2) out uint o_primitive;
+layout(location = 3) out float o_depth;
+layout(location = 4) out vec4 o_normal;
+uniform uint u_objectId;
+uniform mat4 u_viewFromWorld;
+void sdWriteAovs(vec3 P, vec3 N) {
+    o_object = u_objectId;
+    o_primitive = uint(gl_PrimitiveID);
+    o_depth = -(u_viewFromWorld * vec4(P, 1.0)).z;
+    o_normal = vec4(N, 0.0);
+}
+)";
+
+std::string fnv1a(const std::string& text) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+// "0:123(45): error: ..." (Mesa) -> the generated line 123, quoted.
+std::string offendingLine(const std::string& log, const std::string& source) {
+    static const std::regex re(R"(^\s*\d+:(\d+)\(\d+\))");
+    std::smatch m;
+    if (!std::regex_search(log, m, re)) return "";
+    int line = std::stoi(m[1]);
+    std::istringstream in(source);
+    std::string text;
+    for (int i = 1; std::getline(in, text); ++i)
+        if (i == line) return "\n  generated line " + std::to_string(line) + ": " + text;
+    return "";
+}
+
+unsigned compileStage(GLenum stage, const std::string& body, const char* name) {
+    const std::string source = "#version 450 core\n" + body;
+    GLuint shader = glCreateShader(stage);
+    const char* text = source.c_str();
+    glShaderSource(shader, 1, &text, nullptr);
+    glCompileShader(shader);
+    GLint ok = GL_FALSE;
+    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        GLint length = 0;
+        glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+        std::string log(std::size_t(std::max(length, 1)), '\0');
+        glGetShaderInfoLog(shader, length, nullptr, log.data());
+        glDeleteShader(shader);
+        while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
+        throw Error(ExitCode::RenderFailure, std::string("raster: ") + name +
+                                                 " shader failed to compile:\n" + log +
+                                                 offendingLine(log, source));
+    }
+    return shader;
+}
+
+}  // namespace
+
+ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings) {
+    ProgramSource p;
+    // Gouraud colours: perspective-correct by default, `noperspective` for the
+    // historic screen-space variant.
+    const std::string interp =
+        settings.interpolation == Interpolation::Screen ? "noperspective " : "";
+    switch (settings.shading) {
+        case Shading::Flat:
+            // The model once per triangle, at its centroid, with the face normal
+            // (both sides; the fragment picks by gl_FrontFacing).
+            p.vertex = commonSource(scene, settings, false) + kVertexInputs + R"(
+out vec3 g_position;
+void main() {
+    g_position = a_position;
+    gl_Position = u_clipFromWorld * vec4(a_position, 1.0);
+}
+)";
+            p.geometry = commonSource(scene, settings, true) + R"(
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+in vec3 g_position[];
+out vec3 v_position;
+flat out vec3 v_front;
+flat out vec3 v_back;
+flat out vec3 v_face;
+void main() {
+    vec3 a = g_position[0], b = g_position[1], c = g_position[2];
+    vec3 centre = (a + b + c) / 3.0;  // ("centroid" is a GLSL keyword)
+    vec3 n = safeNormalize(cross(b - a, c - a), vec3(0.0, 1.0, 0.0));
+    ShadingMaterial m = sdMaterial(sd_triangleMaterial[u_triangleBase + uint(gl_PrimitiveIDIn)]);
+    vec3 front = sdShade(centre, facingNormal(n, false, SD_TWO_SIDED), m);
+    vec3 back = sdShade(centre, facingNormal(n, true, SD_TWO_SIDED), m);
+    for (int i = 0; i < 3; ++i) {
+        gl_Position = gl_in[i].gl_Position;
+        gl_PrimitiveID = gl_PrimitiveIDIn;
+        v_position = g_position[i];
+        v_front = front;
+        v_back = back;
+        v_face = n;
+        EmitVertex();
+    }
+    EndPrimitive();
+}
+)";
+            p.fragment = commonSource(scene, settings, false) + kFragmentOutputs + R"(
+in vec3 v_position;
+flat in vec3 v_front;
+flat in vec3 v_back;
+flat in vec3 v_face;
+void main() {
+    o_colour = vec4(gl_FrontFacing ? v_front : v_back, 1.0);
+    sdWriteAovs(v_position, facingNormal(v_face, !gl_FrontFacing, SD_TWO_SIDED));
+}
+)";
+            break;
+        case Shading::Gouraud:
+            // The model at each vertex, front and back; colours interpolated.
+            p.vertex = commonSource(scene, settings, true) + kVertexInputs +
+                       "out vec3 v_position;\n" + "out vec3 v_normal;\n" + interp +
+                       "out vec3 v_front;\n" + interp + "out vec3 v_back;\n" + R"(
+void main() {
+    ShadingMaterial m = sdMaterial(a_material);
+    v_front = sdShade(a_position, facingNormal(a_normal, false, SD_TWO_SIDED), m);
+    v_back = sdShade(a_position, facingNormal(a_normal, true, SD_TWO_SIDED), m);
+    v_position = a_position;
+    v_normal = a_normal;
+    gl_Position = u_clipFromWorld * vec4(a_position, 1.0);
+}
+)";
+            p.fragment = commonSource(scene, settings, false) + kFragmentOutputs +
+                         "in vec3 v_position;\nin vec3 v_normal;\n" + interp +
+                         "in vec3 v_front;\n" + interp + "in vec3 v_back;\n" + R"(
+void main() {
+    o_colour = vec4(gl_FrontFacing ? v_front : v_back, 1.0);
+    vec3 face = safeNormalize(cross(dFdx(v_position), dFdy(v_position)), vec3(0.0, 1.0, 0.0));
+    sdWriteAovs(v_position,
+                facingNormal(safeNormalize(v_normal, face), !gl_FrontFacing, SD_TWO_SIDED));
+}
+)";
+            break;
+        case Shading::Phong:
+        case Shading::Exact:
+            // The model at every fragment with the interpolated, renormalised normal.
+            p.vertex = commonSource(scene, settings, false) + kVertexInputs + R"(
+out vec3 v_position;
+out vec3 v_normal;
+void main() {
+    v_position = a_position;
+    v_normal = a_normal;
+    gl_Position = u_clipFromWorld * vec4(a_position, 1.0);
+}
+)";
+            p.fragment = commonSource(scene, settings, true) + kFragmentOutputs + R"(
+in vec3 v_position;
+in vec3 v_normal;
+void main() {
+    vec3 face = safeNormalize(cross(dFdx(v_position), dFdy(v_position)), vec3(0.0, 1.0, 0.0));
+    vec3 N = facingNormal(safeNormalize(v_normal, face), !gl_FrontFacing, SD_TWO_SIDED);
+    ShadingMaterial m = sdMaterial(sd_triangleMaterial[u_triangleBase + uint(gl_PrimitiveID)]);
+    o_colour = vec4(sdShade(v_position, N, m), 1.0);
+    sdWriteAovs(v_position, N);
+}
+)";
+            break;
+    }
+    p.key = fnv1a(p.vertex + "\x1f" + p.geometry + "\x1f" + p.fragment);
+    return p;
+}
+
+std::string programCacheDir(const std::string& option) {
+    if (option == "none") return "";
+    if (!option.empty()) return option;
+    if (const char* d = std::getenv("SHADEDIFF_CACHE_DIR"); d && *d) return d;
+    if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x)
+        return std::string(x) + "/shadediff/programs";
+    if (const char* h = std::getenv("HOME"); h && *h)
+        return std::string(h) + "/.cache/shadediff/programs";
+    return "";
+}
+
+LinkedProgram buildProgram(const ProgramSource& source, const std::string& cacheDir) {
+    namespace fs = std::filesystem;
+    const auto start = std::chrono::steady_clock::now();
+    LinkedProgram out;
+    // The binary depends on the driver too: its name and version join the key.
+    const std::string driver =
+        std::string(reinterpret_cast<const char*>(glGetString(GL_RENDERER))) +
+        reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    const std::string key = fnv1a(source.key + driver);
+    const fs::path cacheFile = cacheDir.empty() ? fs::path() : fs::path(cacheDir) / (key + ".bin");
+    out.id = glCreateProgram();
+    if (!cacheFile.empty()) {
+        std::ifstream in(cacheFile, std::ios::binary);
+        GLenum format = 0;
+        if (in.read(reinterpret_cast<char*>(&format), sizeof format)) {
+            std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+            glProgramBinary(out.id, format, bytes.data(), GLsizei(bytes.size()));
+            GLint ok = GL_FALSE;
+            glGetProgramiv(out.id, GL_LINK_STATUS, &ok);
+            glGetError();  // a stale binary is refused with an error: compile instead
+            if (ok) {
+                out.fromCache = true;
+                out.seconds =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                return out;
+            }
+        }
+    }
+    std::vector<unsigned> shaders;
+    shaders.push_back(compileStage(GL_VERTEX_SHADER, source.vertex, "vertex"));
+    if (!source.geometry.empty())
+        shaders.push_back(compileStage(GL_GEOMETRY_SHADER, source.geometry, "geometry"));
+    shaders.push_back(compileStage(GL_FRAGMENT_SHADER, source.fragment, "fragment"));
+    for (unsigned s : shaders) glAttachShader(out.id, s);
+    glProgramParameteri(out.id, GL_PROGRAM_BINARY_RETRIEVABLE_HINT, GL_TRUE);
+    glLinkProgram(out.id);
+    for (unsigned s : shaders) glDeleteShader(s);
+    GLint ok = GL_FALSE;
+    glGetProgramiv(out.id, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        GLint length = 0;
+        glGetProgramiv(out.id, GL_INFO_LOG_LENGTH, &length);
+        std::string log(std::size_t(std::max(length, 1)), '\0');
+        glGetProgramInfoLog(out.id, length, nullptr, log.data());
+        glDeleteProgram(out.id);
+        throw Error(ExitCode::RenderFailure, "raster: program failed to link:\n" + log);
+    }
+    glCheck("glLinkProgram");
+    if (!cacheFile.empty()) {
+        // Best effort: a cache that cannot be written only costs time next run.
+        GLint length = 0;
+        glGetProgramiv(out.id, GL_PROGRAM_BINARY_LENGTH, &length);
+        if (length > 0) {
+            std::vector<char> bytes(static_cast<std::size_t>(length), 0);
+            GLenum format = 0;
+            glGetProgramBinary(out.id, length, nullptr, &format, bytes.data());
+            std::error_code ec;
+            fs::create_directories(cacheFile.parent_path(), ec);
+            const fs::path tmp = cacheFile.string() + ".tmp" + std::to_string(::getpid());
+            {
+                std::ofstream o(tmp, std::ios::binary);
+                o.write(reinterpret_cast<const char*>(&format), sizeof format);
+                o.write(bytes.data(), std::streamsize(bytes.size()));
+            }
+            fs::rename(tmp, cacheFile, ec);
+            if (ec) fs::remove(tmp, ec);
+            glGetError();
+        }
+    }
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+}
+
+}  // namespace shadediff::raster

@@ -1,0 +1,42 @@
+// The GLSL program of one render, generated for its scene and mode: the
+// shared model (src/shading/model.glsl) verbatim, then only what the scene
+// needs — its lights unrolled in scene order (each light calls its own
+// type's function: no program branches on light type), light count, reflection
+// model, two-sidedness and shading mode as compile-time constants.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "src/scene.h"
+
+namespace shadediff::raster {
+
+struct ProgramSource {
+    std::string vertex, geometry, fragment;  // geometry empty unless flat
+    std::string key;                         // hash of everything that affects the binary
+};
+
+// Vertex attributes: 0 position (world), 1 normal (world), 2 material (uint).
+// Storage buffers: 0 materials, 1 per-triangle material index (all objects,
+// uniform u_triangleBase offsets into it). Uniforms: u_clipFromWorld,
+// u_viewFromWorld, u_eye, u_ambient, u_lights[], u_objectId, u_triangleBase.
+// Fragment outputs: 0 colour (RGBA32F), 1 object and primitive id (RG32UI),
+// 2 shading normal and eye-space depth (RGBA32F: xyz, w). Three targets, not
+// five: llvmpipe's cost per frame grows with the bytes cleared and written.
+ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings);
+
+struct LinkedProgram {
+    unsigned id = 0;         // GL program object
+    bool fromCache = false;  // loaded with glProgramBinary
+    double seconds = 0.0;    // compile + link, or the cache load
+};
+
+// Compiles and links (or loads from `cacheDir`, "" = none). Throws
+// Error(RenderFailure) with the info log and the offending generated line.
+LinkedProgram buildProgram(const ProgramSource& source, const std::string& cacheDir);
+
+// The program cache folder for Options::programCache (see rasterizer.h).
+std::string programCacheDir(const std::string& option);
+
+}  // namespace shadediff::raster

@@ -1,0 +1,82 @@
+// The rasterizer: OpenGL 4.5 core on a headless context, evaluating the same
+// shading model (src/shading/model.glsl, embedded) per triangle (flat), per
+// vertex (gouraud) or per fragment (phong), through the same camera matrices
+// as the ray tracer, so the two images line up pixel for pixel.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "src/frame.h"
+#include "src/scene.h"
+
+namespace shadediff::raster {
+
+// Which headless GL: OSMesa (default; Mesa < 25.1) or EGL (device platform,
+// else surfaceless: Mesa here, a GPU driver elsewhere).
+enum class Backend { OSMesa, Egl };
+const char* toString(Backend b);
+
+struct Options {
+    RenderSettings render;  // shading (flat, gouraud, phong; exact draws as phong),
+                            // reflection, interpolation, msaa, twoSided (spp unused)
+    int width = 0;          // pixels; 0 = the scene's image size
+    int height = 0;         // pixels; 0 = the scene's image size
+    Backend backend = Backend::OSMesa;
+    // Where linked program binaries are kept between runs; empty: the
+    // default ($SHADEDIFF_CACHE_DIR, else $XDG_CACHE_HOME/shadediff, else
+    // ~/.cache/shadediff); "none": no cache.
+    std::string programCache;
+};
+
+struct Timings {
+    double contextSeconds = 0.0;    // creating the GL context and loading entry points
+    double setupSeconds = 0.0;      // generating, compiling/linking (or loading) the program,
+                                    // uploading meshes, materials and lights, framebuffers
+    double compileSeconds = 0.0;    // the program part of setupSeconds
+    bool programFromCache = false;  // the linked program came from the binary cache
+    double drawSeconds = 0.0;       // clear + draw every object + MSAA resolve, to glFinish
+    double readbackSeconds = 0.0;   // glReadPixels of colour and AOVs, rows flipped
+    int samples = 1;                // colour samples per pixel the GL really used
+    std::string renderer;           // GL_RENDERER, GL_VERSION
+};
+
+// A scene uploaded to a GL context, ready to draw repeatedly. Not copyable;
+// use it on the thread that created it.
+class Rasterizer {
+public:
+    // Throws Error(RenderFailure) when no context can be made (naming the
+    // backend and what failed), a shader does not compile (with the GLSL log
+    // and the generated source's line) or a GL call fails.
+    Rasterizer(const Scene& scene, const Options& options);
+    ~Rasterizer();
+    Rasterizer(const Rasterizer&) = delete;
+    Rasterizer& operator=(const Rasterizer&) = delete;
+
+    // Draws and reads back one frame: linear RGBA (alpha 1) with every AOV.
+    // MSAA: colour is the resolve (mean) of the samples; the AOVs (depth,
+    // normal, object and primitive id) come from a second, single-sample pass,
+    // i.e. from the pixel centre, the rule the ray tracer follows.
+    Frame draw();
+    // The same into `frame`, reusing its memory when it already has this
+    // size and every AOV (the way to draw repeatedly without reallocating).
+    void draw(Frame& frame);
+
+    const Timings& timings() const { return timings_; }
+    // The generated GLSL (vertex, geometry or empty, fragment), for inspection.
+    const std::vector<std::string>& sources() const;
+    // The sample positions the GL reports for the colour pass, converted to
+    // shadediff's pixel convention (offsets in [0, 1)^2 from the top-left, y down).
+    std::vector<glm::vec2> samplePositions() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    Timings timings_;
+};
+
+// One frame in one call (context, setup, draw, readback).
+Frame render(const Scene& scene, const Options& options, Timings* timings = nullptr);
+
+}  // namespace shadediff::raster

@@ -1,0 +1,302 @@
+// The rasterizer against the ray tracer, mode for mode, on every built-in
+// scene: same pixels, same AOVs, to float noise.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+#include "raster/rasterizer.h"
+#include "raytrace/raytracer.h"
+#include "src/files.h"
+#include "src/scene_loader.h"
+
+namespace shadediff {
+namespace {
+
+// Renders with the rasterizer, or skips the test when this machine cannot
+// make a GL context at all (ctest reports it as skipped, never as passed).
+#define RASTER_OR_SKIP(frame, scene, options)                                 \
+    Frame frame;                                                              \
+    try {                                                                     \
+        frame = raster::render(scene, options);                               \
+    } catch (const Error& e) {                                                \
+        if (std::string(e.what()).find("cannot create") != std::string::npos) \
+            GTEST_SKIP() << "no GL context on this machine: " << e.what();    \
+        throw;                                                                \
+    }
+
+raster::Options rasterOptions(const Scene& s, Shading mode, int size = 0) {
+    raster::Options o;
+    o.render = s.render;
+    o.render.shading = mode;
+    o.width = size ? size : 0;
+    o.height = size ? size : 0;
+    o.programCache = "none";
+    return o;
+}
+
+Frame raytraced(const Scene& s, Shading mode, int size = 0) {
+    raytrace::Options o;
+    o.render = s.render;
+    o.render.shading = mode;
+    o.width = size;
+    o.height = size;
+    return raytrace::render(s, o);
+}
+
+struct Agreement {
+    std::size_t compared = 0;          // interior pixels: same object and primitive, not an edge
+    std::size_t coverageMismatch = 0;  // non-edge pixels whose object ids differ
+    // |raster - raytrace| / max(1, |raytrace|) over RGB of compared pixels:
+    // absolute for displayable values, relative above 1, since float noise
+    // grows with magnitude (the Cornell ceiling next to its lamp reaches ~80).
+    double maxDiff = 0, p999 = 0;
+    double maxDepthRel = 0;  // |depth difference| / depth
+    double maxNormal = 0;    // |normal difference|
+};
+
+// A pixel is on an edge when its 3x3 neighbourhood, in either image, holds
+// another (object, primitive) than the pixel itself.
+Agreement agree(const Frame& a, const Frame& b) {
+    Agreement r;
+    std::vector<double> diffs;
+    auto key = [](const Frame& f, std::size_t i) {
+        return (std::uint64_t(f.objectId[i]) << 32) | f.primitiveId[i];
+    };
+    for (int y = 0; y < a.height; ++y) {
+        for (int x = 0; x < a.width; ++x) {
+            const std::size_t i = a.index(x, y);
+            bool edge = false;
+            for (int dy = -1; dy <= 1 && !edge; ++dy)
+                for (int dx = -1; dx <= 1 && !edge; ++dx) {
+                    int nx = std::clamp(x + dx, 0, a.width - 1),
+                        ny = std::clamp(y + dy, 0, a.height - 1);
+                    const std::size_t j = a.index(nx, ny);
+                    edge = key(a, j) != key(a, i) || key(b, j) != key(b, i);
+                }
+            if (edge) continue;
+            if (a.objectId[i] != b.objectId[i]) ++r.coverageMismatch;
+            if (key(a, i) != key(b, i) || a.objectId[i] == kNoHit) continue;
+            ++r.compared;
+            double d = 0;
+            for (int c = 0; c < 3; ++c)
+                d = std::max(d, double(std::abs(a.rgba[i][c] - b.rgba[i][c])) /
+                                    std::max(1.0, double(std::abs(b.rgba[i][c]))));
+            diffs.push_back(d);
+            r.maxDepthRel =
+                std::max(r.maxDepthRel, double(std::abs(a.depth[i] - b.depth[i]) / b.depth[i]));
+            r.maxNormal = std::max(r.maxNormal, double(glm::length(a.normal[i] - b.normal[i])));
+        }
+    }
+    if (!diffs.empty()) {
+        std::sort(diffs.begin(), diffs.end());
+        r.maxDiff = diffs.back();
+        r.p999 = diffs[std::min(diffs.size() - 1, std::size_t(0.999 * double(diffs.size())))];
+    }
+    return r;
+}
+
+class RasterMatchesRaytrace : public testing::TestWithParam<std::tuple<std::string, Shading>> {};
+
+TEST_P(RasterMatchesRaytrace, InteriorPixelsAgreeToFloatNoise) {
+    const auto& [name, mode] = GetParam();
+    Scene scene = loadScene("builtin:" + name + ".json");
+    RASTER_OR_SKIP(raster, scene, rasterOptions(scene, mode));
+    Frame ref = raytraced(scene, mode);
+    Agreement a = agree(raster, ref);
+    RecordProperty("max_diff", std::to_string(a.maxDiff));
+    RecordProperty("p999_diff", std::to_string(a.p999));
+    std::printf("%s %s: %zu interior pixels, max %.3g, p99.9 %.3g, depth %.3g rel, normal %.3g\n",
+                name.c_str(), toString(mode), a.compared, a.maxDiff, a.p999, a.maxDepthRel,
+                a.maxNormal);
+    EXPECT_GT(a.compared, std::size_t(raster.pixelCount() / 10));
+    EXPECT_EQ(a.coverageMismatch, 0u);
+    // Bounds: measured on llvmpipe (LLVM 15, 256-bit), 2026-12-13, the worst
+    // case over these 15 renders was max 1.8e-5, p99.9 7.4e-6 (phong; flat and
+    // gouraud below 1.1e-5), depth 5.6e-7 relative, normal 5.2e-6. Both
+    // renderers evaluate the same float code; the rest is the order of float
+    // operations in interpolation (barycentrics from Embree vs the GL's plane
+    // equations) and llvmpipe's pow/exp2 approximations, a few ulps of values
+    // near 1. The bounds leave ~5x room for other CPUs' vector widths.
+    EXPECT_LE(a.p999, 3e-5);
+    EXPECT_LE(a.maxDiff, 1e-4);
+    EXPECT_LE(a.maxDepthRel, 5e-6);
+    EXPECT_LE(a.maxNormal, 5e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(BuiltinScenes, RasterMatchesRaytrace,
+                         testing::Combine(testing::Values("sphere-point", "gouraud-highlight",
+                                                          "spot-plane", "teapot", "cornell-box"),
+                                          testing::Values(Shading::Flat, Shading::Gouraud,
+                                                          Shading::Phong)),
+                         [](const testing::TestParamInfo<std::tuple<std::string, Shading>>& info) {
+                             std::string n =
+                                 std::get<0>(info.param) + "_" + toString(std::get<1>(info.param));
+                             std::replace(n.begin(), n.end(), '-', '_');
+                             return n;
+                         });
+
+TEST(Raster, MsaaMatchesTheRayTracerAtTheSameSamplePositions) {
+    Scene scene = loadScene("builtin:sphere-point.json");
+    raster::Options ro = rasterOptions(scene, Shading::Phong, 96);
+    ro.render.msaa = 4;
+    std::vector<glm::vec2> positions;
+    Frame raster;
+    try {
+        raster::Rasterizer r(scene, ro);
+        positions = r.samplePositions();
+        raster = r.draw();
+        EXPECT_EQ(r.timings().samples, 4);
+    } catch (const Error& e) {
+        if (std::string(e.what()).find("cannot create") != std::string::npos)
+            GTEST_SKIP() << e.what();
+        throw;
+    }
+    ASSERT_EQ(positions.size(), 4u);
+    raytrace::Options to;
+    to.render = ro.render;
+    to.width = to.height = 96;
+    to.samplePositions = positions;
+    Frame ref = raytrace::render(scene, to);
+    // With the same four positions, per-sample shading agrees with the
+    // supersampled reference to float noise away from primitive edges. On
+    // edge pixels llvmpipe and Embree assign a few samples differently:
+    // measured 2026-12-13, 274 of ~9000 pixels over 1e-4, all on an edge,
+    // the largest 5.9e-3 (about a quarter of a sample's colour difference
+    // near a silhouette is ~0.1, so it is not a whole sample flipping).
+    Agreement interior = agree(raster, ref);
+    EXPECT_GT(interior.compared, 1000u);
+    EXPECT_LE(interior.maxDiff, 1e-4);
+    double worstEdge = 0;
+    for (std::size_t i = 0; i < ref.pixelCount(); ++i) {
+        for (int c = 0; c < 3; ++c)
+            worstEdge = std::max(worstEdge, double(std::abs(raster.rgba[i][c] - ref.rgba[i][c])) /
+                                                std::max(1.0, double(std::abs(ref.rgba[i][c]))));
+    }
+    EXPECT_LT(worstEdge, 1e-2) << "largest difference on an edge pixel";
+    // (Without per-sample shading, or with the positions mirrored, edge
+    // pixels differ by 0.10 and 0.16: measured when choosing both.)
+    EXPECT_EQ(raster.objectId, ref.objectId);  // AOVs: both from the pixel centre
+}
+
+TEST(Raster, BackendsProduceTheSameImage) {
+    Scene scene = loadScene("builtin:teapot.json");
+    raster::Options o = rasterOptions(scene, Shading::Phong, 64);
+    RASTER_OR_SKIP(osmesa, scene, o);
+    o.backend = raster::Backend::Egl;
+    RASTER_OR_SKIP(egl, scene, o);
+    // Both are Mesa's llvmpipe here: the same code on the same inputs.
+    EXPECT_EQ(std::memcmp(osmesa.rgba.data(), egl.rgba.data(), osmesa.rgba.size() * 16), 0);
+    EXPECT_EQ(osmesa.objectId, egl.objectId);
+    EXPECT_EQ(osmesa.primitiveId, egl.primitiveId);
+}
+
+TEST(Raster, BackgroundAndAovConventions) {
+    Scene scene = loadScene("builtin:gouraud-highlight.json");
+    RASTER_OR_SKIP(f, scene, rasterOptions(scene, Shading::Phong, 32));
+    // Row 0 is the top: the quad is seen from above and in front, so the top
+    // rows are background and the bottom rows are quad.
+    EXPECT_EQ(f.objectId[f.index(16, 0)], kNoHit);
+    EXPECT_EQ(f.primitiveId[f.index(16, 0)], kNoHit);
+    EXPECT_TRUE(std::isinf(f.depth[f.index(16, 0)]));
+    EXPECT_EQ(f.at(16, 0), glm::vec4(scene.image.background, 1.0f));
+    EXPECT_EQ(f.objectId[f.index(16, 31)], 0u);
+    EXPECT_LT(f.primitiveId[f.index(16, 31)], 2u);
+    EXPECT_EQ(f.normal[f.index(16, 31)], glm::vec3(0, 1, 0));
+}
+
+TEST(Raster, GeneratedProgramHoldsOnlyWhatTheSceneNeeds) {
+    Scene scene = loadScene("builtin:spot-plane.json");  // one spot light
+    raster::Options o = rasterOptions(scene, Shading::Phong, 16);
+    try {
+        raster::Rasterizer r(scene, o);
+        const std::string& fragment = r.sources()[2];
+        EXPECT_NE(fragment.find("c += shadeSpot(P, N, V, m, SD_LIGHT0, SD_REFLECTION);"),
+                  std::string::npos);
+        EXPECT_NE(fragment.find("const int SD_LIGHT_COUNT = 1;"), std::string::npos);
+        EXPECT_NE(
+            fragment.find("const ShadingLight SD_LIGHT0 = ShadingLight(2, vec3(0.300000012, 3.0, "
+                          "0.200000003)"),
+            std::string::npos)
+            << fragment;
+        EXPECT_EQ(fragment.find("c += shadePoint("), std::string::npos);
+        EXPECT_EQ(fragment.find("c += shadeDirectional("), std::string::npos);
+        EXPECT_EQ(fragment.find("c += shadeLight("), std::string::npos);  // no type switch
+        EXPECT_TRUE(r.sources()[1].empty());  // no geometry shader outside flat
+    } catch (const Error& e) {
+        if (std::string(e.what()).find("cannot create") != std::string::npos)
+            GTEST_SKIP() << e.what();
+        throw;
+    }
+}
+
+}  // namespace
+}  // namespace shadediff
+
+#include <filesystem>
+
+#include "raster/gl_context.h"
+#include "raster/program.h"
+
+namespace shadediff {
+namespace {
+
+std::unique_ptr<raster::GlContext> contextOrNull() {
+    try {
+        return raster::createContext(raster::Backend::OSMesa);
+    } catch (const Error&) {
+        return nullptr;
+    }
+}
+
+TEST(RasterProgram, CompileErrorsQuoteTheLogAndTheGeneratedLine) {
+    auto context = contextOrNull();
+    if (!context) GTEST_SKIP() << "no GL context on this machine";
+    raster::ProgramSource bad;
+    bad.vertex = "void main() { gl_Position = vec4(0.0); }\n";
+    bad.fragment = "out vec4 c;\nvoid main() {\n    c = undefinedThing(1.0);\n}\n";
+    bad.key = "bad";
+    try {
+        raster::buildProgram(bad, "");
+        FAIL() << "a broken shader compiled";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ExitCode::RenderFailure);
+        const std::string m = e.what();
+        EXPECT_NE(m.find("raster: fragment shader failed to compile:"), std::string::npos) << m;
+        EXPECT_NE(m.find("undefinedThing"), std::string::npos) << m;
+        // "#version" is line 1, so the call sits on generated line 4.
+        EXPECT_NE(m.find("generated line 4:     c = undefinedThing(1.0);"), std::string::npos) << m;
+    }
+}
+
+TEST(RasterProgram, LinkedBinariesAreCachedAndReused) {
+    auto context = contextOrNull();
+    if (!context) GTEST_SKIP() << "no GL context on this machine";
+    namespace fs = std::filesystem;
+    const fs::path dir =
+        fs::temp_directory_path() / ("shadediff_cache_" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    Scene scene = loadScene("builtin:teapot.json");
+    raster::ProgramSource src = raster::generateProgram(scene, scene.render);
+    raster::LinkedProgram first = raster::buildProgram(src, dir.string());
+    EXPECT_FALSE(first.fromCache);
+    ASSERT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+    raster::LinkedProgram second = raster::buildProgram(src, dir.string());
+    EXPECT_TRUE(second.fromCache);
+    // Another configuration is another entry.
+    RenderSettings flat = scene.render;
+    flat.shading = Shading::Flat;
+    raster::LinkedProgram third =
+        raster::buildProgram(raster::generateProgram(scene, flat), dir.string());
+    EXPECT_FALSE(third.fromCache);
+    // A corrupt entry is recompiled, never trusted.
+    for (const auto& e : fs::directory_iterator(dir)) std::ofstream(e.path()) << "garbage";
+    raster::LinkedProgram fourth = raster::buildProgram(src, dir.string());
+    EXPECT_FALSE(fourth.fromCache);
+    fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace shadediff
