@@ -17,6 +17,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "bench/bench_common.h"
 #include "raster/gl_context.h"
 #include "raster/rasterizer.h"
 #include "src/camera.h"
@@ -29,22 +30,7 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 constexpr int kSize = 1024, kWarmup = 3, kFrames = 15;
-
-std::string sceneText(const std::string& obj) {
-    return R"({"image": {"width": 1024, "height": 1024},
-      "camera": {"position": [-0.017, 0.11, 0.3], "target": [-0.017, 0.11, 0], "up": [0, 1, 0],
-                 "fov_y_deg": 40, "near": 0.01, "far": 10},
-      "lights": [{"type": "point", "position": [0.1, 0.3, 0.3], "intensity": 0.15}],
-      "materials": {"m": {"kd": [0.7, 0.7, 0.7], "ks": [0.4, 0.4, 0.4], "ns": 40}},
-      "objects": [{"type": "mesh", "file": ")" +
-           obj + R"(", "material": "m"}],
-      "render": {"reflection": "blinn-phong", "shading": "phong"}})";
-}
 
 const char* kBareVertex = R"(#version 450 core
 layout(location = 0) in vec3 p; layout(location = 1) in vec3 n;
@@ -127,7 +113,7 @@ BareResult bareLoop(const shadediff::Scene& scene) {
         glReadPixels(0, 0, kSize, kSize, GL_RGBA, GL_FLOAT, pixels.data());
         if (i >= kWarmup) frames.push_back(since(t));
     }
-    r.frame = median(frames);
+    r.frame = shadediff::bench::median(frames);
     return r;
 }
 
@@ -142,7 +128,8 @@ int main(int argc, char** argv) {
         return 4;
     }
     try {
-        shadediff::Scene scene = shadediff::loadSceneFromText("bunny-raster.json", sceneText(obj));
+        shadediff::Scene scene = shadediff::loadSceneFromText(
+            "bunny-raster.json", shadediff::bench::bunnySceneText(obj));
         const fs::path cache =
             fs::temp_directory_path() / ("shadediff_bench_cache_" + std::to_string(getpid()));
         fs::remove_all(cache);
@@ -177,7 +164,7 @@ int main(int argc, char** argv) {
         }
         fs::remove_all(cache);
         const BareResult bare = bareLoop(scene);
-        const double ours = median(draw) + median(readback);
+        const double ours = shadediff::bench::median(draw) + shadediff::bench::median(readback);
         const char* lp = std::getenv("LP_NUM_THREADS");
         std::printf("raster: stanford-bunny %zu triangles, %dx%d, phong shading, one point light\n",
                     scene.triangleCount(), kSize, kSize);
@@ -191,7 +178,8 @@ int main(int argc, char** argv) {
         std::printf(
             "  per frame (median of %d after %d warm-up): draw %.1f ms + readback %.1f ms = %.1f "
             "ms\n",
-            kFrames, kWarmup, 1e3 * median(draw), 1e3 * median(readback), 1e3 * ours);
+            kFrames, kWarmup, 1e3 * shadediff::bench::median(draw),
+            1e3 * shadediff::bench::median(readback), 1e3 * ours);
         std::printf(
             "  bare loop (draw + glFinish + float readback): %.1f ms, setup %.1f ms -> ratio "
             "ours/bare %.2f\n",
@@ -200,8 +188,9 @@ int main(int argc, char** argv) {
             "{\"benchmark\": \"raster_bunny_1024\", \"frame_ms\": %.2f, \"draw_ms\": %.2f, "
             "\"readback_ms\": %.2f, \"bare_frame_ms\": %.2f, \"ratio_vs_bare\": %.3f, "
             "\"setup_cold_ms\": %.1f, \"setup_warm_ms\": %.1f, \"lp_num_threads\": \"%s\"}\n",
-            1e3 * ours, 1e3 * median(draw), 1e3 * median(readback), 1e3 * bare.frame,
-            ours / bare.frame, 1e3 * cold, 1e3 * warm, lp ? lp : "default");
+            1e3 * ours, 1e3 * shadediff::bench::median(draw),
+            1e3 * shadediff::bench::median(readback), 1e3 * bare.frame, ours / bare.frame,
+            1e3 * cold, 1e3 * warm, lp ? lp : "default");
     } catch (const shadediff::Error& e) {
         std::fprintf(stderr, "raster_bench: %s\n", e.what());
         return int(e.code());

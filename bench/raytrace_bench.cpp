@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_common.h"
 #include "raytrace/raytracer.h"
 #include "src/error.h"
 #include "src/scene_loader.h"
@@ -25,22 +26,6 @@ constexpr int kSize = 1024, kThreads = 2, kWarmup = 4, kFrames = 20;
 constexpr const char* kEye = "-0.017 0.11 0.3";
 constexpr const char* kTarget = "-0.017 0.11 0";
 constexpr double kFovY = 40.0;
-
-std::string sceneText(const std::string& obj) {
-    return R"({"image": {"width": 1024, "height": 1024},
-      "camera": {"position": [-0.017, 0.11, 0.3], "target": [-0.017, 0.11, 0], "up": [0, 1, 0],
-                 "fov_y_deg": 40, "near": 0.01, "far": 10},
-      "lights": [{"type": "point", "position": [0.1, 0.3, 0.3], "intensity": 0.15}],
-      "materials": {"m": {"kd": [0.7, 0.7, 0.7], "ks": [0.4, 0.4, 0.4], "ns": 40}},
-      "objects": [{"type": "mesh", "file": ")" +
-           obj + R"(", "material": "m"}],
-      "render": {"reflection": "blinn-phong", "shading": "phong", "spp": 1}})";
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 // Embree's viewer in benchmark mode; its average Mrays/s, or a negative value.
 double viewerMrays(const std::string& obj, std::string& command) {
@@ -72,7 +57,8 @@ int main(int argc, char** argv) {
         return 4;
     }
     try {
-        shadediff::Scene scene = shadediff::loadSceneFromText("bunny-bench.json", sceneText(obj));
+        shadediff::Scene scene =
+            shadediff::loadSceneFromText("bunny-bench.json", shadediff::bench::bunnySceneText(obj));
         shadediff::raytrace::Options options;
         options.render = scene.render;
         options.threads = kThreads;
@@ -86,7 +72,7 @@ int main(int argc, char** argv) {
         }
         rusage usage{};
         getrusage(RUSAGE_SELF, &usage);
-        const double ours = median(mrays);
+        const double ours = shadediff::bench::median(mrays);
         std::string command;
         const double peer = viewerMrays(obj, command);
         std::printf("raytrace: stanford-bunny %zu triangles, %dx%d, 1 spp, %d threads\n",
@@ -95,7 +81,7 @@ int main(int argc, char** argv) {
             "  shadediff (Blinn-Phong, phong shading): %.2f Mrays/s median of %d "
             "(min %.2f, max %.2f), scene build %.1f ms\n",
             ours, kFrames, *std::min_element(mrays.begin(), mrays.end()),
-            *std::max_element(mrays.begin(), mrays.end()), 1e3 * median(build));
+            *std::max_element(mrays.begin(), mrays.end()), 1e3 * shadediff::bench::median(build));
         std::printf("  peak memory (getrusage ru_maxrss): %.1f MiB\n", usage.ru_maxrss / 1024.0);
         if (peer > 0)
             std::printf("  embree viewer (eyelight): %.2f Mrays/s avg -> ratio ours/viewer %.2f\n",
@@ -106,8 +92,8 @@ int main(int argc, char** argv) {
             "{\"benchmark\": \"raytrace_bunny_1024\", \"mrays_per_s\": %.3f, "
             "\"viewer_mrays_per_s\": %.3f, \"ratio_vs_viewer\": %.3f, "
             "\"peak_rss_mib\": %.1f, \"scene_build_ms\": %.2f, \"triangles\": %zu}\n",
-            ours, peer, peer > 0 ? ours / peer : 0.0, usage.ru_maxrss / 1024.0, 1e3 * median(build),
-            scene.triangleCount());
+            ours, peer, peer > 0 ? ours / peer : 0.0, usage.ru_maxrss / 1024.0,
+            1e3 * shadediff::bench::median(build), scene.triangleCount());
     } catch (const shadediff::Error& e) {
         std::fprintf(stderr, "raytrace_bench: %s\n", e.what());
         return int(e.code());

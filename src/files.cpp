@@ -1,6 +1,9 @@
 #include "src/files.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -59,6 +62,30 @@ bool fileExists(const std::string& path) {
         return findBuiltin(path.substr(std::strlen(kBuiltinPrefix))) != nullptr;
     std::error_code ec;
     return std::filesystem::is_regular_file(path, ec);
+}
+
+void writeFileAtomically(const std::string& path, const std::string& bytes) {
+    namespace fs = std::filesystem;
+    static std::atomic<unsigned> counter{0};
+    const fs::path target(path);
+    const fs::path tmp =
+        target.parent_path() / ("." + target.filename().string() + ".tmp-" +
+                                std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    auto fail = [&](const std::string& why) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw Error(ExitCode::BadInput, "cannot write " + path + ": " + why);
+    };
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) fail(std::strerror(errno));
+        out.write(bytes.data(), std::streamsize(bytes.size()));
+        out.flush();
+        if (!out) fail("write error");
+    }
+    std::error_code ec;
+    fs::rename(tmp, target, ec);
+    if (ec) fail(ec.message());
 }
 
 std::string resolveRelative(const std::string& baseFile, const std::string& relative) {

@@ -18,6 +18,11 @@ bool isBuiltinPath(const std::string& path);
 std::string readFile(const std::string& path);
 bool fileExists(const std::string& path);
 
+// Writes `bytes` to `path` atomically: a temporary beside it, then a rename.
+// On failure nothing is left and an existing file is untouched; throws
+// Error(BadInput) "cannot write PATH: reason".
+void writeFileAtomically(const std::string& path, const std::string& bytes);
+
 // `relative` as seen from the folder holding `baseFile` (absolute paths and
 // "builtin:" paths are returned as they are). The result is normalised.
 std::string resolveRelative(const std::string& baseFile, const std::string& relative);
