@@ -21,6 +21,7 @@ include(cmake/embed.cmake)
 
 add_subdirectory(src)
 add_subdirectory(raytrace)
+add_subdirectory(compare)
 add_subdirectory(src/cli)
 
 if(SHADEDIFF_BUILD_BENCH)

@@ -3,3 +3,8 @@ add_executable(raytrace_bench raytrace_bench.cpp)
 target_link_libraries(raytrace_bench PRIVATE shadediff::core shadediff::raytrace shadediff::warnings)
 target_compile_definitions(raytrace_bench PRIVATE
     SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
+
+add_executable(compare_bench compare_bench.cpp)
+target_link_libraries(compare_bench PRIVATE shadediff::core shadediff::warnings)
+target_compile_definitions(compare_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
+add_dependencies(compare_bench shadediff)

@@ -4,8 +4,10 @@ include(GoogleTest)
 # One test program; each tests/*_test.cpp holds the tests of one module part.
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(shadediff_tests ${test_sources})
-target_link_libraries(shadediff_tests PRIVATE shadediff::core shadediff::raytrace shadediff::warnings
-                      GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO)
+target_link_libraries(shadediff_tests PRIVATE shadediff::core shadediff::raytrace shadediff::compare
+                      shadediff::warnings
+                      GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+target_include_directories(shadediff_tests SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
 target_compile_definitions(shadediff_tests PRIVATE
     SHADEDIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models"

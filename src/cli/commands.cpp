@@ -7,6 +7,7 @@
 #include <string>
 
 #include "src/cli/common.h"
+#include "src/cli/compare_command.h"
 #include "src/cli/render_command.h"
 #include "src/cli/scene_commands.h"
 
@@ -21,6 +22,7 @@ std::map<CLI::App*, std::function<int()>>& handlers() {
 void registerCommands(CLI::App& app) {
     for (auto& [sub, run] : registerSceneCommands(app)) handlers()[sub] = std::move(run);
     for (auto& [sub, run] : registerRenderCommands(app)) handlers()[sub] = std::move(run);
+    for (auto& [sub, run] : registerCompareCommands(app)) handlers()[sub] = std::move(run);
 }
 
 int runSelected(CLI::App& app) {

@@ -1,0 +1,191 @@
+// `shadediff compare A B --json J --heatmap H.png` against `idiff A B`
+// (openimageio-tools; it computes less: no heatmap, no JSON, no percentiles,
+// no attribution) on two 4096x4096 RGBA float EXR files, both timed as
+// processes with the same wall clock in the same run, alternating.
+//
+// The files are made here: a synthetic render (shaded spheres over a
+// gradient, as smooth and as compressible as a real one) and the same scene
+// as a rasterizer might draw it (shading interpolated from a coarse grid,
+// silhouettes half a pixel larger), so the difference has both interior and
+// edge errors. Written with writeFrame (EXR, zip, float32 RGBA).
+//
+// Usage: compare_bench [ROUNDS]   (default 5; the median of each is reported)
+// Prints a table and, as its last line, one JSON object for bench/run.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "src/error.h"
+#include "src/frame.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kSize = 4096;
+
+struct Sphere {
+    float cx, cy, r;  // pixels
+    glm::vec3 colour;
+};
+
+const Sphere kSpheres[] = {{1200, 1500, 900, {0.8f, 0.3f, 0.2f}},
+                           {2900, 1300, 700, {0.2f, 0.6f, 0.8f}},
+                           {2300, 3000, 1000, {0.7f, 0.7f, 0.6f}}};
+
+// Lambert + Blinn-Phong-ish highlight on a sphere's analytic normal at (x, y).
+glm::vec3 shade(const Sphere& s, float x, float y) {
+    const float dx = (x - s.cx) / s.r, dy = (y - s.cy) / s.r;
+    const float dz = std::sqrt(std::max(0.0f, 1.0f - dx * dx - dy * dy));
+    const glm::vec3 n(dx, -dy, dz);
+    const glm::vec3 l = glm::normalize(glm::vec3(-0.4f, 0.6f, 0.7f));
+    const float diffuse = std::max(0.0f, glm::dot(n, l));
+    const glm::vec3 h = glm::normalize(l + glm::vec3(0, 0, 1));
+    const float specular = std::pow(std::max(0.0f, glm::dot(n, h)), 40.0f);
+    return 0.05f + s.colour * diffuse + glm::vec3(0.5f * specular);
+}
+
+// The reference (exact = true: shading at every pixel) or the test (shading
+// bilinearly interpolated from a 16-pixel grid, radius + 0.5 px).
+shadediff::Frame makeFrame(bool exact) {
+    shadediff::Frame f(kSize, kSize);
+    constexpr float kGrid = 16.0f;
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+            const float px = x + 0.5f, py = y + 0.5f;
+            glm::vec3 c(0.1f + 0.2f * py / kSize, 0.12f, 0.2f - 0.1f * px / kSize);
+            for (const Sphere& s0 : kSpheres) {
+                Sphere s = s0;
+                if (!exact) s.r += 0.5f;
+                const float d2 = (px - s.cx) * (px - s.cx) + (py - s.cy) * (py - s.cy);
+                if (d2 > s.r * s.r) continue;
+                if (exact) {
+                    c = shade(s, px, py);
+                } else {
+                    const float gx = std::floor(px / kGrid) * kGrid,
+                                gy = std::floor(py / kGrid) * kGrid;
+                    const float tx = (px - gx) / kGrid, ty = (py - gy) / kGrid;
+                    c = glm::mix(
+                        glm::mix(shade(s, gx, gy), shade(s, gx + kGrid, gy), tx),
+                        glm::mix(shade(s, gx, gy + kGrid), shade(s, gx + kGrid, gy + kGrid), tx),
+                        ty);
+                }
+            }
+            f.at(x, y) = glm::vec4(c, 1.0f);
+        }
+    return f;
+}
+
+struct Run {
+    double seconds = 0;
+    double maxRssMiB = 0;
+    int exitCode = -1;
+};
+
+// Runs argv with stdout and stderr to /dev/null; wall time and peak memory.
+Run runProcess(const std::vector<std::string>& args) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    Run r;
+    const auto t0 = std::chrono::steady_clock::now();
+    pid_t pid = 0;
+    if (posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) {
+        posix_spawn_file_actions_destroy(&actions);
+        return r;
+    }
+    int status = 0;
+    rusage usage{};
+    wait4(pid, &status, 0, &usage);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.maxRssMiB = usage.ru_maxrss / 1024.0;
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    posix_spawn_file_actions_destroy(&actions);
+    return r;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const int rounds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+    char dirTemplate[] = "/tmp/shadediff-compare-bench-XXXXXX";
+    if (!mkdtemp(dirTemplate)) {
+        std::perror("compare_bench: mkdtemp");
+        return 4;
+    }
+    const fs::path dir(dirTemplate);
+    const std::string a = (dir / "reference.exr").string(), b = (dir / "test.exr").string();
+    const std::string json = (dir / "compare.json").string(), heat = (dir / "heatmap.png").string();
+    try {
+        shadediff::writeFrame(makeFrame(true), a);
+        shadediff::writeFrame(makeFrame(false), b);
+    } catch (const shadediff::Error& e) {
+        std::fprintf(stderr, "compare_bench: %s\n", e.what());
+        fs::remove_all(dir);
+        return int(e.code());
+    }
+    const std::vector<std::string> ours = {SHADEDIFF_CLI, "compare", a,           b,
+                                           "--json",      json,      "--heatmap", heat};
+    const std::vector<std::string> peer = {"idiff", a, b};
+
+    // One warm-up each (page cache, dynamic linking), then alternate.
+    const Run warmOurs = runProcess(ours), warmPeer = runProcess(peer);
+    const bool wrote = fs::exists(json) && fs::exists(heat);
+    std::vector<double> oursTimes, peerTimes, oursRss, peerRss;
+    for (int i = 0; i < rounds; ++i) {
+        const Run o = runProcess(ours), p = runProcess(peer);
+        oursTimes.push_back(o.seconds);
+        peerTimes.push_back(p.seconds);
+        oursRss.push_back(o.maxRssMiB);
+        peerRss.push_back(p.maxRssMiB);
+    }
+    const std::uintmax_t sizeA = fs::file_size(a), sizeB = fs::file_size(b);
+    fs::remove_all(dir);
+
+    // Both exit 2 (FAIL at the default 1e-6 thresholds) and the outputs
+    // exist: anything else means a command did not run properly.
+    const bool ran = warmOurs.exitCode == 2 && warmPeer.exitCode == 2 && wrote;
+    const double o = median(oursTimes), p = median(peerTimes);
+    std::printf("compare: two %dx%d RGBA float EXR (zip, %.0f + %.0f MB), %d rounds, median\n",
+                kSize, kSize, sizeA / 1e6, sizeB / 1e6, rounds);
+    std::printf(
+        "  shadediff compare A B --json J --heatmap H.png: %.3f s (min %.3f, max %.3f), "
+        "peak %.0f MiB\n",
+        o, *std::min_element(oursTimes.begin(), oursTimes.end()),
+        *std::max_element(oursTimes.begin(), oursTimes.end()), median(oursRss));
+    std::printf(
+        "  idiff A B:                                       %.3f s (min %.3f, max %.3f), "
+        "peak %.0f MiB\n",
+        p, *std::min_element(peerTimes.begin(), peerTimes.end()),
+        *std::max_element(peerTimes.begin(), peerTimes.end()), median(peerRss));
+    std::printf("  ratio shadediff / idiff: %.3f (goal <= 1.0)%s\n", o / p,
+                ran ? "" : "  [a command did not exit 2 or wrote nothing: check the installation]");
+    std::printf(
+        "{\"benchmark\": \"compare_exr_4096\", \"shadediff_s\": %.3f, \"idiff_s\": %.3f, "
+        "\"ratio_vs_idiff\": %.3f, \"shadediff_peak_mib\": %.0f, \"idiff_peak_mib\": %.0f, "
+        "\"rounds\": %d, \"ok\": %s}\n",
+        o, p, o / p, median(oursRss), median(peerRss), rounds, ran ? "true" : "false");
+    return ran ? 0 : 1;
+}

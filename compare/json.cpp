@@ -1,0 +1,144 @@
+#include "compare/json.h"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "compare/output.h"
+
+namespace shadediff::compare {
+
+namespace {
+
+// ordered_json: keys in the order written here, "schema" first.
+using json = nlohmann::ordered_json;
+
+// Finite numbers as they are; infinities and NaN as null.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+const char* kChannelNames[4] = {"R", "G", "B", "A"};
+
+json vec(const glm::vec4& v, int channels) {
+    json a = json::array();
+    for (int c = 0; c < channels; ++c) a.push_back(number(v[c]));
+    return a;
+}
+
+json setStats(const SetStats& s) {
+    return {{"pixels", s.pixels},
+            {"finite", s.finite},
+            {"differing", s.differing},
+            {"mean", s.meanError},
+            {"rms", s.rmsError},
+            {"max", {{"value", s.maxError}, {"x", s.maxX}, {"y", s.maxY}}},
+            {"mean_luminance", s.meanLuminanceError},
+            {"over_warn", s.overWarn},
+            {"over_fail", s.overFail}};
+}
+
+json percentiles(const Percentiles& p) {
+    return {{"p50", p.p50}, {"p95", p.p95}, {"p99", p.p99}, {"p99.9", p.p999}};
+}
+
+json thresholdCount(const ThresholdCount& t) {
+    return {{"threshold", t.threshold}, {"count", t.count}, {"percent", t.percent}};
+}
+
+json path(const std::string& p) { return p.empty() ? json(nullptr) : json({{"path", p}}); }
+
+}  // namespace
+
+std::string toJsonText(const CompareResult& r, const OutputFiles& outputs) {
+    json channels = json::array();
+    for (int c = 0; c < r.channels; ++c) channels.push_back(kChannelNames[c]);
+    json attribution = json::object();
+    for (int k = 0; k < kCauseCount; ++k) attribution[toString(Cause(k))] = r.causes[k];
+
+    json masks = nullptr;
+    json objects = json::array();
+    json materials = json::array();
+    if (r.hasIds) {
+        masks = json::object();
+        for (int k = 0; k < kRegionCount; ++k) masks[toString(Region(k))] = setStats(r.regions[k]);
+        for (const ObjectStats& o : r.objects)
+            objects.push_back(
+                {{"object_id", o.objectId == kNoHit ? json(nullptr) : json(o.objectId)},
+                 {"name", o.name},
+                 {"material", o.material},
+                 {"stats", setStats(o.stats)}});
+        for (const MaterialStats& m : r.materials)
+            materials.push_back({{"material", m.material}, {"stats", setStats(m.stats)}});
+    }
+
+    json heatmap = nullptr;
+    if (!outputs.heatmap.empty())
+        heatmap = {{"path", outputs.heatmap},
+                   {"signed", outputs.signedHeatmap},
+                   {"colormap", outputs.colormap},
+                   {"scale", outputs.heatmapScale}};
+
+    const json doc = {
+        {"schema", kJsonSchemaVersion},
+        {"reference", {{"label", r.referenceLabel}}},
+        {"test", {{"label", r.testLabel}}},
+        {"width", r.width},
+        {"height", r.height},
+        {"channels", channels},
+        {"pixels", r.pixels},
+        {"verdict", toString(r.verdict)},
+        {"exit_code", int(r.verdict)},
+        {"rule",
+         {{"warn_threshold", r.overWarn.threshold},
+          {"fail_threshold", r.overFail.threshold},
+          {"warn_percent", r.warnPercent},
+          {"fail_percent", r.failPercent},
+          {"hard_warn", number(r.hardWarn)},
+          {"hard_fail", number(r.hardFail)}}},
+        {"error",
+         {{"mean", r.meanError},
+          {"rms", r.rmsError},
+          {"psnr", number(r.psnr)},
+          {"peak", r.peak},
+          {"max",
+           {{"value", r.max.value},
+            {"x", r.max.x},
+            {"y", r.max.y},
+            {"channel", kChannelNames[r.max.channel]},
+            {"reference", vec(r.max.reference, r.channels)},
+            {"test", vec(r.max.test, r.channels)}}}}},
+        {"luminance",
+         {{"mean_abs", r.meanLuminanceError},
+          {"mean_signed", r.meanSignedLuminanceError},
+          {"rms", r.rmsLuminanceError},
+          {"max",
+           {{"value", r.maxLuminanceError}, {"x", r.maxLuminanceX}, {"y", r.maxLuminanceY}}}}},
+        {"percentiles",
+         {{"pixel_error", percentiles(r.pixelErrorPercentiles)},
+          {"luminance_error", percentiles(r.luminanceErrorPercentiles)}}},
+        {"over_warn", thresholdCount(r.overWarn)},
+        {"over_fail", thresholdCount(r.overFail)},
+        {"non_finite",
+         {{"reference", r.nonFinite.reference},
+          {"test", r.nonFinite.test},
+          {"either", r.nonFinite.either},
+          {"mismatched", r.nonFinite.mismatched}}},
+        {"attribution", attribution},
+        {"masks", masks},
+        {"objects", objects},
+        {"materials", materials},
+        {"outputs",
+         {{"heatmap", heatmap},
+          {"side_by_side", path(outputs.sideBySide)},
+          {"attribution_map", path(outputs.attribution)}}},
+    };
+    return doc.dump(2) + "\n";
+}
+
+void checkJsonPath(const std::string& path) { detail::checkOutputDirectory(path); }
+
+void writeJson(const CompareResult& result, const OutputFiles& outputs, const std::string& path) {
+    detail::checkOutputDirectory(path);
+    detail::writeFileAtomically(path, toJsonText(result, outputs));
+}
+
+}  // namespace shadediff::compare

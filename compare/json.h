@@ -1,0 +1,34 @@
+// The comparison as JSON: every figure of CompareResult, in the schema
+// compare/compare_result.schema.json ("shadediff-compare/1"), documented in
+// docs/compare.md. Numbers that are infinite (PSNR of equal images, absent
+// hard thresholds) are written as null.
+#pragma once
+
+#include <string>
+
+#include "compare/compare.h"
+
+namespace shadediff::compare {
+
+inline constexpr const char* kJsonSchemaVersion = "shadediff-compare/1";
+
+// The pictures written beside the JSON, so a report can find and label them.
+struct OutputFiles {
+    std::string heatmap;   // path, or empty when none was written
+    std::string colormap;  // the heatmap's map: "magma", "viridis", "turbo", "cool-warm"
+    bool signedHeatmap = false;
+    double heatmapScale = 0;  // linear error at the top of the heatmap's scale
+    std::string sideBySide;   // path or empty
+    std::string attribution;  // path or empty
+};
+
+// Pretty-printed (2-space indent) JSON text, ending with a newline.
+std::string toJsonText(const CompareResult& result, const OutputFiles& outputs = {});
+
+// Writes toJsonText atomically. Throws Error(BadInput) "cannot write PATH: reason".
+void writeJson(const CompareResult& result, const OutputFiles& outputs, const std::string& path);
+
+// Throws what writeJson would for a missing directory, before any work.
+void checkJsonPath(const std::string& path);
+
+}  // namespace shadediff::compare
