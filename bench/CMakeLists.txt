@@ -9,3 +9,8 @@ target_link_libraries(raster_bench PRIVATE shadediff::core shadediff::raster sha
                       shadediff::warnings)
 target_compile_definitions(raster_bench PRIVATE
     SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
+
+add_executable(compare_bench compare_bench.cpp)
+target_link_libraries(compare_bench PRIVATE shadediff::core shadediff::warnings)
+target_compile_definitions(compare_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
+add_dependencies(compare_bench shadediff)

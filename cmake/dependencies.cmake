@@ -19,3 +19,4 @@ endforeach()
 # Header-only libraries without (usable) CMake configs.
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+find_path(KAINJOW_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)

@@ -7,7 +7,9 @@
 #include <string>
 
 #include "src/cli/common.h"
+#include "src/cli/compare_command.h"
 #include "src/cli/render_command.h"
+#include "src/cli/run_command.h"
 #include "src/cli/scene_commands.h"
 
 namespace shadediff::cli {
@@ -21,6 +23,8 @@ std::map<CLI::App*, std::function<int()>>& handlers() {
 void registerCommands(CLI::App& app) {
     for (auto& [sub, run] : registerSceneCommands(app)) handlers()[sub] = std::move(run);
     for (auto& [sub, run] : registerRenderCommands(app)) handlers()[sub] = std::move(run);
+    for (auto& [sub, run] : registerCompareCommands(app)) handlers()[sub] = std::move(run);
+    for (auto& [sub, run] : registerRunCommands(app)) handlers()[sub] = std::move(run);
 }
 
 int runSelected(CLI::App& app) {

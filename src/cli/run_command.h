@@ -1,0 +1,11 @@
+// `shadediff run`: the main job. The reference, every raster mode and its
+// ray-traced twin, every comparison, and DIR/report.html.
+#pragma once
+
+#include "src/cli/common.h"
+
+namespace shadediff::cli {
+
+std::vector<Command> registerRunCommands(CLI::App& app);
+
+}  // namespace shadediff::cli

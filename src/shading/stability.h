@@ -1,0 +1,52 @@
+// The shading model at its extremes: named cases, evaluated by the same
+// source in float (the renderers' precision) and in double (the oracle).
+// The rasterizer evaluates the same cases in GLSL (raster/model_eval.h).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace shadediff::shading {
+
+// One evaluation of ambientTerm + shadeLight + finish at a point, with its
+// inputs in double. N is normalised the way the renderers do it
+// (safeNormalize, fallback +Z) before the model sees it.
+struct ModelCase {
+    std::string name;                           // e.g. "ns = 1e30"
+    std::string behaviour;                      // the documented behaviour, in words
+    glm::dvec3 P{0.0}, N{0, 0, 1}, V{0, 0, 1};  // world space; V unit
+    glm::dvec3 ambient{0.05};
+    // Material.
+    glm::dvec3 ka{0.2}, kd{0.6}, ks{0.4};
+    double ns = 32.0;
+    int illum = 2;
+    // Light (ShadingLight's fields).
+    int lightType = 0;  // SD_LIGHT_*
+    glm::dvec3 lightPosition{0, 0, 1}, lightDirection{0, 0, -1};
+    glm::dvec3 diffuse{1.0}, specular{1.0}, attenuation{0, 0, 1};
+    int falloff = 0;  // SD_SPOT_*
+    double cosCutoff = 0.5, cosInner = 1.0, exponent = 0.0;
+    int reflection = 1;  // SD_REFLECTION_*
+    // What the case expects of the double result (checked by tests).
+    enum class Expect { Finite, Zero, Positive } expect = Expect::Finite;
+    // Largest relative float-vs-double error the case allows, and why.
+    double floatBound = 1e-5;
+};
+
+// The named extremes of issue 7: ns, N.L, L = -V, light distance, intensity,
+// attenuation, spot cutoff/inner, denormals, unnormalised/zero normals.
+std::vector<ModelCase> extremeCases();
+
+// The cases again with a scene's materials and lights put at their extremes.
+struct Scene;
+
+glm::dvec3 evaluateDouble(const ModelCase& c);
+glm::vec3 evaluateFloat(const ModelCase& c);
+
+// max over RGB of |a - b| / max(|b|, 1e-30): 0 when both are 0; infinite
+// when `a` is not finite.
+double relativeError(glm::dvec3 a, glm::dvec3 b);
+
+}  // namespace shadediff::shading

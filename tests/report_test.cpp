@@ -1,0 +1,133 @@
+// `shadediff run` end to end: every output written, run.json consistent, and
+// report.html opened in headless Chromium: no console errors, every image
+// loaded with a size, the A/B control switching the image.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Output {
+    int code;
+    std::string text;
+};
+
+Output shell(const std::string& cmd) {
+    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf;
+    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+    const int status = pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class Report : public testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        dir_ = fs::temp_directory_path() / ("shadediff_report_" + std::to_string(getpid()));
+        fs::remove_all(dir_);
+        run_ = shell(std::string(SHADEDIFF_CLI) + " run gouraud-highlight --size 96x96 -o " +
+                     dir_.string());
+    }
+    static void TearDownTestSuite() { fs::remove_all(dir_); }
+    void SetUp() override {
+        if (run_.code == 5 && run_.text.find("cannot create") != std::string::npos)
+            GTEST_SKIP() << "no GL context: " << run_.text;
+        ASSERT_EQ(run_.code, 0) << run_.text;
+    }
+    static fs::path dir_;
+    static Output run_;
+};
+fs::path Report::dir_;
+Output Report::run_;
+
+TEST_F(Report, WritesEveryOutputAndASummary) {
+    for (const char* f : {"report.html", "run.json", "reference.exr", "reference.png"})
+        EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+    for (const char* m : {"flat", "gouraud", "phong"}) {
+        for (const std::string& f :
+             {"raster-" + std::string(m) + ".exr", "twin-" + std::string(m) + ".png",
+              std::string(m) + "-vs-reference.json", std::string(m) + "-vs-reference-heatmap.png",
+              std::string(m) + "-vs-reference-attribution.png", std::string(m) + "-vs-twin.json"})
+            EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+    }
+    EXPECT_NE(run_.text.find("report: " + (dir_ / "report.html").string()), std::string::npos)
+        << run_.text;
+    EXPECT_NE(run_.text.find("gouraud"), std::string::npos);
+    // No temporaries left behind.
+    for (const auto& e : fs::directory_iterator(dir_))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST_F(Report, GouraudMissesTheHighlightThatPhongFinds) {
+    nlohmann::json run = nlohmann::json::parse(std::ifstream(dir_ / "run.json"));
+    double interior[3] = {};
+    for (const auto& m : run["modes"]) {
+        const double e = m["vs_reference"]["masks"]["interior"]["max"]["value"].get<double>();
+        if (m["mode"] == "gouraud") interior[1] = e;
+        if (m["mode"] == "phong") interior[2] = e;
+        // The rasterizer agrees with its ray-traced twin inside triangles.
+        EXPECT_LT(m["vs_twin"]["masks"]["interior"]["max"]["value"].get<double>(), 1e-4)
+            << m["mode"];
+    }
+    // The quad is flat, so phong is exact up to float noise; gouraud loses the
+    // whole highlight: its interior error is orders of magnitude larger.
+    EXPECT_LT(interior[2], 1e-3);
+    EXPECT_GT(interior[1], 0.1);
+    EXPECT_GT(interior[1], 100.0 * interior[2]);
+}
+
+TEST_F(Report, EveryNumberInTheReportComesFromRunJson) {
+    std::ifstream in(dir_ / "report.html");
+    const std::string html((std::istreambuf_iterator<char>(in)), {});
+    nlohmann::json run = nlohmann::json::parse(std::ifstream(dir_ / "run.json"));
+    char rms[32];  // not a whole number: printed with 4 significant digits
+    std::snprintf(rms, sizeof rms, "%.4g",
+                  run["modes"][1]["vs_reference"]["error"]["rms"].get<double>());
+    EXPECT_NE(html.find(std::string("<td>") + rms + "</td>"), std::string::npos) << rms;
+    EXPECT_NE(html.find(run["modes"][1]["explanation"].get<std::string>().substr(0, 40)),
+              std::string::npos);
+    EXPECT_EQ(html.find("{{"), std::string::npos);  // no unrendered tag
+}
+
+TEST_F(Report, OpensInHeadlessChromiumWithWorkingImagesAndAbControl) {
+    if (shell("command -v chromium").code != 0) GTEST_SKIP() << "chromium is not installed";
+    const fs::path profile = dir_ / "chromium-profile";
+    const std::string flags =
+        "--headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
+        "--disable-component-update --disable-sync --disable-quic --user-data-dir=" +
+        profile.string() + " --enable-logging=stderr --v=0 --virtual-time-budget=10000 ";
+    const std::string url = "file://" + (dir_ / "report.html").string();
+    Output dom = shell("timeout 120 chromium " + flags + "--dump-dom '" + url + "#selftest'");
+    ASSERT_EQ(dom.code, 0) << dom.text.substr(0, 2000);
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(dom.text, m,
+                                  std::regex(R"(SELFTEST images=(\d+) unloaded=(\d+) ab=(\w+))")))
+        << dom.text.substr(0, 3000);
+    EXPECT_GE(std::stoi(m[1]), 15);  // 3 views + 3 maps per mode, at least
+    EXPECT_EQ(m[2], "0") << dom.text.substr(0, 3000);
+    EXPECT_EQ(m[3], "ok");
+    EXPECT_EQ(dom.text.find("Uncaught"), std::string::npos) << dom.text.substr(0, 3000);
+    EXPECT_EQ(dom.text.find(":ERROR:CONSOLE"), std::string::npos);
+    // A screenshot as a test artifact, beside the test binary.
+    fs::create_directories("artifacts");
+    const fs::path shot = fs::absolute("artifacts/report.png");
+    Output s = shell("timeout 120 chromium " + flags +
+                     "--window-size=1280,1800 --screenshot=" + shot.string() + " '" + url + "'");
+    EXPECT_EQ(s.code, 0) << s.text.substr(0, 2000);
+    EXPECT_TRUE(fs::exists(shot));
+    EXPECT_GT(fs::file_size(shot), 10000u);
+}
+
+}  // namespace
