@@ -23,9 +23,9 @@
 #include <filesystem>
 #include <memory>
 
-#include "compare/output.h"
 #include "compare/parallel.h"
 #include "src/error.h"
+#include "src/files.h"
 
 namespace shadediff::compare {
 
@@ -518,7 +518,7 @@ RgbImage renderAttributionMap(const Frame& ref, const Frame& test, const Compare
 
 void checkImagePath(const std::string& path) {
     imageFormat(path);
-    detail::checkOutputDirectory(path);
+    checkWritableLocation(path);
 }
 
 void writeImage(const RgbImage& image, const std::string& path) {
@@ -552,8 +552,8 @@ void writeImage(const RgbImage& image, const std::string& path) {
         }
     }
     if (!reason.empty()) throw Error(ExitCode::BadInput, "cannot write " + path + ": " + reason);
-    detail::checkOutputDirectory(path);
-    detail::writeFileAtomically(
+    checkWritableLocation(path);
+    writeFileAtomically(
         path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 

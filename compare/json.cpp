@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "compare/output.h"
+#include "src/files.h"
 
 namespace shadediff::compare {
 
@@ -134,11 +134,11 @@ std::string toJsonText(const CompareResult& r, const OutputFiles& outputs) {
     return doc.dump(2) + "\n";
 }
 
-void checkJsonPath(const std::string& path) { detail::checkOutputDirectory(path); }
+void checkJsonPath(const std::string& path) { checkWritableLocation(path); }
 
 void writeJson(const CompareResult& result, const OutputFiles& outputs, const std::string& path) {
-    detail::checkOutputDirectory(path);
-    detail::writeFileAtomically(path, toJsonText(result, outputs));
+    checkWritableLocation(path);
+    writeFileAtomically(path, toJsonText(result, outputs));
 }
 
 }  // namespace shadediff::compare

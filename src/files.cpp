@@ -1,5 +1,6 @@
 #include "src/files.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -64,28 +65,53 @@ bool fileExists(const std::string& path) {
     return std::filesystem::is_regular_file(path, ec);
 }
 
-void writeFileAtomically(const std::string& path, const std::string& bytes) {
+namespace {
+Error writeError(const std::string& path, const std::string& reason) {
+    return Error(ExitCode::BadInput, "cannot write " + path + ": " + reason);
+}
+}  // namespace
+
+void checkWritableLocation(const std::string& path) {
     namespace fs = std::filesystem;
-    static std::atomic<unsigned> counter{0};
-    const fs::path target(path);
-    const fs::path tmp =
-        target.parent_path() / ("." + target.filename().string() + ".tmp-" +
-                                std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    auto fail = [&](const std::string& why) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw Error(ExitCode::BadInput, "cannot write " + path + ": " + why);
-    };
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) fail(std::strerror(errno));
-        out.write(bytes.data(), std::streamsize(bytes.size()));
-        out.flush();
-        if (!out) fail("write error");
-    }
     std::error_code ec;
-    fs::rename(tmp, target, ec);
-    if (ec) fail(ec.message());
+    fs::path dir = fs::path(path).parent_path();
+    if (dir.empty()) dir = ".";
+    if (!fs::is_directory(dir, ec)) throw writeError(path, "no such directory " + dir.string());
+    if (fs::is_directory(path, ec)) throw writeError(path, "is a directory");
+}
+
+void writeFileAtomically(const std::string& path, std::string_view bytes) {
+    namespace fs = std::filesystem;
+    static std::atomic<unsigned long> counter{0};
+    const fs::path target(path);
+    // Hidden, unique within and across processes, keeping the extension.
+    const fs::path tmp = target.parent_path() /
+                         ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) +
+                          "-" + std::to_string(counter++) + target.extension().string());
+    // O_EXCL: never truncate a file that is not ours.
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) throw writeError(path, std::strerror(errno));
+    std::string reason;
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            reason = n < 0 ? std::strerror(errno) : "write made no progress";
+            break;
+        }
+        done += std::size_t(n);
+    }
+    if (::close(fd) != 0 && reason.empty()) reason = std::strerror(errno);
+    std::error_code ec;
+    if (reason.empty()) {
+        fs::rename(tmp, target, ec);
+        if (ec) reason = ec.message();
+    }
+    if (!reason.empty()) {
+        fs::remove(tmp, ec);
+        throw writeError(path, reason);
+    }
 }
 
 std::string resolveRelative(const std::string& baseFile, const std::string& relative) {

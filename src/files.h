@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace shadediff {
@@ -18,10 +19,15 @@ bool isBuiltinPath(const std::string& path);
 std::string readFile(const std::string& path);
 bool fileExists(const std::string& path);
 
-// Writes `bytes` to `path` atomically: a temporary beside it, then a rename.
-// On failure nothing is left and an existing file is untouched; throws
+// Writes `bytes` to `path` atomically: a temporary ".NAME.tmp-PID-N.EXT"
+// beside it (created with O_EXCL, every write checked), then a rename. On
+// failure nothing is left and an existing file is untouched; throws
 // Error(BadInput) "cannot write PATH: reason".
-void writeFileAtomically(const std::string& path, const std::string& bytes);
+void writeFileAtomically(const std::string& path, std::string_view bytes);
+
+// Throws what writeFileAtomically would for a missing directory or a
+// directory in the way, before any work is done.
+void checkWritableLocation(const std::string& path);
 
 // `relative` as seen from the folder holding `baseFile` (absolute paths and
 // "builtin:" paths are returned as they are). The result is normalised.

@@ -19,7 +19,6 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cctype>
 #include <cerrno>
@@ -32,11 +31,11 @@
 #include <new>
 #include <string_view>
 
-#include <fcntl.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
 #include "src/error.h"
+#include "src/files.h"
 
 namespace shadediff {
 
@@ -148,42 +147,12 @@ void checkFrame(const Frame& frame, const std::string& path) {
         throw writeError(path, "invalid frame: a pixel plane does not have width*height entries");
 }
 
-// Deletes the file at `path` when destroyed, unless release()d.
-class TemporaryFile {
-public:
-    explicit TemporaryFile(fs::path path) : path_(std::move(path)) {}
-    TemporaryFile(const TemporaryFile&) = delete;
-    TemporaryFile& operator=(const TemporaryFile&) = delete;
-    ~TemporaryFile() {
-        if (armed_) {
-            std::error_code ignored;
-            fs::remove(path_, ignored);
-        }
-    }
-    const fs::path& path() const { return path_; }
-    void release() { armed_ = false; }
-
-private:
-    fs::path path_;
-    bool armed_ = true;
-};
-
-// ".NAME.tmp-PID-COUNTER.EXT" beside `target`: hidden, unique within and
-// across processes, and keeping the extension.
-fs::path temporaryPathFor(const fs::path& target, const std::string& extension) {
-    static std::atomic<unsigned long> counter{0};
-    const std::string name = "." + target.filename().string() + ".tmp-" +
-                             std::to_string(::getpid()) + "-" + std::to_string(counter++) +
-                             extension;
-    return target.parent_path() / name;
-}
-
 // Encodes `pixels` (interleaved, in the spec's per-channel native formats) as
 // a file of the format named by `extension`, in memory. Returns the empty
 // string or OIIO's reason for the failure.
 //
 // In memory because OIIO 2.4's PNG writer ignores failed writes (a full disk
-// gives a truncated file and success); the bytes are written by writeAll.
+// gives a truncated file and success); writeFileAtomically checks every write.
 std::string encodeImage(const std::string& extension, const ImageSpec& spec, const void* pixels,
                         std::vector<unsigned char>& encoded) {
     OIIO::Filesystem::IOVecOutput memory(encoded);  // outlives `out`
@@ -198,24 +167,6 @@ std::string encodeImage(const std::string& extension, const ImageSpec& spec, con
     // writer's "failed TIFFWriteCustomDirectory() of the Exif data".
     const std::string reason = out->geterror();
     return ok ? std::string() : oneLine(reason);
-}
-
-// Writes all of `bytes` to the open file `fd` and closes it. Returns the
-// empty string or the reason for the failure.
-std::string writeAll(int fd, const std::vector<unsigned char>& bytes) {
-    std::size_t done = 0;
-    std::string reason;
-    while (done < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            reason = n < 0 ? std::strerror(errno) : "write made no progress";
-            break;
-        }
-        done += std::size_t(n);
-    }
-    if (::close(fd) != 0 && reason.empty()) reason = std::strerror(errno);
-    return reason;
 }
 
 // The EXR channels: R G B A, then each AOV present. Every channel is 4 bytes
@@ -269,11 +220,7 @@ const OutputFormat& outputFormat(const std::string& path) {
 
 void checkOutputPath(const std::string& path) {
     outputFormat(path);
-    std::error_code ec;
-    fs::path dir = fs::path(path).parent_path();
-    if (dir.empty()) dir = ".";
-    if (!fs::is_directory(dir, ec)) throw writeError(path, "no such directory " + dir.string());
-    if (fs::is_directory(path, ec)) throw writeError(path, "is a directory");
+    checkWritableLocation(path);
 }
 
 void writeFrame(const Frame& frame, const std::string& path) {
@@ -317,17 +264,8 @@ void writeFrame(const Frame& frame, const std::string& path) {
     const std::string reason = encodeImage(extension, spec, pixels, encoded);
     if (!reason.empty()) throw writeError(path, reason);
 
-    const fs::path tmp = temporaryPathFor(fs::path(path), extension);
-    // O_EXCL: never truncate a file that is not ours.
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0) throw writeError(path, std::strerror(errno));
-    TemporaryFile temporary(tmp);  // from here on removed on any failure
-    const std::string writeFailure = writeAll(fd, encoded);
-    if (!writeFailure.empty()) throw writeError(path, writeFailure);
-    std::error_code ec;
-    fs::rename(tmp, fs::path(path), ec);
-    if (ec) throw writeError(path, ec.message());
-    temporary.release();
+    writeFileAtomically(
+        path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 namespace {
