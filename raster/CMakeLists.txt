@@ -22,7 +22,8 @@ find_library(EGL_LIBRARY EGL REQUIRED)
 find_path(EGL_INCLUDE_DIR EGL/egl.h REQUIRED)
 
 add_library(shadediff_raster STATIC
-    gl_context.cpp osmesa_context.cpp egl_context.cpp gl_check.cpp program.cpp rasterizer.cpp)
+    gl_context.cpp osmesa_context.cpp egl_context.cpp gl_check.cpp program.cpp rasterizer.cpp
+    model_eval.cpp)
 add_library(shadediff::raster ALIAS shadediff_raster)
 target_include_directories(shadediff_raster SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR} ${EGL_INCLUDE_DIR})
 target_link_libraries(shadediff_raster

@@ -85,8 +85,9 @@ TEST(Cli, HelpListsOnlyCommandsThatExist) {
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("scenes"), std::string::npos);
     EXPECT_NE(r.out.find("check"), std::string::npos);
-    for (const char* future : {"sweep", "stability"})
-        EXPECT_EQ(r.out.find(future), std::string::npos) << future;
+    for (const char* command : {"render", "compare", "run", "stability"})
+        EXPECT_NE(r.out.find(command), std::string::npos) << command;
+    EXPECT_EQ(r.out.find("sweep"), std::string::npos);  // not built yet (issue 6)
 }
 
 }  // namespace
@@ -167,6 +168,24 @@ TEST(CliRender, NoGlContextIsExit5NamingTheBackend) {
     EXPECT_EQ(WEXITSTATUS(status), 5) << out;
     EXPECT_EQ(out.rfind("shadediff: raster: cannot create an EGL context: ", 0), 0u) << out;
     EXPECT_FALSE(std::filesystem::exists("/tmp/shadediff_noctx.png"));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliStability, PrintsTheTableAndWritesJson) {
+    const std::filesystem::path json =
+        std::filesystem::temp_directory_path() /
+        ("shadediff_stability_" + std::to_string(getpid()) + ".json");
+    CliRun r = run("stability teapot --json " + json.string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    for (const char* row : {"ns = 0", "ns = 1e+30", "N.L = -1e-8", "L = -V (Blinn)", "d = 1e-20",
+                            "spot inner = outer", "zero-length N", "porcelain / light 2"})
+        EXPECT_NE(r.out.find(row), std::string::npos) << row;
+    EXPECT_EQ(r.out.find(" YES "), std::string::npos) << "a NaN or Inf in the table\n" << r.out;
+    EXPECT_TRUE(std::filesystem::exists(json));
+    std::filesystem::remove(json);
 }
 
 }  // namespace

@@ -39,14 +39,20 @@ struct ModelCase {
 // attenuation, spot cutoff/inner, denormals, unnormalised/zero normals.
 std::vector<ModelCase> extremeCases();
 
-// The cases again with a scene's materials and lights put at their extremes.
-struct Scene;
+// For a scene: each (material, light) pair at nominal distance, at grazing
+// incidence (N.L = 1e-8) and with the light almost on the surface (d = 1e-20).
+std::vector<ModelCase> sceneCases(const std::vector<glm::dvec3>& kd,
+                                  const std::vector<glm::dvec3>& ks, const std::vector<double>& ns,
+                                  const std::vector<int>& illum,
+                                  const std::vector<std::string>& materialNames,
+                                  const std::vector<ModelCase>& lights);
 
 glm::dvec3 evaluateDouble(const ModelCase& c);
 glm::vec3 evaluateFloat(const ModelCase& c);
 
-// max over RGB of |a - b| / max(|b|, 1e-30): 0 when both are 0; infinite
-// when `a` is not finite.
+// max over RGB of |a - b| / max(|b|, 1e-6): relative where the reference is
+// above 1e-6, absolute below (a lobe of 1e-151 that float flushes to 0 is
+// not an error anyone can see); infinite when `a` is not finite.
 double relativeError(glm::dvec3 a, glm::dvec3 b);
 
 }  // namespace shadediff::shading

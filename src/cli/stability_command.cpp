@@ -1,0 +1,139 @@
+#include "src/cli/stability_command.h"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "raster/model_eval.h"
+#include "src/error.h"
+#include "src/files.h"
+#include "src/shading/model.h"
+#include "src/shading/stability.h"
+
+namespace shadediff::cli {
+namespace {
+
+struct StabilityArgs {
+    std::string scene;
+    std::string json;
+    std::string backend = "osmesa";
+};
+
+bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// The scene's materials and lights as stability cases (sceneCases' inputs).
+std::vector<shading::ModelCase> casesForScene(const Scene& scene) {
+    std::vector<glm::dvec3> kd, ks;
+    std::vector<double> ns;
+    std::vector<int> illum;
+    std::vector<std::string> names;
+    for (const Material& m : scene.materials) {
+        kd.emplace_back(m.kd);
+        ks.emplace_back(m.ks);
+        ns.push_back(m.ns);
+        illum.push_back(m.illum);
+        names.push_back(m.name);
+    }
+    std::vector<shading::ModelCase> lights;
+    for (const Light& light : scene.lights) {
+        const auto l = shading::toShadingLight<shading::f64::ShadingLight>(light);
+        shading::ModelCase c;
+        c.lightType = l.type;
+        c.lightPosition = l.position;
+        c.lightDirection = l.direction;
+        c.diffuse = l.diffuse;
+        c.specular = l.specular;
+        c.attenuation = l.attenuation;
+        c.falloff = l.falloff;
+        c.cosCutoff = l.cosCutoff;
+        c.cosInner = l.cosInner;
+        c.exponent = l.exponent;
+        c.reflection = shading::reflectionId(scene.render.reflection);
+        c.ambient = glm::dvec3(scene.ambient);
+        lights.push_back(c);
+    }
+    return shading::sceneCases(kd, ks, ns, illum, names, lights);
+}
+
+int stability(const StabilityArgs& a) {
+    if (!a.json.empty()) checkWritableLocation(a.json);
+    std::vector<shading::ModelCase> cases = shading::extremeCases();
+    if (!a.scene.empty()) {
+        Scene scene = loadSceneArgument(a.scene);
+        for (shading::ModelCase& c : casesForScene(scene)) cases.push_back(std::move(c));
+    }
+    std::vector<glm::vec3> glsl;
+    std::string glslNote;
+    try {
+        glsl = raster::evaluateCasesGlsl(
+            cases, a.backend == "egl" ? raster::Backend::Egl : raster::Backend::OSMesa);
+    } catch (const Error& e) {
+        glslNote = e.what();  // the C++ columns still stand; the table says why GLSL is missing
+    }
+    nlohmann::json rows = nlohmann::json::array();
+    std::printf("%-36s %12s %12s %8s  %s\n", "case", "float/double", "GLSL/double", "NaN/Inf",
+                "documented behaviour");
+    int findings = 0;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        const shading::ModelCase& c = cases[i];
+        const glm::dvec3 d = shading::evaluateDouble(c);
+        const glm::dvec3 f(shading::evaluateFloat(c));
+        const double ef = shading::relativeError(f, d);
+        const bool haveGlsl = i < glsl.size();
+        const glm::dvec3 g = haveGlsl ? glm::dvec3(glsl[i]) : glm::dvec3(0.0);
+        const double eg = haveGlsl ? shading::relativeError(g, d) : 0.0;
+        const bool nonFinite = !finite(d) || !finite(f) || (haveGlsl && !finite(g));
+        // GLSL beyond float rounding: more than the case's float bound and
+        // more than 10x what C++ float gets on the same inputs.
+        const bool finding = haveGlsl && eg > std::max(c.floatBound, 10.0 * ef);
+        findings += finding;
+        char fcol[32], gcol[32];
+        std::snprintf(fcol, sizeof fcol, "%.3g", ef);
+        std::snprintf(gcol, sizeof gcol, haveGlsl ? "%.3g%s" : "n/a", eg, finding ? " *" : "");
+        std::printf("%-36s %12s %12s %8s  %s\n", c.name.c_str(), fcol, gcol,
+                    nonFinite ? "YES" : "no", c.behaviour.c_str());
+        rows.push_back({{"case", c.name},
+                        {"behaviour", c.behaviour},
+                        {"double", {d.x, d.y, d.z}},
+                        {"float", {f.x, f.y, f.z}},
+                        {"glsl", haveGlsl ? nlohmann::json{g.x, g.y, g.z} : nlohmann::json()},
+                        {"float_vs_double", ef},
+                        {"glsl_vs_double", haveGlsl ? nlohmann::json(eg) : nlohmann::json()},
+                        {"float_bound", c.floatBound},
+                        {"non_finite", nonFinite},
+                        {"glsl_beyond_float_rounding", finding}});
+    }
+    std::printf("\nerrors: max over RGB of |x - double| / max(|double|, 1e-6)\n");
+    if (findings)
+        std::printf(
+            "* %d case(s) where the GLSL implementation differs from double by more than "
+            "float rounding (see the column)\n",
+            findings);
+    if (!glslNote.empty()) std::printf("GLSL column missing: %s\n", glslNote.c_str());
+    if (!a.json.empty()) {
+        nlohmann::json doc = {{"schema", "shadediff-stability/1"},
+                              {"glsl_available", glslNote.empty()},
+                              {"glsl_error", glslNote},
+                              {"cases", rows}};
+        writeFileAtomically(a.json, doc.dump(2) + "\n");
+    }
+    return 0;
+}
+
+}  // namespace
+
+std::vector<Command> registerStabilityCommands(CLI::App& app) {
+    auto a = std::make_shared<StabilityArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "stability", "The shading model at its extremes in float, double and GLSL, as a table");
+    cmd->add_option("SCENE", a->scene, "Also the scene's materials and lights at their extremes");
+    cmd->add_option("--json", a->json, "Write the table as JSON");
+    cmd->add_option("--gl-backend", a->backend, "GL context for the GLSL column")
+        ->check(CLI::IsMember({"osmesa", "egl"}))
+        ->default_str("osmesa");
+    return {{cmd, [a] { return stability(*a); }}};
+}
+
+}  // namespace shadediff::cli

@@ -1,0 +1,101 @@
+// The shading model at its extremes (shadediff stability's cases): never NaN
+// or Inf, float within each case's stated bound of double, the documented
+// behaviour holds in every precision, GLSL included.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "raster/model_eval.h"
+#include "src/files.h"
+#include "src/scene_loader.h"
+#include "src/shading/stability.h"
+
+namespace shadediff::shading {
+namespace {
+
+bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+void expectBehaviour(const ModelCase& c, glm::dvec3 v, const char* precision) {
+    SCOPED_TRACE(std::string(precision) + ": " + c.name);
+    EXPECT_TRUE(finite(v)) << v.x << " " << v.y << " " << v.z;
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_GE(v[i], 0.0);
+        if (c.expect == ModelCase::Expect::Zero) {
+            EXPECT_EQ(v[i], 0.0);
+        }
+        if (c.expect == ModelCase::Expect::Positive) {
+            EXPECT_GT(v[i], 0.0);
+        }
+    }
+}
+
+TEST(Stability, EveryCaseIsFiniteAndBehavesAsDocumented) {
+    const std::vector<ModelCase> cases = extremeCases();
+    ASSERT_GE(cases.size(), 25u);
+    for (const ModelCase& c : cases) {
+        const glm::dvec3 d = evaluateDouble(c);
+        const glm::dvec3 f(evaluateFloat(c));
+        expectBehaviour(c, d, "double");
+        expectBehaviour(c, f, "float");
+        EXPECT_LE(relativeError(f, d), c.floatBound) << c.name;
+    }
+}
+
+TEST(Stability, GlslAgreesInBehaviourAndStaysFinite) {
+    const std::vector<ModelCase> cases = extremeCases();
+    std::vector<glm::vec3> glsl;
+    try {
+        glsl = raster::evaluateCasesGlsl(cases, raster::Backend::OSMesa);
+    } catch (const Error& e) {
+        GTEST_SKIP() << "no GL context: " << e.what();
+    }
+    ASSERT_EQ(glsl.size(), cases.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        expectBehaviour(cases[i], glm::dvec3(glsl[i]), "glsl");
+        const double e = relativeError(glm::dvec3(glsl[i]), evaluateDouble(cases[i]));
+        worst = std::max(worst, e / std::max(cases[i].floatBound, 1e-5));
+        // llvmpipe's pow is exp2(ns log2 x) in float: measured 2026-12-13 within
+        // 3x of C++ float's error on every case; allow 10x before calling it a bug.
+        EXPECT_LE(e, 10.0 * std::max(cases[i].floatBound, 1e-5)) << cases[i].name;
+    }
+    RecordProperty("worst_glsl_over_bound", std::to_string(worst));
+}
+
+TEST(Stability, EveryBuiltinScenesMaterialsAndLightsAtTheirExtremes) {
+    for (const BuiltinScene& b : builtinScenes()) {
+        Scene s = loadScene(b.path);
+        std::vector<glm::dvec3> kd, ks;
+        std::vector<double> ns;
+        std::vector<int> illum;
+        std::vector<std::string> names;
+        for (const Material& m : s.materials) {
+            kd.emplace_back(m.kd);
+            ks.emplace_back(m.ks);
+            ns.push_back(m.ns);
+            illum.push_back(m.illum);
+            names.push_back(m.name);
+        }
+        std::vector<ModelCase> lights;
+        for (const Light& l : s.lights) {
+            ModelCase c;
+            c.lightType = l.type == LightType::Point ? 0 : l.type == LightType::Directional ? 1 : 2;
+            c.lightPosition = l.position;
+            c.lightDirection = l.direction;
+            c.diffuse = l.diffuse;
+            c.specular = l.specular;
+            c.attenuation = l.attenuation;
+            c.cosCutoff = std::cos(glm::radians(double(l.cutoffDeg)));
+            lights.push_back(c);
+        }
+        for (const ModelCase& c : sceneCases(kd, ks, ns, illum, names, lights)) {
+            SCOPED_TRACE(b.name + ": " + c.name);
+            EXPECT_TRUE(finite(evaluateDouble(c)));
+            EXPECT_TRUE(finite(glm::dvec3(evaluateFloat(c))));
+            EXPECT_LE(relativeError(glm::dvec3(evaluateFloat(c)), evaluateDouble(c)), c.floatBound);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace shadediff::shading
