@@ -162,8 +162,22 @@ int main(int argc, char** argv) {
                 readback.push_back(r.timings().readbackSeconds);
             }
         }
+        // The same renderer drawing colour only (Options::aovs = false).
+        std::vector<double> colourOnly;
+        {
+            shadediff::raster::Options o = options;
+            o.aovs = false;
+            shadediff::raster::Rasterizer r(scene, o);
+            shadediff::Frame frame;
+            for (int i = 0; i < kWarmup + kFrames; ++i) {
+                r.draw(frame);
+                if (i >= kWarmup)
+                    colourOnly.push_back(r.timings().drawSeconds + r.timings().readbackSeconds);
+            }
+        }
         fs::remove_all(cache);
         const BareResult bare = bareLoop(scene);
+        const double colour = shadediff::bench::median(colourOnly);
         const double ours = shadediff::bench::median(draw) + shadediff::bench::median(readback);
         const char* lp = std::getenv("LP_NUM_THREADS");
         std::printf("raster: stanford-bunny %zu triangles, %dx%d, phong shading, one point light\n",
@@ -184,11 +198,14 @@ int main(int argc, char** argv) {
             "  bare loop (draw + glFinish + float readback): %.1f ms, setup %.1f ms -> ratio "
             "ours/bare %.2f\n",
             1e3 * bare.frame, 1e3 * bare.setup, ours / bare.frame);
+        std::printf("  colour only (Options::aovs = false): %.1f ms -> ratio ours/bare %.2f\n",
+                    1e3 * colour, colour / bare.frame);
         std::printf(
-            "{\"benchmark\": \"raster_bunny_1024\", \"frame_ms\": %.2f, \"draw_ms\": %.2f, "
+            "{\"benchmark\": \"raster_bunny_1024\", \"colour_only_ms\": %.2f, "
+            "\"colour_only_ratio_vs_bare\": %.3f, \"frame_ms\": %.2f, \"draw_ms\": %.2f, "
             "\"readback_ms\": %.2f, \"bare_frame_ms\": %.2f, \"ratio_vs_bare\": %.3f, "
             "\"setup_cold_ms\": %.1f, \"setup_warm_ms\": %.1f, \"lp_num_threads\": \"%s\"}\n",
-            1e3 * ours, 1e3 * shadediff::bench::median(draw),
+            1e3 * colour, colour / bare.frame, 1e3 * ours, 1e3 * shadediff::bench::median(draw),
             1e3 * shadediff::bench::median(readback), 1e3 * bare.frame, ours / bare.frame,
             1e3 * cold, 1e3 * warm, lp ? lp : "default");
     } catch (const shadediff::Error& e) {

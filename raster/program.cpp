@@ -17,6 +17,15 @@
 #include "src/shading/model.h"
 
 namespace shadediff::raster {
+namespace {}  // namespace
+
+bool singleMaterialObjects(const Scene& scene) {
+    for (const Object& o : scene.objects)
+        for (std::uint32_t m : o.mesh.materials)
+            if (m != o.mesh.materials.front()) return false;
+    return true;
+}
+
 namespace {
 
 // A float as GLSL source that reads back to the same bits (9 significant digits).
@@ -58,6 +67,12 @@ std::string commonSource(const Scene& scene, const RenderSettings& settings, boo
       << (settings.reflection == Reflection::Phong ? "SD_REFLECTION_PHONG" : "SD_REFLECTION_BLINN")
       << ";\n";
     if (!shadeHere) return s.str();
+    // Where every object has one material, it is a per-draw uniform: no
+    // per-fragment lookup by gl_PrimitiveID (2 ms a frame on the bunny).
+    s << (singleMaterialObjects(scene)
+              ? "#define SD_TRIANGLE_MATERIAL(primitive) u_objectMaterial\n"
+              : "#define SD_TRIANGLE_MATERIAL(primitive) "
+                "sd_triangleMaterial[u_triangleBase + uint(primitive)]\n");
     const std::size_t n = scene.lights.size();
     s << "const int SD_LIGHT_COUNT = " << n << ";\n";
     // Each light's parameters are compile-time constants too: the compiler
@@ -69,6 +84,7 @@ struct MaterialRecord { vec4 ka; vec4 kd; vec4 ks; vec4 nsIllum; };
 layout(std430, binding = 0) readonly buffer Materials { MaterialRecord sd_materials[]; };
 layout(std430, binding = 1) readonly buffer TriangleMaterials { uint sd_triangleMaterial[]; };
 uniform uint u_triangleBase;
+uniform uint u_objectMaterial;
 ShadingMaterial sdMaterial(uint index) {
     MaterialRecord r = sd_materials[index];
     ShadingMaterial m;
@@ -185,7 +201,7 @@ void main() {
     vec3 a = g_position[0], b = g_position[1], c = g_position[2];
     vec3 centre = (a + b + c) / 3.0;  // ("centroid" is a GLSL keyword)
     vec3 n = safeNormalize(cross(b - a, c - a), vec3(0.0, 1.0, 0.0));
-    ShadingMaterial m = sdMaterial(sd_triangleMaterial[u_triangleBase + uint(gl_PrimitiveIDIn)]);
+    ShadingMaterial m = sdMaterial(SD_TRIANGLE_MATERIAL(gl_PrimitiveIDIn));
     vec3 front = sdShade(centre, facingNormal(n, false, SD_TWO_SIDED), m);
     vec3 back = sdShade(centre, facingNormal(n, true, SD_TWO_SIDED), m);
     for (int i = 0; i < 3; ++i) {
@@ -254,7 +270,7 @@ in vec3 v_normal;
 void main() {
     vec3 face = safeNormalize(cross(dFdx(v_position), dFdy(v_position)), vec3(0.0, 1.0, 0.0));
     vec3 N = facingNormal(safeNormalize(v_normal, face), !gl_FrontFacing, SD_TWO_SIDED);
-    ShadingMaterial m = sdMaterial(sd_triangleMaterial[u_triangleBase + uint(gl_PrimitiveID)]);
+    ShadingMaterial m = sdMaterial(SD_TRIANGLE_MATERIAL(gl_PrimitiveID));
     o_colour = vec4(sdShade(v_position, N, m), 1.0);
     sdWriteAovs(v_position, N);
 }

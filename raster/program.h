@@ -20,11 +20,16 @@ struct ProgramSource {
 // Vertex attributes: 0 position (world), 1 normal (world), 2 material (uint).
 // Storage buffers: 0 materials, 1 per-triangle material index (all objects,
 // uniform u_triangleBase offsets into it). Uniforms: u_clipFromWorld,
-// u_viewFromWorld, u_eye, u_ambient, u_lights[], u_objectId, u_triangleBase.
+// u_viewFromWorld, u_eye, u_ambient, u_objectId, u_triangleBase,
+// u_objectMaterial (lights are compile-time constants).
 // Fragment outputs: 0 colour (RGBA32F), 1 object and primitive id (RG32UI),
 // 2 shading normal and eye-space depth (RGBA32F: xyz, w). Three targets, not
 // five: llvmpipe's cost per frame grows with the bytes cleared and written.
 ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings);
+
+// True when each object's triangles all share one material: the program then
+// takes it from the uniform u_objectMaterial instead of a per-triangle lookup.
+bool singleMaterialObjects(const Scene& scene);
 
 struct LinkedProgram {
     unsigned id = 0;         // GL program object

@@ -184,7 +184,8 @@ struct Rasterizer::Impl {
                                                   GL_RGBA32F};
         glCreateFramebuffers(1, &aovTarget.fbo);
         GLenum drawBuffers[kAttachmentCount];
-        for (int a = 0; a < kAttachmentCount; ++a) {
+        const int attachments = options.aovs ? kAttachmentCount : 1;
+        for (int a = 0; a < attachments; ++a) {
             aovTarget.textures.push_back(makeTexture(formats[a], width, height, 1));
             glNamedFramebufferTexture(aovTarget.fbo, GL_COLOR_ATTACHMENT0 + a,
                                       aovTarget.textures[a], 0);
@@ -192,7 +193,7 @@ struct Rasterizer::Impl {
         }
         aovTarget.textures.push_back(makeTexture(GL_DEPTH_COMPONENT32F, width, height, 1));
         glNamedFramebufferTexture(aovTarget.fbo, GL_DEPTH_ATTACHMENT, aovTarget.textures.back(), 0);
-        glNamedFramebufferDrawBuffers(aovTarget.fbo, kAttachmentCount, drawBuffers);
+        glNamedFramebufferDrawBuffers(aovTarget.fbo, attachments, drawBuffers);
         checkComplete(aovTarget.fbo, "AOV");
         if (requested > 1) {
             glCreateFramebuffers(1, &msaaTarget.fbo);
@@ -237,10 +238,13 @@ struct Rasterizer::Impl {
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, triangleMaterialBuffer);
         const GLint objectLoc = glGetUniformLocation(program.id, "u_objectId");
         const GLint baseLoc = glGetUniformLocation(program.id, "u_triangleBase");
+        const GLint materialLoc = glGetUniformLocation(program.id, "u_objectMaterial");
         for (std::size_t i = 0; i < meshes.size(); ++i) {
             if (meshes[i].indexCount == 0) continue;
             glProgramUniform1ui(program.id, objectLoc, GLuint(i));
             glProgramUniform1ui(program.id, baseLoc, meshes[i].triangleBase);
+            const std::vector<std::uint32_t>& mats = scene.objects[i].mesh.materials;
+            glProgramUniform1ui(program.id, materialLoc, mats.empty() ? 0u : mats.front());
             glBindVertexArray(meshes[i].vao);
             glDrawElements(GL_TRIANGLES, meshes[i].indexCount, GL_UNSIGNED_INT, nullptr);
         }
@@ -341,19 +345,24 @@ void Rasterizer::draw(Frame& frame) {
                                r.width, r.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
         glCheck("glBlitNamedFramebuffer (MSAA resolve)");
     }
-    r.drawScene(r.aovTarget.fbo, true);
+    r.drawScene(r.aovTarget.fbo, r.options.aovs);
     glFinish();
     timings_.drawSeconds = secondsSince(start);
 
     start = Clock::now();
-    if (frame.width != r.width || frame.height != r.height || !frame.hasIds() ||
-        !frame.hasDepth() || !frame.hasNormal()) {
+    const bool aovs = r.options.aovs;
+    if (frame.width != r.width || frame.height != r.height || frame.hasIds() != aovs ||
+        frame.hasDepth() != aovs || frame.hasNormal() != aovs) {
         frame = Frame(r.width, r.height);
-        frame.allocateAovs();
+        if (aovs) frame.allocateAovs();
     }
     const GLuint colourFbo = r.resolveTarget.fbo ? r.resolveTarget.fbo : r.aovTarget.fbo;
     static_assert(sizeof(glm::vec4) == 4 * sizeof(float), "rgba is read as packed floats");
     r.readFlipped(colourFbo, kColour, GL_RGBA, GL_FLOAT, 4, &frame.rgba[0].x);
+    if (!aovs) {
+        timings_.readbackSeconds = secondsSince(start);
+        return;
+    }
     r.readFlipped(r.aovTarget.fbo, kObject, GL_RED_INTEGER, GL_UNSIGNED_INT, 1,
                   frame.objectId.data());
     r.readFlipped(r.aovTarget.fbo, kPrimitive, GL_RED_INTEGER, GL_UNSIGNED_INT, 1,

@@ -28,6 +28,9 @@ struct Options {
     // default ($SHADEDIFF_CACHE_DIR, else $XDG_CACHE_HOME/shadediff, else
     // ~/.cache/shadediff); "none": no cache.
     std::string programCache;
+    // false: colour only, no AOV targets, cleared, written or read back (for
+    // timing and sweeps, where only the image is compared).
+    bool aovs = true;
 };
 
 struct Timings {
