@@ -6,6 +6,7 @@
 
 #include "raster/gl_check.h"
 #include "raster/gl_context.h"
+#include "raster/program.h"
 #include "src/error.h"
 #include "src/shading/model.h"
 
@@ -71,21 +72,9 @@ std::vector<glm::vec3> evaluateCasesGlsl(const std::vector<shading::ModelCase>& 
         records.insert(records.end(), {float(c.falloff), float(c.cosCutoff), float(c.cosInner),
                                        float(c.exponent)});
     }
-    const std::string source = "#version 450 core\n#define Real float\n#define Vec3 vec3\n" +
-                               shading::modelSource() + kCompute;
-    GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
-    const char* text = source.c_str();
-    glShaderSource(shader, 1, &text, nullptr);
-    glCompileShader(shader);
-    GLint ok = GL_FALSE;
-    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[2048] = {};
-        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-        glDeleteShader(shader);
-        throw Error(ExitCode::RenderFailure,
-                    std::string("raster: compute shader failed to compile:\n") + log);
-    }
+    const std::string source =
+        "#define Real float\n#define Vec3 vec3\n" + shading::modelSource() + kCompute;
+    const GLuint shader = compileShader(GL_COMPUTE_SHADER, source, "compute");
     GLuint program = glCreateProgram();
     glAttachShader(program, shader);
     glLinkProgram(program);

@@ -17,7 +17,6 @@
 #include "src/shading/model.h"
 
 namespace shadediff::raster {
-namespace {}  // namespace
 
 bool singleMaterialObjects(const Scene& scene) {
     for (const Object& o : scene.objects)
@@ -148,7 +147,9 @@ std::string offendingLine(const std::string& log, const std::string& source) {
     return "";
 }
 
-unsigned compileStage(GLenum stage, const std::string& body, const char* name) {
+}  // namespace
+
+unsigned compileShader(unsigned stage, const std::string& body, const char* name) {
     const std::string source = "#version 450 core\n" + body;
     GLuint shader = glCreateShader(stage);
     const char* text = source.c_str();
@@ -169,8 +170,6 @@ unsigned compileStage(GLenum stage, const std::string& body, const char* name) {
     }
     return shader;
 }
-
-}  // namespace
 
 ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings) {
     ProgramSource p;
@@ -321,10 +320,10 @@ LinkedProgram buildProgram(const ProgramSource& source, const std::string& cache
         }
     }
     std::vector<unsigned> shaders;
-    shaders.push_back(compileStage(GL_VERTEX_SHADER, source.vertex, "vertex"));
+    shaders.push_back(compileShader(GL_VERTEX_SHADER, source.vertex, "vertex"));
     if (!source.geometry.empty())
-        shaders.push_back(compileStage(GL_GEOMETRY_SHADER, source.geometry, "geometry"));
-    shaders.push_back(compileStage(GL_FRAGMENT_SHADER, source.fragment, "fragment"));
+        shaders.push_back(compileShader(GL_GEOMETRY_SHADER, source.geometry, "geometry"));
+    shaders.push_back(compileShader(GL_FRAGMENT_SHADER, source.fragment, "fragment"));
     for (unsigned s : shaders) glAttachShader(out.id, s);
     glProgramParameteri(out.id, GL_PROGRAM_BINARY_RETRIEVABLE_HINT, GL_TRUE);
     glLinkProgram(out.id);

@@ -41,6 +41,11 @@ struct LinkedProgram {
 // Error(RenderFailure) with the info log and the offending generated line.
 LinkedProgram buildProgram(const ProgramSource& source, const std::string& cacheDir);
 
+// Compiles one stage ("#version 450 core" is prepended to `body`). Throws
+// Error(RenderFailure) with the info log and the offending generated line;
+// `name` ("vertex", "compute", ...) names the stage in the message.
+unsigned compileShader(unsigned stage, const std::string& body, const char* name);
+
 // The program cache folder for Options::programCache (see rasterizer.h).
 std::string programCacheDir(const std::string& option);
 

@@ -65,30 +65,10 @@ TEST(Stability, GlslAgreesInBehaviourAndStaysFinite) {
 TEST(Stability, EveryBuiltinScenesMaterialsAndLightsAtTheirExtremes) {
     for (const BuiltinScene& b : builtinScenes()) {
         Scene s = loadScene(b.path);
-        std::vector<glm::dvec3> kd, ks;
-        std::vector<double> ns;
-        std::vector<int> illum;
-        std::vector<std::string> names;
-        for (const Material& m : s.materials) {
-            kd.emplace_back(m.kd);
-            ks.emplace_back(m.ks);
-            ns.push_back(m.ns);
-            illum.push_back(m.illum);
-            names.push_back(m.name);
-        }
-        std::vector<ModelCase> lights;
-        for (const Light& l : s.lights) {
-            ModelCase c;
-            c.lightType = l.type == LightType::Point ? 0 : l.type == LightType::Directional ? 1 : 2;
-            c.lightPosition = l.position;
-            c.lightDirection = l.direction;
-            c.diffuse = l.diffuse;
-            c.specular = l.specular;
-            c.attenuation = l.attenuation;
-            c.cosCutoff = std::cos(glm::radians(double(l.cutoffDeg)));
-            lights.push_back(c);
-        }
-        for (const ModelCase& c : sceneCases(kd, ks, ns, illum, names, lights)) {
+        const std::vector<ModelCase> cases = sceneCases(s);
+        EXPECT_EQ(cases.size() % s.materials.size(), 0u);
+        EXPECT_GE(cases.size(), 2 * s.materials.size() * s.lights.size());
+        for (const ModelCase& c : cases) {
             SCOPED_TRACE(b.name + ": " + c.name);
             EXPECT_TRUE(finite(evaluateDouble(c)));
             EXPECT_TRUE(finite(glm::dvec3(evaluateFloat(c))));

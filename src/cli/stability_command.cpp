@@ -9,7 +9,6 @@
 #include "raster/model_eval.h"
 #include "src/error.h"
 #include "src/files.h"
-#include "src/shading/model.h"
 #include "src/shading/stability.h"
 
 namespace shadediff::cli {
@@ -23,46 +22,12 @@ struct StabilityArgs {
 
 bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-// The scene's materials and lights as stability cases (sceneCases' inputs).
-std::vector<shading::ModelCase> casesForScene(const Scene& scene) {
-    std::vector<glm::dvec3> kd, ks;
-    std::vector<double> ns;
-    std::vector<int> illum;
-    std::vector<std::string> names;
-    for (const Material& m : scene.materials) {
-        kd.emplace_back(m.kd);
-        ks.emplace_back(m.ks);
-        ns.push_back(m.ns);
-        illum.push_back(m.illum);
-        names.push_back(m.name);
-    }
-    std::vector<shading::ModelCase> lights;
-    for (const Light& light : scene.lights) {
-        const auto l = shading::toShadingLight<shading::f64::ShadingLight>(light);
-        shading::ModelCase c;
-        c.lightType = l.type;
-        c.lightPosition = l.position;
-        c.lightDirection = l.direction;
-        c.diffuse = l.diffuse;
-        c.specular = l.specular;
-        c.attenuation = l.attenuation;
-        c.falloff = l.falloff;
-        c.cosCutoff = l.cosCutoff;
-        c.cosInner = l.cosInner;
-        c.exponent = l.exponent;
-        c.reflection = shading::reflectionId(scene.render.reflection);
-        c.ambient = glm::dvec3(scene.ambient);
-        lights.push_back(c);
-    }
-    return shading::sceneCases(kd, ks, ns, illum, names, lights);
-}
-
 int stability(const StabilityArgs& a) {
     if (!a.json.empty()) checkWritableLocation(a.json);
     std::vector<shading::ModelCase> cases = shading::extremeCases();
     if (!a.scene.empty()) {
         Scene scene = loadSceneArgument(a.scene);
-        for (shading::ModelCase& c : casesForScene(scene)) cases.push_back(std::move(c));
+        for (shading::ModelCase& c : shading::sceneCases(scene)) cases.push_back(std::move(c));
     }
     std::vector<glm::vec3> glsl;
     std::string glslNote;

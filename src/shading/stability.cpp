@@ -187,21 +187,30 @@ std::vector<ModelCase> extremeCases() {
     return out;
 }
 
-std::vector<ModelCase> sceneCases(const std::vector<glm::dvec3>& kd,
-                                  const std::vector<glm::dvec3>& ks, const std::vector<double>& ns,
-                                  const std::vector<int>& illum,
-                                  const std::vector<std::string>& materialNames,
-                                  const std::vector<ModelCase>& lights) {
+std::vector<ModelCase> sceneCases(const Scene& scene) {
     std::vector<ModelCase> out;
-    for (std::size_t m = 0; m < kd.size(); ++m) {
-        for (std::size_t li = 0; li < lights.size(); ++li) {
-            ModelCase base = lights[li];
-            base.kd = kd[m];
-            base.ka = kd[m];
-            base.ks = ks[m];
-            base.ns = ns[m];
-            base.illum = illum[m];
-            const std::string who = materialNames[m] + " / light " + std::to_string(li);
+    for (const Material& material : scene.materials) {
+        for (std::size_t li = 0; li < scene.lights.size(); ++li) {
+            const auto l = toShadingLight<f64::ShadingLight>(scene.lights[li]);
+            ModelCase base;
+            base.lightType = l.type;
+            base.lightPosition = l.position;
+            base.lightDirection = l.direction;
+            base.diffuse = l.diffuse;
+            base.specular = l.specular;
+            base.attenuation = l.attenuation;
+            base.falloff = l.falloff;
+            base.cosCutoff = l.cosCutoff;
+            base.cosInner = l.cosInner;
+            base.exponent = l.exponent;
+            base.reflection = reflectionId(scene.render.reflection);
+            base.ambient = glm::dvec3(scene.ambient);
+            base.ka = glm::dvec3(material.ka);
+            base.kd = glm::dvec3(material.kd);
+            base.ks = glm::dvec3(material.ks);
+            base.ns = material.ns;
+            base.illum = material.illum;
+            const std::string who = material.name + " / light " + std::to_string(li);
             // Shaded point straight under (or facing) the light at distance 1.
             glm::dvec3 toLight = base.lightType == SD_LIGHT_DIRECTIONAL ? -base.lightDirection
                                                                         : glm::dvec3(0.0, 0.0, 1.0);

@@ -8,6 +8,8 @@
 
 #include <glm/glm.hpp>
 
+#include "src/scene.h"
+
 namespace shadediff::shading {
 
 // One evaluation of ambientTerm + shadeLight + finish at a point, with its
@@ -39,13 +41,10 @@ struct ModelCase {
 // attenuation, spot cutoff/inner, denormals, unnormalised/zero normals.
 std::vector<ModelCase> extremeCases();
 
-// For a scene: each (material, light) pair at nominal distance, at grazing
-// incidence (N.L = 1e-8) and with the light almost on the surface (d = 1e-20).
-std::vector<ModelCase> sceneCases(const std::vector<glm::dvec3>& kd,
-                                  const std::vector<glm::dvec3>& ks, const std::vector<double>& ns,
-                                  const std::vector<int>& illum,
-                                  const std::vector<std::string>& materialNames,
-                                  const std::vector<ModelCase>& lights);
+// For a scene: each (material, light) pair facing the light at distance 1,
+// at grazing incidence (N.L = 1e-8) and with the light almost on the surface
+// (d = 1e-20), with the scene's ambient and reflection model.
+std::vector<ModelCase> sceneCases(const Scene& scene);
 
 glm::dvec3 evaluateDouble(const ModelCase& c);
 glm::vec3 evaluateFloat(const ModelCase& c);
