@@ -1,6 +1,7 @@
 #include "src/cli/common.h"
 
 #include <iostream>
+#include <regex>
 
 #include "src/error.h"
 #include "src/files.h"
@@ -19,6 +20,17 @@ Scene loadSceneArgument(const std::string& arg) {
     Scene scene = loadScene(*path);
     for (const std::string& w : scene.warnings) std::cerr << "shadediff: warning: " << w << "\n";
     return scene;
+}
+
+void parseSize(const std::string& s, int& width, int& height) {
+    static const std::regex re("([0-9]{1,5})x([0-9]{1,5})");
+    std::smatch m;
+    if (!std::regex_match(s, m, re) || std::stoi(m[1]) < 1 || std::stoi(m[2]) < 1 ||
+        std::stoi(m[1]) > 16384 || std::stoi(m[2]) > 16384)
+        throw Error(ExitCode::Usage,
+                    "--size: expected WxH with 1 <= W, H <= 16384, got \"" + s + "\"");
+    width = std::stoi(m[1]);
+    height = std::stoi(m[2]);
 }
 
 }  // namespace shadediff::cli

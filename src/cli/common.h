@@ -19,4 +19,7 @@ using Command = std::pair<CLI::App*, std::function<int()>>;
 // its warnings to stderr. Throws Error(BadInput) when it is neither.
 Scene loadSceneArgument(const std::string& arg);
 
+// --size WxH (1 <= W, H <= 16384); throws Error(Usage) for anything else.
+void parseSize(const std::string& s, int& width, int& height);
+
 }  // namespace shadediff::cli

@@ -25,18 +25,6 @@ struct RenderArgs {
     bool time = false;
 };
 
-// --size WxH; throws a usage error for anything else.
-void parseSize(const std::string& s, int& width, int& height) {
-    static const std::regex re("([0-9]{1,5})x([0-9]{1,5})");
-    std::smatch m;
-    if (!std::regex_match(s, m, re) || std::stoi(m[1]) < 1 || std::stoi(m[2]) < 1 ||
-        std::stoi(m[1]) > 16384 || std::stoi(m[2]) > 16384)
-        throw Error(ExitCode::Usage,
-                    "--size: expected WxH with 1 <= W, H <= 16384, got \"" + s + "\"");
-    width = std::stoi(m[1]);
-    height = std::stoi(m[2]);
-}
-
 int render(const RenderArgs& a) {
     checkOutputPath(a.output);
     Scene scene = loadSceneArgument(a.scene);

@@ -171,11 +171,7 @@ void writeBoth(const Frame& frame, const std::string& dir, const std::string& st
 int runJob(const RunArgs& a, const std::string& commandLine) {
     Scene scene = loadSceneArgument(a.scene);
     int width = scene.image.width, height = scene.image.height;
-    if (!a.size.empty()) {
-        if (std::sscanf(a.size.c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1 ||
-            width > 16384 || height > 16384)
-            throw Error(ExitCode::Usage, "--size: expected WxH, got \"" + a.size + "\"");
-    }
+    if (!a.size.empty()) parseSize(a.size, width, height);
     std::error_code ec;
     fs::create_directories(a.dir, ec);
     if (ec || !fs::is_directory(a.dir))
