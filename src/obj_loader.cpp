@@ -621,7 +621,16 @@ Material toMaterial(const tinyobj::material_t& m, const MaterialOrigin& origin,
         }
     }
     if (b.illum.line) out.illum = m.illum;
-    if (!m.diffuse_texname.empty()) out.mapKd = resolveRelative(origin.file, m.diffuse_texname);
+    if (!m.diffuse_texname.empty()) {
+        out.mapKd = resolveRelative(origin.file, m.diffuse_texname);
+        // Downloaded OBJs often lack their textures: a warning, not an error;
+        // the material renders untextured.
+        if (!fileExists(out.mapKd)) {
+            warn(b.line, "cannot read texture " + out.mapKd + " (map_Kd of \"" + m.name +
+                             "\"); the material is used without it");
+            out.mapKd.clear();
+        }
+    }
     out.where = SourceLocation{origin.file, b.line, 0};
     return out;
 }
@@ -835,6 +844,20 @@ void buildMesh(const std::string& path, const tinyobj::attrib_t& attrib,
 
 ObjMesh loadObj(const std::string& path) {
     const std::string text = readFile(path);
+    // OBJ is text: a NUL or another control byte means this is not an OBJ
+    // (a binary file, a wrong path) — say so instead of reading "no faces".
+    for (std::size_t i = 0, line = 1, column = 1; i < text.size(); ++i, ++column) {
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        if (c == '\n') {
+            ++line;
+            column = 0;
+        } else if (c < 0x20 && c != '\t' && c != '\r' && c != '\f' && c != '\v') {
+            throwBadInput(SourceLocation{path, int(line), int(column)},
+                          "not a text OBJ file: control byte 0x" +
+                              std::string(1, "0123456789abcdef"[c >> 4]) +
+                              std::string(1, "0123456789abcdef"[c & 15]));
+        }
+    }
     const ObjScan scan = ObjScanner(path).scan(text);
 
     ObjMesh out;

@@ -442,6 +442,9 @@ Object readObject(Scene& scene, const Node& n, std::size_t index) {
         case ObjectType::Mesh: {
             o.file = resolveRelative(scene.file, n.string("file", ""));
             if (!fileExists(o.file)) n["file"].fail("cannot read mesh " + o.file);
+            if (o.file ==
+                resolveRelative(scene.file, std::filesystem::path(scene.file).filename().string()))
+                n["file"].fail("the mesh file is this scene file itself");
             ObjMesh obj = loadObj(o.file);
             for (std::string& w : obj.warnings) scene.warnings.push_back(std::move(w));
             if (obj.mesh.triangles.empty())

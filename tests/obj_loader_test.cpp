@@ -421,6 +421,7 @@ TEST(ObjLoader, UnknownUsemtlIsAWarningAndFacesGetNoMaterial) {
 
 TEST(ObjLoader, MtlFieldsAreParsed) {
     TempDir dir;
+    dir.write("mats/tex/wood.png", "(the texture's presence is what counts here)");
     std::string mtl = dir.write("mats/m.mtl",
                                 "# materials\n"
                                 "newmtl wood\n"
@@ -469,6 +470,35 @@ TEST(ObjLoader, MtlFieldsAreParsed) {
     EXPECT_EQ(obj.materials[2].name, "unused");
     EXPECT_EQ(obj.materials[2].where.line, 14);
     EXPECT_EQ(obj.mesh.materials, std::vector<std::uint32_t>({1, 0}));
+}
+
+TEST(ObjLoader, MissingTextureIsAWarningAndTheMaterialStays) {
+    TempDir dir;
+    dir.write("m.mtl", "newmtl wood\nKd 0.4 0.5 0.6\nmap_Kd no-such.png\n");
+    std::string path =
+        dir.write("a.obj", "mtllib m.mtl\nusemtl wood\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    ObjMesh obj = loadObj(path);
+    ASSERT_EQ(obj.materials.size(), 1u);
+    EXPECT_EQ(obj.materials[0].mapKd, "");
+    expectNear(obj.materials[0].kd, {0.4f, 0.5f, 0.6f});
+    ASSERT_EQ(obj.warnings.size(), 1u) << allWarnings(obj);
+    EXPECT_NE(obj.warnings[0].find("m.mtl:1: cannot read texture " + dir.path("no-such.png")),
+              std::string::npos)
+        << obj.warnings[0];
+}
+
+TEST(ObjLoader, BinaryDataIsNotAnObj) {
+    TempDir dir;
+    std::string path = dir.write("b.obj", std::string("v 0 0 0\nv 1 \x01 0\n"));
+    try {
+        loadObj(path);
+        FAIL() << "binary data loaded as an OBJ";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.where().line, 2);
+        EXPECT_NE(std::string(e.what()).find("not a text OBJ file: control byte 0x01"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(ObjLoader, EveryMtllibFileIsLoadedOnce) {

@@ -1,0 +1,154 @@
+// The bad-input corpus (tests/corpus): every broken input gets its exit code
+// (DESIGN.md), a message with FILE:LINE where known, no signal, an answer
+// within 10 s, and no output file created or overwritten.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BadInput {
+    const char* name;
+    const char* args;  // after "shadediff"; CORPUS and OUT are replaced
+    int exitCode;
+    const char* message;  // a fragment of stderr (CORPUS replaced)
+};
+
+const BadInput kCorpus[] = {
+    {"ObjTruncatedMidLine", "render CORPUS/obj-truncated-mid-line.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-truncated-mid-line.obj:5:1: vertex position needs 3 values, got 2"},
+    {"ObjBinaryGarbage", "render CORPUS/obj-binary-garbage.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-binary-garbage.obj:2:"},
+    {"ObjZeroIndex", "render CORPUS/obj-zero-index.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-zero-index.obj:4:3: face index 0 is invalid"},
+    {"ObjIndexOutOfRange", "render CORPUS/obj-index-out-of-range.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-index-out-of-range.obj:4:7: face index 4 out of range (3 vertices defined)"},
+    {"ObjRelativeIndexOutOfRange",
+     "render CORPUS/obj-relative-index-out-of-range.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-relative-index-out-of-range.obj:4:9: face index -4 out of range"},
+    {"ObjNanCoordinate", "render CORPUS/obj-nan-coordinate.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-nan-coordinate.obj:2:3: vertex position is not finite: \"nan\""},
+    {"ObjInfCoordinate", "render CORPUS/obj-inf-coordinate.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-inf-coordinate.obj:2:5: vertex position is not finite: \"inf\""},
+    {"ObjMissingComponent", "render CORPUS/obj-missing-component.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-missing-component.obj:2:1: vertex position needs 3 values, got 2"},
+    {"ObjHugeIndex", "render CORPUS/obj-huge-index.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-huge-index.obj:4:7: face index 99999999999999999999 out of range"},
+    {"ObjEmptyIsAWarning", "check CORPUS/obj-empty.scene.json", 0,
+     "warning: CORPUS/obj-empty.scene.json:3:30: mesh CORPUS/obj-empty.obj has no triangles"},
+    {"ObjIsADirectory", "render CORPUS/obj-directory.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-directory.scene.json:3:30: /objects/0/file: cannot read mesh"},
+    {"MtlMissingFileIsAWarning", "check CORPUS/mtl-missing-file.scene.json", 0,
+     "warning: CORPUS/mtl-missing-file.obj:1: cannot read material library CORPUS/no-such.mtl"},
+    {"MtlBadNumber", "render CORPUS/mtl-bad-numbers.scene.json -o OUT/out.png", 4,
+     "CORPUS/bad-numbers.mtl:2:8: malformed number \"abc\""},
+    {"MtlMissingTextureIsAWarning", "check CORPUS/mtl-missing-texture.scene.json", 0,
+     "warning: CORPUS/missing-texture.mtl:1: cannot read texture CORPUS/no-such-texture.bmp"},
+    {"SceneSyntaxError", "render CORPUS/scene-syntax-error.json -o OUT/out.png", 4,
+     "CORPUS/scene-syntax-error.json:3:23: invalid JSON"},
+    {"SceneWrongType", "render CORPUS/scene-wrong-type.json -o OUT/out.png", 4,
+     "CORPUS/scene-wrong-type.json:3:34: /objects/0/radius: has the wrong type"},
+    {"SceneUnknownKey", "render CORPUS/scene-unknown-key.json -o OUT/out.png", 4,
+     "CORPUS/scene-unknown-key.json:3:3: unknown key \"lightz\""},
+    {"SceneOutOfRange", "render CORPUS/scene-out-of-range.json -o OUT/out.png", 4,
+     "CORPUS/scene-out-of-range.json:2:27: /camera/fov_y_deg: must be < 180, got 270"},
+    {"SceneReferencesItself", "render CORPUS/scene-references-itself.json -o OUT/out.png", 4,
+     "/objects/0/file: the mesh file is this scene file itself"},
+    {"SceneMissingMesh", "render CORPUS/scene-missing-mesh.json -o OUT/out.png", 4,
+     "CORPUS/scene-missing-mesh.json:3:30: /objects/0/file: cannot read mesh"},
+    {"CompareTruncatedPng",
+     "compare CORPUS/img-8x8.png CORPUS/img-truncated.png --json OUT/j.json --heatmap OUT/h.png", 4,
+     "cannot read CORPUS/img-truncated.png"},
+    {"CompareTruncatedExr",
+     "compare CORPUS/img-truncated.exr CORPUS/img-8x8.png --json OUT/j.json --heatmap OUT/h.png", 4,
+     "cannot read CORPUS/img-truncated.exr"},
+    {"CompareZeroSize",
+     "compare CORPUS/img-8x8.png CORPUS/img-zero-size.png --json OUT/j.json --heatmap OUT/h.png", 4,
+     "cannot read CORPUS/img-zero-size.png"},
+    {"CompareNotAnImage",
+     "compare CORPUS/img-8x8.png CORPUS/img-not-an-image.png --json OUT/j.json", 4,
+     "cannot read CORPUS/img-not-an-image.png"},
+    {"CompareSizesDiffer",
+     "compare CORPUS/img-8x8.png CORPUS/img-8x9.png --json OUT/j.json --heatmap OUT/h.png", 3,
+     "compare: image sizes differ: reference 8x8, test 8x9"},
+};
+
+std::string replaceAll(std::string s, const std::string& from, const std::string& to) {
+    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+        s.replace(at, from.size(), to);
+    return s;
+}
+
+void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
+
+class Corpus : public testing::TestWithParam<BadInput> {};
+
+TEST_P(Corpus, AnsweredClearlyWithNothingWritten) {
+    const BadInput& c = GetParam();
+    const std::string corpus = std::string(SHADEDIFF_SOURCE_DIR) + "/tests/corpus";
+    const fs::path out =
+        fs::temp_directory_path() / ("shadediff_corpus_" + std::to_string(getpid()));
+    fs::remove_all(out);
+    fs::create_directories(out);
+    std::string args = replaceAll(replaceAll(c.args, "CORPUS", corpus), "OUT", out.string());
+    const auto start = std::chrono::steady_clock::now();
+    FILE* p = popen(
+        ("timeout 10 " + std::string(SHADEDIFF_CLI) + " " + args + " 2>&1 >/dev/null").c_str(),
+        "r");
+    std::string err;
+    std::array<char, 4096> buf;
+    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) err.append(buf.data(), n);
+    const int status = pclose(p);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal";
+    const int code = WEXITSTATUS(status);
+    EXPECT_NE(code, 124) << "timed out";
+    EXPECT_LT(code, 128) << "a signal (exit " << code << ")";
+    EXPECT_EQ(code, c.exitCode) << err;
+    EXPECT_LT(seconds, 10.0);
+    EXPECT_NE(err.find(replaceAll(c.message, "CORPUS", corpus)), std::string::npos) << err;
+    if (c.exitCode != 0) {
+        // Our message is the last line (libpng prints its own "libpng error:"
+        // line to stderr first when OIIO reads a truncated PNG; OIIO gives no way
+        // to silence it).
+        std::string last = err.substr(0, err.find_last_not_of('\n') + 1);
+        last = last.substr(last.rfind('\n') == std::string::npos ? 0 : last.rfind('\n') + 1);
+        EXPECT_EQ(last.rfind("shadediff: ", 0), 0u) << err;
+        // Nothing written: no output, no temporary.
+        for (const auto& e : fs::directory_iterator(out)) ADD_FAILURE() << "left " << e.path();
+    }
+    fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(BadInputs, Corpus, testing::ValuesIn(kCorpus),
+                         [](const testing::TestParamInfo<BadInput>& info) {
+                             return std::string(info.param.name);
+                         });
+
+TEST(BadInputs, AFailedRenderKeepsTheFileItWouldHaveReplaced) {
+    const fs::path out = fs::temp_directory_path() / ("shadediff_keep_" + std::to_string(getpid()));
+    fs::create_directories(out);
+    const fs::path keep = out / "keep.png";
+    std::ofstream(keep) << "previous contents";
+    const std::string cmd = std::string(SHADEDIFF_CLI) + " render " + SHADEDIFF_SOURCE_DIR +
+                            "/tests/corpus/obj-nan-coordinate.scene.json -o " + keep.string() +
+                            " 2>/dev/null";
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 4);
+    std::ifstream in(keep);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_EQ(text, "previous contents");
+    fs::remove_all(out);
+}
+
+}  // namespace
