@@ -181,6 +181,30 @@ TEST(Raster, MsaaMatchesTheRayTracerAtTheSameSamplePositions) {
     EXPECT_EQ(raster.objectId, ref.objectId);  // AOVs: both from the pixel centre
 }
 
+TEST(Raster, OnePixelAndTheLargestDefaultImageAgreeWithTheRayTracer) {
+    // Image size extremes (issue 7): a 1x1 image, and 4096x4096 (256 MiB of
+    // float RGBA per renderer), both renderers, the same interior agreement.
+    Scene scene = loadScene("builtin:sphere-point.json");
+    for (int size : {1, 4096}) {
+        SCOPED_TRACE(size);
+        RASTER_OR_SKIP(raster, scene, rasterOptions(scene, Shading::Phong, size));
+        Frame ref = raytraced(scene, Shading::Phong, size);
+        ASSERT_EQ(raster.width, size);
+        ASSERT_EQ(ref.height, size);
+        if (size == 1) {
+            // The single pixel centre looks at the sphere's middle: both hit it.
+            EXPECT_EQ(raster.objectId[0], ref.objectId[0]);
+            for (int c = 0; c < 3; ++c) EXPECT_NEAR(raster.rgba[0][c], ref.rgba[0][c], 1e-5f);
+            continue;
+        }
+        Agreement a = agree(raster, ref);
+        EXPECT_GT(a.compared, raster.pixelCount() / 2);
+        EXPECT_EQ(a.coverageMismatch, 0u);
+        EXPECT_LE(a.maxDiff, 1e-4);
+        EXPECT_LE(a.p999, 3e-5);
+    }
+}
+
 TEST(Raster, BackendsProduceTheSameImage) {
     Scene scene = loadScene("builtin:teapot.json");
     raster::Options o = rasterOptions(scene, Shading::Phong, 64);
