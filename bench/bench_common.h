@@ -3,6 +3,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,17 @@ inline std::string bunnySceneText(const std::string& obj) {
       "objects": [{"type": "mesh", "file": ")" +
            obj + R"(", "material": "m"}],
       "render": {"reflection": "blinn-phong", "shading": "phong", "spp": 1}})";
+}
+
+// The bunny OBJ from argv[1] (a models folder) or the default folder;
+// empty, after a message on stderr, when it is not there.
+inline std::string bunnyPath(int argc, char** argv, const char* program, const char* defaultDir) {
+    namespace fs = std::filesystem;
+    const fs::path models = argc > 1 ? fs::path(argv[1]) : fs::path(defaultDir);
+    const std::string obj = (models / "stanford-bunny.obj").string();
+    if (fs::exists(obj)) return obj;
+    std::fprintf(stderr, "%s: %s not found (pass the models folder)\n", program, obj.c_str());
+    return "";
 }
 
 inline double median(std::vector<double> v) {

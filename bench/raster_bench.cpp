@@ -121,12 +121,9 @@ BareResult bareLoop(const shadediff::Scene& scene) {
 
 int main(int argc, char** argv) {
     namespace fs = std::filesystem;
-    const fs::path models = argc > 1 ? fs::path(argv[1]) : fs::path(SHADEDIFF_MODELS_DIR);
-    const std::string obj = (models / "stanford-bunny.obj").string();
-    if (!fs::exists(obj)) {
-        std::fprintf(stderr, "raster_bench: %s not found (pass the models folder)\n", obj.c_str());
-        return 4;
-    }
+    const std::string obj =
+        shadediff::bench::bunnyPath(argc, argv, "raster_bench", SHADEDIFF_MODELS_DIR);
+    if (obj.empty()) return 4;
     try {
         shadediff::Scene scene = shadediff::loadSceneFromText(
             "bunny-raster.json", shadediff::bench::bunnySceneText(obj));

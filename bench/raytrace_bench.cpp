@@ -48,14 +48,9 @@ double viewerMrays(const std::string& obj, std::string& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    namespace fs = std::filesystem;
-    const fs::path models = argc > 1 ? fs::path(argv[1]) : fs::path(SHADEDIFF_MODELS_DIR);
-    const std::string obj = (models / "stanford-bunny.obj").string();
-    if (!fs::exists(obj)) {
-        std::fprintf(stderr, "raytrace_bench: %s not found (pass the models folder)\n",
-                     obj.c_str());
-        return 4;
-    }
+    const std::string obj =
+        shadediff::bench::bunnyPath(argc, argv, "raytrace_bench", SHADEDIFF_MODELS_DIR);
+    if (obj.empty()) return 4;
     try {
         shadediff::Scene scene =
             shadediff::loadSceneFromText("bunny-bench.json", shadediff::bench::bunnySceneText(obj));

@@ -13,7 +13,6 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
-#include <sys/mman.h>
 
 #include <algorithm>
 #include <cctype>
@@ -26,6 +25,7 @@
 #include "compare/parallel.h"
 #include "src/error.h"
 #include "src/files.h"
+#include "src/memory.h"
 
 namespace shadediff::compare {
 
@@ -143,16 +143,6 @@ double niceCeil(double v) {
 
 ImageBuf wrap(RgbImage& image) {
     return ImageBuf(ImageSpec(image.width, image.height, 3, OIIO::TypeUInt8), image.pixels.data());
-}
-
-// Transparent huge pages for a fresh, untouched allocation, as readFrame
-// does for frames: first-touching a 50 MB heatmap costs a third less.
-void adviseHugePages(void* data, std::size_t bytes) {
-    constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
-    const std::uintptr_t begin =
-        (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
-    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
 RgbImage blank(int width, int height, std::uint8_t grey) {

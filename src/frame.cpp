@@ -31,11 +31,11 @@
 #include <new>
 #include <string_view>
 
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include "src/error.h"
 #include "src/files.h"
+#include "src/memory.h"
 
 namespace shadediff {
 
@@ -314,18 +314,6 @@ void readIds(OIIO::ImageInput& in, int channel, std::vector<std::uint32_t>& ids,
             widenIds<float>(in, channel, TypeDesc::FLOAT, ids, path);
             break;  // half, float, double...
     }
-}
-
-// Asks for transparent huge pages on the 2 MiB-aligned part of a fresh,
-// untouched allocation. First-touching memory is most of the cost of reading
-// a large image (a 4096x4096 RGBA float frame is 256 MiB); with 2 MiB pages
-// it takes a third to a half less time. Only advice: failure changes nothing.
-void adviseHugePages(void* data, std::size_t bytes) {
-    constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
-    const std::uintptr_t begin =
-        (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
-    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
 // Sizes a fresh plane to n entries of `fill`, with huge pages advised.
