@@ -1,5 +1,6 @@
 #include "src/scene_loader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -368,7 +369,10 @@ std::uint32_t materialIndex(const Scene& scene, const Node& at, const std::strin
                            : " (known: " + quoteList(known) + ")"));
 }
 
-Object readObject(Scene& scene, const Node& n, std::size_t index) {
+Object readObject(Scene& scene, const Node& n, std::size_t index, double tess) {
+    auto scaled = [tess](int count, int minimum) {
+        return scaledTessellation(count, tess, minimum);
+    };
     Object o;
     o.type = objectType(n.string("type", "mesh"));
     o.name = n.string("name", std::string(toString(o.type)) + "#" + std::to_string(index));
@@ -381,7 +385,7 @@ Object readObject(Scene& scene, const Node& n, std::size_t index) {
         case ObjectType::Plane: {
             glm::vec2 size(1.0f);
             if (n.has("size")) size = {n.j["size"][0].get<float>(), n.j["size"][1].get<float>()};
-            int s = n.integer("subdivisions", 1);
+            int s = scaled(n.integer("subdivisions", 1), 1);
             checkTriangleBudget(n, planeTriangles(s));
             o.mesh = makePlane(size, s);
             break;
@@ -397,7 +401,8 @@ Object readObject(Scene& scene, const Node& n, std::size_t index) {
         case ObjectType::Sphere: {
             glm::vec3 centre = n.vec3("center", glm::vec3(0.0f));
             float radius = n.number("radius", 1.0f);
-            int segments = n.integer("segments", 32), rings = n.integer("rings", 16);
+            int segments = scaled(n.integer("segments", 32), 3);
+            int rings = scaled(n.integer("rings", 16), 2);
             checkTriangleBudget(n, sphereTriangles(segments, rings));
             o.mesh = makeSphere(radius, segments, rings);
             for (glm::vec3& p : o.mesh.positions) p += centre;
@@ -415,7 +420,7 @@ Object readObject(Scene& scene, const Node& n, std::size_t index) {
             break;
         }
         case ObjectType::Cylinder: {
-            int segments = n.integer("segments", 32);
+            int segments = scaled(n.integer("segments", 32), 3);
             bool caps = n.boolean("caps", true);
             checkTriangleBudget(n, cylinderTriangles(segments, caps));
             o.mesh =
@@ -423,7 +428,8 @@ Object readObject(Scene& scene, const Node& n, std::size_t index) {
             break;
         }
         case ObjectType::Torus: {
-            int segments = n.integer("segments", 48), rings = n.integer("rings", 24);
+            int segments = scaled(n.integer("segments", 48), 3);
+            int rings = scaled(n.integer("rings", 24), 3);
             float major = n.number("major_radius", 1.0f), minor = n.number("minor_radius", 0.25f);
             if (minor > major)
                 n["minor_radius"].fail("minor_radius (" + describeJson(minor) +
@@ -434,7 +440,7 @@ Object readObject(Scene& scene, const Node& n, std::size_t index) {
             break;
         }
         case ObjectType::Teapot: {
-            int t = n.integer("tessellation", 8);
+            int t = scaled(n.integer("tessellation", 8), 1);
             checkTriangleBudget(n, teapotTriangles(t));
             o.mesh = makeTeapot(t);
             break;
@@ -513,9 +519,22 @@ std::string parseErrorText(const json::parse_error& e) {
 
 }  // namespace
 
-Scene loadScene(const std::string& path) { return loadSceneFromText(path, readFile(path)); }
+int scaledTessellation(int count, double factor, int minimum) {
+    const double v = std::round(double(count) * factor);
+    // Beyond any triangle budget; keeps the int conversion defined.
+    if (!(v < 1e9)) return 1000000000;
+    return std::max(minimum, int(v));
+}
 
-Scene loadSceneFromText(const std::string& path, const std::string& text) {
+Scene loadScene(const std::string& path, const LoadOptions& options) {
+    return loadSceneFromText(path, readFile(path), options);
+}
+
+Scene loadSceneFromText(const std::string& path, const std::string& text,
+                        const LoadOptions& options) {
+    if (!(options.tessellation > 0.0) || !std::isfinite(options.tessellation))
+        throw Error(ExitCode::Usage, "the tessellation factor must be a positive number, got " +
+                                         std::to_string(options.tessellation));
     json doc;
     try {
         doc = json::parse(text);
@@ -585,7 +604,7 @@ Scene loadSceneFromText(const std::string& path, const std::string& text) {
 
     Node objects = root["objects"];
     for (std::size_t i = 0; i < objects.j.size(); ++i)
-        scene.objects.push_back(readObject(scene, objects[i], i));
+        scene.objects.push_back(readObject(scene, objects[i], i, options.tessellation));
     if (scene.objects.empty())
         scene.warnings.push_back(formatDiagnostic(objects.loc(), "the scene has no objects"));
     return scene;

@@ -72,6 +72,46 @@ TEST(SceneLoader, PrimitiveDefaults) {
     EXPECT_NEAR(cyl.max.x, 0.5f, 1e-6f);
 }
 
+TEST(SceneLoader, TessellationKnobScalesEveryPrimitive) {
+    const std::string text = R"({"objects": [
+        {"type": "plane", "subdivisions": 3}, {"type": "cube"},
+        {"type": "sphere", "segments": 32, "rings": 16}, {"type": "cylinder", "segments": 10},
+        {"type": "torus", "segments": 8, "rings": 6}, {"type": "teapot", "tessellation": 4}]})";
+    LoadOptions twice;
+    twice.tessellation = 2.0;
+    Scene s = loadSceneFromText("test.json", text, twice);
+    ASSERT_EQ(s.objects.size(), 6u);
+    EXPECT_EQ(s.objects[0].mesh.triangles.size(), planeTriangles(6));
+    EXPECT_EQ(s.objects[1].mesh.triangles.size(), kCubeTriangles);
+    EXPECT_EQ(s.objects[2].mesh.triangles.size(), sphereTriangles(64, 32));
+    EXPECT_EQ(s.objects[3].mesh.triangles.size(), cylinderTriangles(20, true));
+    EXPECT_EQ(s.objects[4].mesh.triangles.size(), torusTriangles(16, 12));
+    EXPECT_EQ(s.objects[5].mesh.triangles.size(), teapotTriangles(8));
+    // Far down, every count stops at its primitive's minimum.
+    LoadOptions tiny;
+    tiny.tessellation = 1e-3;
+    s = loadSceneFromText("test.json", text, tiny);
+    EXPECT_EQ(s.objects[0].mesh.triangles.size(), planeTriangles(1));
+    EXPECT_EQ(s.objects[2].mesh.triangles.size(), sphereTriangles(3, 2));
+    EXPECT_EQ(s.objects[3].mesh.triangles.size(), cylinderTriangles(3, true));
+    EXPECT_EQ(s.objects[4].mesh.triangles.size(), torusTriangles(3, 3));
+    EXPECT_EQ(s.objects[5].mesh.triangles.size(), teapotTriangles(1));
+    EXPECT_EQ(scaledTessellation(32, 0.3, 3), 10);  // rounds to nearest
+    // Up, the triangle budget still answers with the object's location.
+    LoadOptions huge;
+    huge.tessellation = 1e6;
+    try {
+        loadSceneFromText("test.json", text, huge);
+        FAIL() << "expected the triangle budget error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ExitCode::BadInput);
+        EXPECT_NE(std::string(e.what()).find("test.json:2:"), std::string::npos) << e.what();
+    }
+    LoadOptions bad;
+    bad.tessellation = 0.0;
+    EXPECT_THROW(loadSceneFromText("test.json", text, bad), Error);
+}
+
 TEST(SceneLoader, LightsAndMaterials) {
     Scene s = load(R"({
       "lights": [
