@@ -14,3 +14,7 @@ add_executable(compare_bench compare_bench.cpp)
 target_link_libraries(compare_bench PRIVATE shadediff::core shadediff::warnings)
 target_compile_definitions(compare_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
 add_dependencies(compare_bench shadediff)
+
+add_executable(scaling_bench scaling_bench.cpp)
+target_link_libraries(scaling_bench PRIVATE shadediff::core shadediff::raster shadediff::raytrace
+                      shadediff::warnings)

@@ -20,3 +20,7 @@ endforeach()
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 find_path(KAINJOW_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
+
+# librsvg renders the plots' SVG to PNG (src/plot.cpp).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)

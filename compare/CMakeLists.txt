@@ -1,7 +1,7 @@
 # shadediff::compare — metrics, masks, attribution, heatmaps, JSON. Depends on
 # core only, never on a renderer.
 find_package(Threads REQUIRED)
-add_library(shadediff_compare STATIC compare.cpp images.cpp json.cpp read.cpp)
+add_library(shadediff_compare STATIC compare.cpp figures.cpp images.cpp json.cpp read.cpp)
 add_library(shadediff::compare ALIAS shadediff_compare)
 target_link_libraries(shadediff_compare
     PUBLIC shadediff::core

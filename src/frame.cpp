@@ -223,6 +223,20 @@ void checkOutputPath(const std::string& path) {
     checkWritableLocation(path);
 }
 
+void writePng8(const std::string& path, int width, int height, int channels,
+               const std::uint8_t* pixels) {
+    if (width <= 0 || height <= 0 || channels < 1 || channels > 4 || !pixels)
+        throw writeError(path, "invalid image");
+    ImageSpec spec(width, height, channels, TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    std::vector<unsigned char> encoded;
+    const std::string reason = encodeImage(".png", spec, pixels, encoded);
+    if (!reason.empty()) throw writeError(path, reason);
+    checkWritableLocation(path);
+    writeFileAtomically(
+        path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+}
+
 void writeFrame(const Frame& frame, const std::string& path) {
     const OutputFormat* format = &outputFormat(path);
     const std::string extension = format->extension;

@@ -45,6 +45,11 @@ struct Frame {
 // that cannot be written.
 void writeFrame(const Frame& frame, const std::string& path);
 
+// Writes interleaved 8-bit pixels (`channels` 1 to 4, already encoded for
+// display, row 0 at the top) as a PNG, atomically, as writeFrame does.
+void writePng8(const std::string& path, int width, int height, int channels,
+               const std::uint8_t* pixels);
+
 // Throws what writeFrame would for a bad extension, a missing directory or a
 // directory in the way: lets a command fail before a long render, not after.
 void checkOutputPath(const std::string& path);

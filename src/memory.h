@@ -13,3 +13,17 @@ namespace shadediff {
 void adviseHugePages(void* data, std::size_t bytes);
 
 }  // namespace shadediff
+
+namespace shadediff {
+
+// Resident memory of this process (Linux /proc/self/status), bytes; 0 where
+// unknown.
+std::size_t residentBytes();      // VmRSS: now
+std::size_t peakResidentBytes();  // VmHWM: the high-water mark
+// Resets the high-water mark to the current resident size (Linux >= 4.0:
+// "5" written to /proc/self/clear_refs), so that peakResidentBytes()
+// measures one phase. Returns false where that is not possible; the mark
+// then stays the process's lifetime peak.
+bool resetPeakResident();
+
+}  // namespace shadediff

@@ -59,6 +59,63 @@ std::size_t Scene::triangleCount() const {
     return n;
 }
 
+namespace {
+
+struct Fnv1a {
+    std::uint64_t h = 1469598103934665603ull;
+    void bytes(const void* data, std::size_t n) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    }
+    // Each value hashed field by field: no struct padding enters.
+    void f(float v) { bytes(&v, sizeof v); }
+    void i(std::int64_t v) { bytes(&v, sizeof v); }
+    void v(const glm::vec2& a) { f(a.x), f(a.y); }
+    void v(const glm::vec3& a) { f(a.x), f(a.y), f(a.z); }
+    void s(const std::string& a) {
+        i(std::int64_t(a.size()));
+        bytes(a.data(), a.size());
+    }
+    template <typename T>
+    void array(const std::vector<T>& a) {
+        i(std::int64_t(a.size()));
+        if (!a.empty()) bytes(a.data(), a.size() * sizeof(T));
+    }
+};
+
+}  // namespace
+
+std::uint64_t fingerprint(const Scene& scene) {
+    static_assert(sizeof(glm::vec3) == 12 && sizeof(glm::uvec3) == 12 && sizeof(glm::vec2) == 8);
+    Fnv1a h;
+    h.i(scene.image.width), h.i(scene.image.height), h.v(scene.image.background);
+    const Camera& c = scene.camera;
+    h.v(c.position), h.v(c.target), h.v(c.up), h.f(c.fovYDeg), h.f(c.near), h.f(c.far);
+    h.v(scene.ambient);
+    h.i(std::int64_t(scene.lights.size()));
+    for (const Light& l : scene.lights) {
+        h.i(int(l.type)), h.v(l.position), h.v(l.direction), h.v(l.diffuse), h.v(l.specular);
+        h.v(l.attenuation), h.f(l.cutoffDeg), h.i(int(l.falloff)), h.f(l.innerDeg);
+        h.f(l.exponent);
+    }
+    h.i(std::int64_t(scene.materials.size()));
+    for (const Material& m : scene.materials) {
+        h.v(m.ka), h.v(m.kd), h.v(m.ks), h.f(m.ns), h.f(m.d), h.i(m.illum), h.s(m.mapKd);
+    }
+    h.i(std::int64_t(scene.objects.size()));
+    for (const Object& o : scene.objects) {
+        h.i(int(o.type));
+        h.array(o.mesh.positions), h.array(o.mesh.normals), h.array(o.mesh.texcoords);
+        h.array(o.mesh.triangles), h.array(o.mesh.materials);
+        h.i(o.sphere.has_value());
+        if (o.sphere) h.v(o.sphere->center), h.f(o.sphere->radius);
+    }
+    const RenderSettings& r = scene.render;
+    h.i(int(r.reflection)), h.i(int(r.shading)), h.i(int(r.interpolation)), h.i(r.spp);
+    h.i(r.msaa), h.i(r.twoSided);
+    return h.h;
+}
+
 Bounds bounds(const Mesh& mesh) {
     Bounds b;
     for (const glm::vec3& p : mesh.positions) b.add(p);

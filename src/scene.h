@@ -144,6 +144,14 @@ struct Scene {
     std::size_t triangleCount() const;
 };
 
+// A 64-bit FNV-1a hash of everything that decides a rendered image: image,
+// camera, ambient, lights, materials (texture paths by name), every object's
+// world-space mesh and analytic sphere, and the render settings. Names,
+// descriptions, file paths and warnings do not enter. Equal scenes hash
+// equal across runs and machines of the same endianness (a cache key, not a
+// security hash).
+std::uint64_t fingerprint(const Scene& scene);
+
 // Axis-aligned bounds in world space; empty() when nothing was added.
 struct Bounds {
     glm::vec3 min{std::numeric_limits<float>::infinity()};

@@ -8,22 +8,14 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tests/shell.h"
+
 namespace {
 
-struct CliRun {
-    int code;
-    std::string out;  // stdout and stderr (2>&1), or stderr alone with errOnly
-};
+using CliRun = shadediff::testing_support::Process;
 
 CliRun run(const std::string& args, bool errOnly = false) {
-    std::string cmd =
-        std::string(SHADEDIFF_CLI) + " " + args + (errOnly ? " 2>&1 >/dev/null" : " 2>&1");
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    int status = pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+    return shadediff::testing_support::shell(std::string(SHADEDIFF_CLI) + " " + args, errOnly);
 }
 
 TEST(Cli, ScenesListsEveryBuiltinSceneWithItsDescription) {
@@ -85,9 +77,8 @@ TEST(Cli, HelpListsOnlyCommandsThatExist) {
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("scenes"), std::string::npos);
     EXPECT_NE(r.out.find("check"), std::string::npos);
-    for (const char* command : {"render", "compare", "run", "stability"})
+    for (const char* command : {"render", "compare", "run", "sweep", "stability"})
         EXPECT_NE(r.out.find(command), std::string::npos) << command;
-    EXPECT_EQ(r.out.find("sweep"), std::string::npos);  // not built yet (issue 6)
 }
 
 }  // namespace

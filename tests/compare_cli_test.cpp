@@ -18,6 +18,7 @@
 #include <regex>
 
 #include "src/frame.h"
+#include "tests/shell.h"
 
 namespace shadediff {
 namespace {
@@ -26,21 +27,8 @@ namespace fs = std::filesystem;
 
 constexpr const char* kIdiff = "/usr/bin/idiff";
 
-struct Process {
-    int code;
-    std::string out;
-};
-
-// Runs a shell command; stdout and stderr together, or stderr alone.
-Process shell(const std::string& command, bool errOnly = false) {
-    const std::string cmd = command + (errOnly ? " 2>&1 >/dev/null" : " 2>&1");
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    const int status = pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using shadediff::testing_support::Process;
+using shadediff::testing_support::shell;
 
 Process compare(const std::string& args, bool errOnly = false) {
     return shell(std::string(SHADEDIFF_CLI) + " compare " + args, errOnly);

@@ -14,43 +14,40 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/shell.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Output {
-    int code;
-    std::string text;
-};
-
-Output shell(const std::string& cmd) {
-    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    const int status = pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Output = shadediff::testing_support::Process;
+using shadediff::testing_support::shell;
 
 class Report : public testing::Test {
 protected:
     static void SetUpTestSuite() {
         dir_ = fs::temp_directory_path() / ("shadediff_report_" + std::to_string(getpid()));
         fs::remove_all(dir_);
+        // A small sweep into the same folder first: the report shows its plots.
+        sweep_ = shell(std::string(SHADEDIFF_CLI) +
+                       " sweep gouraud-highlight --size 48x48 --repeat 1 --reference-spp 4 "
+                       "--vary shading=gouraud,phong --vary tessellation=1,4 -o " +
+                       dir_.string());
         run_ = shell(std::string(SHADEDIFF_CLI) + " run gouraud-highlight --size 96x96 -o " +
                      dir_.string());
     }
     static void TearDownTestSuite() { fs::remove_all(dir_); }
     void SetUp() override {
-        if (run_.code == 5 && run_.text.find("cannot create") != std::string::npos)
-            GTEST_SKIP() << "no GL context: " << run_.text;
-        ASSERT_EQ(run_.code, 0) << run_.text;
+        if (run_.code == 5 && run_.out.find("cannot create") != std::string::npos)
+            GTEST_SKIP() << "no GL context: " << run_.out;
+        ASSERT_EQ(sweep_.code, 0) << sweep_.out;
+        ASSERT_EQ(run_.code, 0) << run_.out;
     }
     static fs::path dir_;
-    static Output run_;
+    static Output sweep_, run_;
 };
 fs::path Report::dir_;
-Output Report::run_;
+Output Report::sweep_, Report::run_;
 
 TEST_F(Report, WritesEveryOutputAndASummary) {
     for (const char* f : {"report.html", "run.json", "reference.exr", "reference.png"})
@@ -62,9 +59,9 @@ TEST_F(Report, WritesEveryOutputAndASummary) {
               std::string(m) + "-vs-reference-attribution.png", std::string(m) + "-vs-twin.json"})
             EXPECT_TRUE(fs::exists(dir_ / f)) << f;
     }
-    EXPECT_NE(run_.text.find("report: " + (dir_ / "report.html").string()), std::string::npos)
-        << run_.text;
-    EXPECT_NE(run_.text.find("gouraud"), std::string::npos);
+    EXPECT_NE(run_.out.find("report: " + (dir_ / "report.html").string()), std::string::npos)
+        << run_.out;
+    EXPECT_NE(run_.out.find("gouraud"), std::string::npos);
     // No temporaries left behind.
     for (const auto& e : fs::directory_iterator(dir_))
         EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
@@ -99,6 +96,10 @@ TEST_F(Report, EveryNumberInTheReportComesFromRunJson) {
     EXPECT_NE(html.find(run["modes"][1]["explanation"].get<std::string>().substr(0, 40)),
               std::string::npos);
     EXPECT_EQ(html.find("{{"), std::string::npos);  // no unrendered tag
+    // The sweep run into the same folder: both plots, and run.json says so.
+    EXPECT_NE(html.find("src=\"sweep.svg\""), std::string::npos);
+    EXPECT_NE(html.find("src=\"sweep-convergence.svg\""), std::string::npos);
+    EXPECT_EQ(run["sweep"], "sweep.svg");
 }
 
 TEST_F(Report, OpensInHeadlessChromiumWithWorkingImagesAndAbControl) {
@@ -110,22 +111,22 @@ TEST_F(Report, OpensInHeadlessChromiumWithWorkingImagesAndAbControl) {
         profile.string() + " --enable-logging=stderr --v=0 --virtual-time-budget=10000 ";
     const std::string url = "file://" + (dir_ / "report.html").string();
     Output dom = shell("timeout 120 chromium " + flags + "--dump-dom '" + url + "#selftest'");
-    ASSERT_EQ(dom.code, 0) << dom.text.substr(0, 2000);
+    ASSERT_EQ(dom.code, 0) << dom.out.substr(0, 2000);
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(dom.text, m,
+    ASSERT_TRUE(std::regex_search(dom.out, m,
                                   std::regex(R"(SELFTEST images=(\d+) unloaded=(\d+) ab=(\w+))")))
-        << dom.text.substr(0, 3000);
-    EXPECT_GE(std::stoi(m[1]), 15);  // 3 views + 3 maps per mode, at least
-    EXPECT_EQ(m[2], "0") << dom.text.substr(0, 3000);
+        << dom.out.substr(0, 3000);
+    EXPECT_GE(std::stoi(m[1]), 17);  // 3 views + 3 maps per mode, at least, + 2 sweep plots
+    EXPECT_EQ(m[2], "0") << dom.out.substr(0, 3000);
     EXPECT_EQ(m[3], "ok");
-    EXPECT_EQ(dom.text.find("Uncaught"), std::string::npos) << dom.text.substr(0, 3000);
-    EXPECT_EQ(dom.text.find(":ERROR:CONSOLE"), std::string::npos);
+    EXPECT_EQ(dom.out.find("Uncaught"), std::string::npos) << dom.out.substr(0, 3000);
+    EXPECT_EQ(dom.out.find(":ERROR:CONSOLE"), std::string::npos);
     // A screenshot as a test artifact, beside the test binary.
     fs::create_directories("artifacts");
     const fs::path shot = fs::absolute("artifacts/report.png");
     Output s = shell("timeout 120 chromium " + flags +
                      "--window-size=1280,1800 --screenshot=" + shot.string() + " '" + url + "'");
-    EXPECT_EQ(s.code, 0) << s.text.substr(0, 2000);
+    EXPECT_EQ(s.code, 0) << s.out.substr(0, 2000);
     EXPECT_TRUE(fs::exists(shot));
     EXPECT_GT(fs::file_size(shot), 10000u);
 }

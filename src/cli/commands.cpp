@@ -12,6 +12,7 @@
 #include "src/cli/run_command.h"
 #include "src/cli/scene_commands.h"
 #include "src/cli/stability_command.h"
+#include "src/cli/sweep_command.h"
 
 namespace shadediff::cli {
 namespace {
@@ -26,6 +27,7 @@ void registerCommands(CLI::App& app) {
     for (auto& [sub, run] : registerRenderCommands(app)) handlers()[sub] = std::move(run);
     for (auto& [sub, run] : registerCompareCommands(app)) handlers()[sub] = std::move(run);
     for (auto& [sub, run] : registerRunCommands(app)) handlers()[sub] = std::move(run);
+    for (auto& [sub, run] : registerSweepCommands(app)) handlers()[sub] = std::move(run);
     for (auto& [sub, run] : registerStabilityCommands(app)) handlers()[sub] = std::move(run);
 }
 

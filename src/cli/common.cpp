@@ -9,7 +9,7 @@
 
 namespace shadediff::cli {
 
-Scene loadSceneArgument(const std::string& arg) {
+Scene loadSceneArgument(const std::string& arg, const LoadOptions& options) {
     std::optional<std::string> path = resolveSceneArgument(arg);
     if (!path) {
         std::string names;
@@ -17,7 +17,7 @@ Scene loadSceneArgument(const std::string& arg) {
         throw Error(ExitCode::BadInput,
                     "no scene file or built-in scene \"" + arg + "\" (built-in: " + names + ")");
     }
-    Scene scene = loadScene(*path);
+    Scene scene = loadScene(*path, options);
     for (const std::string& w : scene.warnings) std::cerr << "shadediff: warning: " << w << "\n";
     return scene;
 }

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "src/scene.h"
+#include "src/scene_loader.h"
 
 namespace shadediff::cli {
 
@@ -17,7 +18,7 @@ using Command = std::pair<CLI::App*, std::function<int()>>;
 
 // Loads a scene argument (a path, or the name of a built-in scene), printing
 // its warnings to stderr. Throws Error(BadInput) when it is neither.
-Scene loadSceneArgument(const std::string& arg);
+Scene loadSceneArgument(const std::string& arg, const LoadOptions& options = {});
 
 // --size WxH (1 <= W, H <= 16384); throws Error(Usage) for anything else.
 void parseSize(const std::string& s, int& width, int& height);

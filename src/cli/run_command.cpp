@@ -278,8 +278,12 @@ int runJob(const RunArgs& a, const std::string& commandLine) {
                         num(vsTwin["error"]["max"]["value"].get<double>()),
                         num(1e3 * rt.drawSeconds)});
     }
+    // A sweep run into the same folder (shadediff sweep SCENE -o DIR): its plots join the report.
     const std::string sweepPlot = fs::exists(fs::path(a.dir) / "sweep.svg") ? "sweep.svg" : "";
+    const std::string convergencePlot =
+        fs::exists(fs::path(a.dir) / "sweep-convergence.svg") ? "sweep-convergence.svg" : "";
     if (!sweepPlot.empty()) run["sweep"] = sweepPlot;
+    if (!convergencePlot.empty()) run["sweep_convergence"] = convergencePlot;
     writeFileAtomically(a.dir + "/run.json", run.dump(2) + "\n");
 
     // The report: a mustache template (HTML-escaped), every number from run.json.
@@ -327,10 +331,17 @@ int runJob(const RunArgs& a, const std::string& commandLine) {
     rasterView.set("renderer", run["modes"][0]["raster"]["renderer"].get<std::string>());
     rasterView.set("samples", num(run["modes"][0]["raster"]["samples"].get<double>()));
     view.set("raster", rasterView);
-    if (!sweepPlot.empty())
-        view.set("sweep", sweepPlot);
-    else
+    if (!sweepPlot.empty()) {
+        data sweep;
+        sweep.set("plot", sweepPlot);
+        if (!convergencePlot.empty())
+            sweep.set("convergence", convergencePlot);
+        else
+            sweep.set("convergence", false);
+        view.set("sweep", sweep);
+    } else {
         view.set("sweep", false);
+    }
 
     const EmbeddedFile& tpl = report_template::kFiles[0];
     kainjow::mustache::mustache page(std::string(tpl.data, tpl.size));

@@ -1,0 +1,37 @@
+// The error figures of a speed/accuracy sweep (shadediff sweep): a handful
+// of numbers per comparison, over all pixels and over the interior, so that
+// silhouette aliasing and shading error are reported apart. Conventions as in
+// compare.h ("error" of a channel, "pixel error" = its max over the channels).
+#pragma once
+
+#include <cstdint>
+
+#include "src/frame.h"
+
+namespace shadediff::compare {
+
+struct ErrorFigures {
+    std::uint64_t pixels = 0;     // pixels in the set (finite ones enter the figures)
+    double rmse = 0;              // sqrt(mean over finite pixels x channels of (test - ref)^2)
+    double meanAbs = 0;           // mean over finite pixels x channels of |test - ref|
+    double p99 = 0;               // 99th percentile (nearest rank) of the pixel error
+    double max = 0;               // largest pixel error
+    double percentOver = 0;       // 100 * (pixels with pixel error > threshold) / pixels
+    std::uint64_t nonFinite = 0;  // pixels with a NaN/Inf compared channel in either frame;
+                                  // counted as over the threshold
+};
+
+struct SweepErrors {
+    ErrorFigures all;       // every pixel
+    ErrorFigures interior;  // pixels whose 3x3 neighbourhood hits one and the same object in
+                            // both frames: no silhouette, no coverage difference, but triangle
+                            // edges inside an object stay in (tessellation shading error is
+                            // what the interior measures)
+};
+
+// Throws Error(SizeMismatch) when the sizes differ, Error(Usage) for channels
+// other than 3 or 4. The interior needs object ids in both frames; without
+// them it is empty.
+SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold, int channels = 3);
+
+}  // namespace shadediff::compare

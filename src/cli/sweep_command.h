@@ -1,0 +1,10 @@
+// `shadediff sweep SCENE`: speed versus accuracy over configurations (sweep_command.cpp).
+#pragma once
+
+#include "src/cli/common.h"
+
+namespace shadediff::cli {
+
+std::vector<Command> registerSweepCommands(CLI::App& app);
+
+}  // namespace shadediff::cli

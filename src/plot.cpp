@@ -1,0 +1,317 @@
+#include "src/plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include <cairo.h>
+#include <librsvg/rsvg.h>
+
+#include "src/error.h"
+#include "src/files.h"
+#include "src/frame.h"
+
+namespace shadediff::plot {
+namespace {
+
+// Colour-blind-safe palette (Okabe & Ito 2008), black left out for lines.
+const char* const kPalette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                "#E69F00", "#56B4E9", "#F0E442", "#000000"};
+
+std::string escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        switch (c) {
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            default:
+                out += c;
+        }
+    }
+    return out;
+}
+
+std::string fmt(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", v);
+    return b;
+}
+
+// Tick label: 1e-3 style on log axes for |exponent| >= 4, plain otherwise.
+std::string tickLabel(double v) {
+    char b[32];
+    const double a = std::abs(v);
+    if (a != 0 && (a < 1e-3 || a >= 1e5))
+        std::snprintf(b, sizeof b, "%.0e", v);
+    else
+        std::snprintf(b, sizeof b, "%g", v);
+    return b;
+}
+
+struct Axis {
+    bool log = true;
+    double lo = 0, hi = 1;            // data range in axis units (log10 when log)
+    double pixelLo = 0, pixelHi = 1;  // where lo and hi go on the canvas
+
+    double map(double v) const {
+        const double t = ((log ? std::log10(v) : v) - lo) / (hi - lo);
+        return pixelLo + t * (pixelHi - pixelLo);
+    }
+    bool shows(double v) const { return std::isfinite(v) && (!log || v > 0); }
+
+    // Tick values in data units.
+    std::vector<double> ticks() const {
+        std::vector<double> t;
+        if (log) {
+            const int a = int(std::floor(lo + 1e-9)), b = int(std::ceil(hi - 1e-9));
+            const bool sparse = b - a <= 2;  // few decades: also 2 and 5
+            for (int e = a; e <= b; ++e)
+                for (double m : sparse ? std::vector<double>{1, 2, 5} : std::vector<double>{1}) {
+                    const double v = m * std::pow(10.0, e);
+                    const double l = std::log10(v);
+                    if (l >= lo - 1e-9 && l <= hi + 1e-9) t.push_back(v);
+                }
+        } else {
+            const double span = hi - lo;
+            const double step0 = std::pow(10.0, std::floor(std::log10(span / 5)));
+            double step = step0;
+            for (double m : {1.0, 2.0, 5.0, 10.0})
+                if (span / (step0 * m) <= 8) {
+                    step = step0 * m;
+                    break;
+                }
+            for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step)
+                t.push_back(std::abs(v) < 1e-12 * span ? 0.0 : v);
+        }
+        return t;
+    }
+};
+
+// Fits the axis range to the values it shows, with a margin of 5%; log axes
+// snap outwards to whole decades when that adds less than half a decade.
+Axis makeAxis(bool log, const std::vector<double>& values, double pixelLo, double pixelHi) {
+    Axis a;
+    a.log = log;
+    a.pixelLo = pixelLo;
+    a.pixelHi = pixelHi;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (double v : values)
+        if (a.shows(v)) {
+            const double u = log ? std::log10(v) : v;
+            lo = std::min(lo, u);
+            hi = std::max(hi, u);
+        }
+    if (!(lo <= hi)) lo = 0, hi = 1;
+    if (hi - lo < 1e-9) {
+        const double pad = log ? 0.5 : std::max(1e-9, std::abs(lo) * 0.1);
+        lo -= pad;
+        hi += pad;
+    }
+    const double margin = 0.05 * (hi - lo);
+    lo -= margin;
+    hi += margin;
+    if (log) {
+        if (lo - std::floor(lo) < 0.5) lo = std::floor(lo);
+        if (std::ceil(hi) - hi < 0.5) hi = std::ceil(hi);
+    }
+    a.lo = lo;
+    a.hi = hi;
+    return a;
+}
+
+}  // namespace
+
+std::string toSvg(const Plot& plot) {
+    const double W = plot.width, H = plot.height;
+    const double left = 84, right = 250, top = 44, bottom = 64;
+    std::vector<double> xs, ys;
+    for (const Series& s : plot.series)
+        for (const Point& p : s.points) {
+            xs.push_back(p.x);
+            ys.push_back(p.y);
+        }
+    const Axis ax = makeAxis(plot.logX, xs, left, W - right);
+    const Axis ay = makeAxis(plot.logY, ys, H - bottom, top);
+
+    std::ostringstream o;
+    o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << plot.width << "\" height=\""
+      << plot.height << "\" viewBox=\"0 0 " << plot.width << ' ' << plot.height
+      << "\" font-family=\"DejaVu Sans, sans-serif\" font-size=\"12\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"" << fmt(W / 2 - right / 2 + left / 2) << "\" y=\"24\" text-anchor=\"middle\" "
+      << "font-size=\"15\" font-weight=\"bold\">" << escape(plot.title) << "</text>\n";
+
+    // Grid, ticks, axis labels.
+    o << "<g stroke=\"#dddddd\" stroke-width=\"1\">\n";
+    const std::vector<double> tx = ax.ticks(), ty = ay.ticks();
+    for (double v : tx)
+        o << "<line x1=\"" << fmt(ax.map(v)) << "\" y1=\"" << fmt(top) << "\" x2=\""
+          << fmt(ax.map(v)) << "\" y2=\"" << fmt(H - bottom) << "\"/>\n";
+    for (double v : ty)
+        o << "<line x1=\"" << fmt(left) << "\" y1=\"" << fmt(ay.map(v)) << "\" x2=\""
+          << fmt(W - right) << "\" y2=\"" << fmt(ay.map(v)) << "\"/>\n";
+    o << "</g>\n<rect x=\"" << fmt(left) << "\" y=\"" << fmt(top) << "\" width=\""
+      << fmt(W - right - left) << "\" height=\"" << fmt(H - bottom - top)
+      << "\" fill=\"none\" stroke=\"#333333\"/>\n";
+    for (double v : tx)
+        o << "<text x=\"" << fmt(ax.map(v)) << "\" y=\"" << fmt(H - bottom + 16)
+          << "\" text-anchor=\"middle\">" << tickLabel(v) << "</text>\n";
+    for (double v : ty)
+        o << "<text x=\"" << fmt(left - 6) << "\" y=\"" << fmt(ay.map(v) + 4)
+          << "\" text-anchor=\"end\">" << tickLabel(v) << "</text>\n";
+    o << "<text x=\"" << fmt((left + W - right) / 2) << "\" y=\"" << fmt(H - 18)
+      << "\" text-anchor=\"middle\">" << escape(plot.xLabel) << "</text>\n"
+      << "<text transform=\"translate(18 " << fmt((top + H - bottom) / 2)
+      << ") rotate(-90)\" text-anchor=\"middle\">" << escape(plot.yLabel) << "</text>\n";
+
+    // Series, clipped to the plot area.
+    o << "<defs><clipPath id=\"area\"><rect x=\"" << fmt(left) << "\" y=\"" << fmt(top)
+      << "\" width=\"" << fmt(W - right - left) << "\" height=\"" << fmt(H - bottom - top)
+      << "\"/></clipPath></defs>\n<g clip-path=\"url(#area)\">\n";
+    std::size_t hidden = 0, colourIndex = 0;
+    std::vector<std::string> colours;
+    for (const Series& s : plot.series) {
+        const std::string c =
+            s.color.empty() ? kPalette[colourIndex++ % std::size(kPalette)] : s.color;
+        colours.push_back(c);
+        std::vector<const Point*> shown;
+        for (const Point& p : s.points)
+            if (ax.shows(p.x) && ay.shows(p.y))
+                shown.push_back(&p);
+            else
+                ++hidden;
+        if (s.connect && shown.size() > 1) {
+            o << "<polyline fill=\"none\" stroke=\"" << c << "\" stroke-width=\"1.6\""
+              << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << " points=\"";
+            for (const Point* p : shown) o << fmt(ax.map(p->x)) << ',' << fmt(ay.map(p->y)) << ' ';
+            o << "\"/>\n";
+        }
+        for (const Point* p : shown) {
+            const double x = ax.map(p->x), y = ay.map(p->y);
+            if (s.markers)
+                o << "<circle cx=\"" << fmt(x) << "\" cy=\"" << fmt(y) << "\" r=\"4\" fill=\"" << c
+                  << "\" fill-opacity=\"0.85\" stroke=\"white\" stroke-width=\"0.8\"/>\n";
+            if (!p->label.empty())
+                o << "<text x=\"" << fmt(x + 6) << "\" y=\"" << fmt(y - 6)
+                  << "\" font-size=\"10\" fill=\"#444444\">" << escape(p->label) << "</text>\n";
+        }
+    }
+    o << "</g>\n";
+
+    // Legend and notes, right of the plot.
+    double ly = top + 10;
+    const double lx = W - right + 16;
+    for (std::size_t i = 0; i < plot.series.size(); ++i) {
+        const Series& s = plot.series[i];
+        if (s.connect || s.dashed)
+            o << "<line x1=\"" << fmt(lx) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(lx + 22)
+              << "\" y2=\"" << fmt(ly) << "\" stroke=\"" << colours[i] << "\" stroke-width=\"1.6\""
+              << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>\n";
+        if (s.markers)
+            o << "<circle cx=\"" << fmt(lx + 11) << "\" cy=\"" << fmt(ly) << "\" r=\"4\" fill=\""
+              << colours[i] << "\"/>\n";
+        o << "<text x=\"" << fmt(lx + 30) << "\" y=\"" << fmt(ly + 4) << "\">" << escape(s.name)
+          << "</text>\n";
+        ly += 20;
+    }
+    std::vector<std::string> notes = plot.notes;
+    if (hidden)
+        notes.push_back(std::to_string(hidden) + " point(s) not shown (zero or not finite)");
+    ly += 8;
+    for (const std::string& n : notes) {
+        o << "<text x=\"" << fmt(lx) << "\" y=\"" << fmt(ly)
+          << "\" font-size=\"11\" fill=\"#333333\">" << escape(n) << "</text>\n";
+        ly += 16;
+    }
+    o << "</svg>\n";
+    return o.str();
+}
+
+void writeSvgAsPng(const std::string& svg, int width, int height, const std::string& path) {
+    GError* error = nullptr;
+    RsvgHandle* handle =
+        rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg.data()), svg.size(), &error);
+    if (!handle) {
+        const std::string why = error ? error->message : "unknown error";
+        if (error) g_error_free(error);
+        throw Error(ExitCode::RenderFailure, "plot: librsvg cannot read the SVG: " + why);
+    }
+    cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
+    cairo_t* cr = cairo_create(surface);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    const RsvgRectangle viewport{0, 0, double(width), double(height)};
+    const bool ok = rsvg_handle_render_document(handle, cr, &viewport, &error);
+    cairo_destroy(cr);
+    g_object_unref(handle);
+    std::string why;
+    if (!ok) {
+        why = error ? error->message : "unknown error";
+        if (error) g_error_free(error);
+    }
+    cairo_surface_flush(surface);
+    // ARGB32 is premultiplied, one native-endian 32-bit word per pixel; on a
+    // white opaque background alpha is 255 everywhere.
+    std::vector<std::uint8_t> rgb(std::size_t(width) * height * 3);
+    const unsigned char* data = cairo_image_surface_get_data(surface);
+    const int stride = cairo_image_surface_get_stride(surface);
+    for (int y = 0; y < height; ++y) {
+        const auto* row = reinterpret_cast<const std::uint32_t*>(data + std::size_t(y) * stride);
+        for (int x = 0; x < width; ++x) {
+            const std::uint32_t p = row[x];
+            std::uint8_t* out = &rgb[(std::size_t(y) * width + x) * 3];
+            out[0] = std::uint8_t(p >> 16);
+            out[1] = std::uint8_t(p >> 8);
+            out[2] = std::uint8_t(p);
+        }
+    }
+    cairo_surface_destroy(surface);
+    if (!ok) throw Error(ExitCode::RenderFailure, "plot: librsvg cannot render the SVG: " + why);
+    writePng8(path, width, height, 3, rgb.data());
+}
+
+void writePlot(const Plot& plot, const std::string& stem) {
+    const std::string svg = toSvg(plot);
+    writeFileAtomically(stem + ".svg", svg);
+    writeSvgAsPng(svg, plot.width, plot.height, stem + ".png");
+}
+
+LogLogFit fitLogLog(const std::vector<Point>& points) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (const Point& p : points)
+        if (p.x > 0 && p.y > 0 && std::isfinite(p.x) && std::isfinite(p.y)) {
+            const double x = std::log10(p.x), y = std::log10(p.y);
+            sx += x;
+            sy += y;
+            sxx += x * x;
+            sxy += x * y;
+            ++n;
+        }
+    LogLogFit f;
+    f.points = n;
+    const double d = n * sxx - sx * sx;
+    if (n < 2 || !(std::abs(d) > 1e-12)) {
+        f.slope = f.intercept = std::numeric_limits<double>::quiet_NaN();
+        return f;
+    }
+    f.slope = (n * sxy - sx * sy) / d;
+    f.intercept = (sy - f.slope * sx) / n;
+    return f;
+}
+
+}  // namespace shadediff::plot

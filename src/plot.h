@@ -1,0 +1,56 @@
+// Plots for measurements (shadediff sweep, bench/scaling): scatter series on
+// linear or logarithmic axes, written as SVG (text, made here) and PNG (the
+// same SVG rendered by librsvg). Plain data in; no measurement logic here.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace shadediff::plot {
+
+struct Point {
+    double x = 0, y = 0;
+    std::string label;  // drawn beside the marker; empty for none
+};
+
+struct Series {
+    std::string name;  // legend entry
+    std::vector<Point> points;
+    bool connect = false;  // join the points in the given order with a line
+    bool markers = true;
+    bool dashed = false;
+    std::string color;  // "#rrggbb"; empty: the next colour of the palette
+};
+
+struct Plot {
+    std::string title;
+    std::string xLabel, yLabel;
+    bool logX = true, logY = true;
+    std::vector<Series> series;
+    std::vector<std::string> notes;  // extra lines under the legend
+    int width = 900, height = 560;   // SVG user units = PNG pixels
+};
+
+// The plot as a standalone SVG document. Points that a log axis cannot show
+// (<= 0, or not finite) are left out and counted in a note.
+std::string toSvg(const Plot& plot);
+
+// Writes `stem`.svg and `stem`.png, each atomically. Throws Error(BadInput)
+// naming the file that cannot be written, Error(RenderFailure) when librsvg
+// cannot render the SVG.
+void writePlot(const Plot& plot, const std::string& stem);
+
+// Renders an SVG document to 8-bit RGB on white, `width` x `height` pixels,
+// and writes it as PNG to `path` (atomically).
+void writeSvgAsPng(const std::string& svg, int width, int height, const std::string& path);
+
+// The least-squares line through (log10 x, log10 y) of the points with
+// positive finite coordinates: y ~ x^slope. NaN with fewer than two such
+// points or when every x is the same.
+struct LogLogFit {
+    double slope = 0, intercept = 0;  // log10 y = intercept + slope * log10 x
+    int points = 0;
+};
+LogLogFit fitLogLog(const std::vector<Point>& points);
+
+}  // namespace shadediff::plot

@@ -1,0 +1,278 @@
+// shadediff sweep end to end, its error figures and its plots. Timings are
+// read and printed, never asserted.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "compare/figures.h"
+#include "src/error.h"
+#include "src/frame.h"
+#include "src/plot.h"
+#include "tests/shell.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using shadediff::testing_support::Process;
+using shadediff::testing_support::shell;
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// CSV rows as column name -> value.
+std::vector<std::map<std::string, std::string>> readCsv(const fs::path& p,
+                                                        std::vector<std::string>& header) {
+    std::ifstream in(p);
+    std::string line;
+    std::getline(in, line);
+    header.clear();
+    std::stringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) header.push_back(c);
+    std::vector<std::map<std::string, std::string>> rows;
+    while (std::getline(in, line)) {
+        std::stringstream r(line);
+        std::map<std::string, std::string> row;
+        std::size_t i = 0;
+        for (std::string c; std::getline(r, c, ','); ++i) row[header.at(i)] = c;
+        EXPECT_EQ(i, header.size()) << line;
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+// One sweep of the sphere scene for the whole suite: gouraud and phong over
+// four tessellations, small images, one timed frame each.
+class Sweep : public testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        dir_ = fs::temp_directory_path() / ("shadediff_sweep_" + std::to_string(getpid()));
+        fs::remove_all(dir_);
+        run_ = shell(std::string(SHADEDIFF_CLI) +
+                     " sweep sphere-point --size 128x128 --repeat 1 --reference-spp 4 "
+                     "--vary shading=gouraud,phong --vary tessellation=0.25,0.5,1,2 "
+                     "--target-error 0.02 -o " +
+                     dir_.string());
+    }
+    static void TearDownTestSuite() { fs::remove_all(dir_); }
+    void SetUp() override {
+        if (run_.code == 5 && run_.out.find("cannot create") != std::string::npos)
+            GTEST_SKIP() << "no GL context: " << run_.out;
+        ASSERT_EQ(run_.code, 0) << run_.out;
+    }
+    static fs::path dir_;
+    static Process run_;
+};
+fs::path Sweep::dir_;
+Process Sweep::run_;
+
+TEST_F(Sweep, WritesTheDocumentedFiles) {
+    for (const char* f : {"sweep.csv", "sweep.json", "sweep.svg", "sweep.png",
+                          "sweep-convergence.svg", "sweep-convergence.png"})
+        EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+    std::vector<std::string> header;
+    const auto rows = readCsv(dir_ / "sweep.csv", header);
+    // The columns docs/sweep.md documents, in its order.
+    const std::vector<std::string> documented = {"renderer",
+                                                 "shading",
+                                                 "reflection",
+                                                 "tessellation",
+                                                 "msaa",
+                                                 "spp",
+                                                 "width",
+                                                 "height",
+                                                 "triangles",
+                                                 "setup_ms",
+                                                 "frame_ms_median",
+                                                 "frame_ms_min",
+                                                 "frame_ms_max",
+                                                 "peak_rss_mib",
+                                                 "rss_growth_mib",
+                                                 "rmse",
+                                                 "mean_abs",
+                                                 "p99",
+                                                 "max",
+                                                 "percent_over",
+                                                 "interior_pixels",
+                                                 "interior_rmse",
+                                                 "interior_mean_abs",
+                                                 "interior_p99",
+                                                 "interior_max",
+                                                 "interior_percent_over",
+                                                 "pareto"};
+    EXPECT_EQ(header, documented);
+    ASSERT_EQ(rows.size(), 8u);
+    for (const auto& r : rows) {
+        EXPECT_EQ(r.at("renderer"), "raster");
+        EXPECT_EQ(r.at("width"), "128");
+        EXPECT_GT(std::stod(r.at("triangles")), 0);
+        EXPECT_GT(std::stod(r.at("interior_pixels")), 1000);
+        EXPECT_LE(std::stod(r.at("frame_ms_min")), std::stod(r.at("frame_ms_median")));
+        EXPECT_LE(std::stod(r.at("frame_ms_median")), std::stod(r.at("frame_ms_max")));
+        EXPECT_GT(std::stod(r.at("peak_rss_mib")), 1);
+        EXPECT_LE(std::stod(r.at("p99")), std::stod(r.at("max")));
+    }
+    std::printf("%s\n", run_.out.c_str());  // the timings, for the log only
+
+    const json j = json::parse(slurp(dir_ / "sweep.json"));
+    EXPECT_EQ(j["schema"], "shadediff-sweep/1");
+    ASSERT_EQ(j["configurations"].size(), 8u);
+    ASSERT_EQ(j["references"].size(), 1u);
+    EXPECT_EQ(j["references"][0]["spp"], 4);
+    EXPECT_TRUE(fs::exists(dir_ / j["references"][0]["file"].get<std::string>()));
+    // The SVG is a whole document; the PNG is the plot's size.
+    const std::string svg = slurp(dir_ / "sweep.svg");
+    EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+    EXPECT_NE(svg.find("Pareto front"), std::string::npos);
+    EXPECT_NE(svg.find("</svg>"), std::string::npos);
+    const shadediff::Frame png = shadediff::readFrame((dir_ / "sweep.png").string());
+    EXPECT_EQ(png.width, 900);
+    EXPECT_EQ(png.height, 560);
+    EXPECT_NE(slurp(dir_ / "sweep-convergence.svg").find("gouraud interior, slope -"),
+              std::string::npos);
+}
+
+TEST_F(Sweep, ErrorFallsAsTessellationRises) {
+    const json j = json::parse(slurp(dir_ / "sweep.json"));
+    std::map<std::string, std::vector<std::pair<double, double>>> interior, all;
+    for (const json& c : j["configurations"]) {
+        interior[c["shading"]].push_back({c["tessellation"], c["interior"]["rmse"]});
+        all[c["shading"]].push_back({c["tessellation"], c["error"]["rmse"]});
+    }
+    for (const char* mode : {"gouraud", "phong"}) {
+        auto& v = interior[mode];
+        ASSERT_EQ(v.size(), 4u) << mode;
+        std::sort(v.begin(), v.end());
+        auto& w = all[mode];
+        std::sort(w.begin(), w.end());
+        for (std::size_t i = 1; i < v.size(); ++i) {
+            EXPECT_LT(v[i].second, v[i - 1].second) << mode << " interior at t=" << v[i].first;
+            EXPECT_LT(w[i].second, w[i - 1].second) << mode << " all pixels at t=" << v[i].first;
+        }
+    }
+    // The fitted convergence orders are reported (and negative: error falls).
+    for (const json& c : j["convergence"]) {
+        EXPECT_EQ(c["points"], 4);
+        EXPECT_LT(c["slope_interior_rmse"].get<double>(), 0.0) << c["series"];
+    }
+}
+
+TEST_F(Sweep, TargetErrorPicksTheCheapestConfigurationMeetingIt) {
+    const json j = json::parse(slurp(dir_ / "sweep.json"));
+    const json& t = j["target"];
+    ASSERT_TRUE(t["configuration"].is_number()) << t.dump();
+    const json& picked = j["configurations"][t["configuration"].get<std::size_t>()];
+    EXPECT_LE(picked["error"]["rmse"].get<double>(), 0.02);
+    for (const json& c : j["configurations"])
+        if (c["error"]["rmse"].get<double>() <= 0.02) {
+            EXPECT_GE(c["frame_ms"]["median"].get<double>(),
+                      picked["frame_ms"]["median"].get<double>());
+        }
+    EXPECT_NE(run_.out.find("x cheaper than the reference"), std::string::npos) << run_.out;
+}
+
+TEST_F(Sweep, ReusesTheCachedReferenceAndAnUnmetTargetIsExit2) {
+    // Same scene, size and reference options: the cached reference is read back.
+    Process again = shell(std::string(SHADEDIFF_CLI) +
+                          " sweep sphere-point --size 128x128 --repeat 1 --reference-spp 4 "
+                          "--reference-tessellation 8 --vary shading=phong "
+                          "--vary tessellation=0.25 --target-error 1e-9 -o " +
+                          dir_.string() + " 2>&1");
+    EXPECT_EQ(again.code, 2) << again.out;
+    EXPECT_NE(again.out.find("no configuration meets it"), std::string::npos) << again.out;
+    const json j = json::parse(slurp(dir_ / "sweep.json"));
+    EXPECT_TRUE(j["references"][0]["cached"].get<bool>()) << j["references"].dump();
+    EXPECT_TRUE(j["target"]["configuration"].is_null());
+}
+
+TEST(SweepCli, BadVaryIsAUsageError) {
+    const std::string cli = std::string(SHADEDIFF_CLI) + " sweep sphere-point -o /tmp/never ";
+    for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+             {"--vary tessellation=0", "--vary tessellation: \"0\" is not a positive number"},
+             {"--vary colour=red", "unknown key \"colour\""},
+             {"--vary shading=toon", "\"toon\" is not one of flat, gouraud, phong, exact"},
+             {"--vary msaa=1.5", "\"1.5\" is not a whole number"},
+             {"--vary size=12", "--size: expected WxH"},
+             {"--vary shading=flat --vary shading=phong", "--vary shading given twice"},
+             {"--vary renderer=raster --vary shading=exact", "the rasterizer has no exact mode"},
+         }) {
+        Process p = shell(cli + args, true);
+        EXPECT_EQ(p.code, 64) << args << ": " << p.out;
+        EXPECT_NE(p.out.find(message), std::string::npos) << args << ": " << p.out;
+    }
+    EXPECT_FALSE(fs::exists("/tmp/never"));
+}
+
+TEST(SweepErrors, KnownAnswers) {
+    // 4x4 frames, one object everywhere but the last column; the test is
+    // brighter by 0.1 in one interior pixel and by 0.5 in one corner.
+    shadediff::Frame ref(4, 4), test(4, 4);
+    ref.allocateAovs();
+    test.allocateAovs();
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) {
+            const std::size_t i = ref.index(x, y);
+            ref.objectId[i] = test.objectId[i] = x < 3 ? 0 : shadediff::kNoHit;
+            ref.rgba[i] = test.rgba[i] = glm::vec4(0.2f, 0.2f, 0.2f, 1.0f);
+        }
+    test.at(1, 1) += glm::vec4(0.1f, 0.1f, 0.1f, 0.0f);
+    test.at(0, 3) += glm::vec4(0.5f, 0.0f, 0.0f, 0.0f);
+    const shadediff::compare::SweepErrors e = shadediff::compare::sweepErrors(ref, test, 0.05);
+    EXPECT_EQ(e.all.pixels, 16u);
+    EXPECT_NEAR(e.all.max, 0.5, 1e-6);
+    EXPECT_NEAR(e.all.meanAbs, (0.3 + 0.5) / 48.0, 1e-6);
+    EXPECT_NEAR(e.all.rmse, std::sqrt((3 * 0.01 + 0.25) / 48.0), 1e-6);
+    EXPECT_NEAR(e.all.percentOver, 100.0 * 2 / 16, 1e-9);
+    EXPECT_NEAR(e.all.p99, 0.5, 1e-6);  // rank ceil(0.99 * 16) = 16: the largest
+    // Interior: columns 0 and 1 (neighbours outside the frame do not count;
+    // column 2 touches the miss in column 3).
+    EXPECT_EQ(e.interior.pixels, 8u);
+    EXPECT_NEAR(e.interior.max, 0.5, 1e-6);
+    EXPECT_NEAR(e.interior.percentOver, 25.0, 1e-9);
+    // A coverage difference takes the pixel and its neighbours out of the interior.
+    test.objectId[test.index(0, 0)] = shadediff::kNoHit;
+    EXPECT_EQ(shadediff::compare::sweepErrors(ref, test, 0.05).interior.pixels, 4u);
+    EXPECT_THROW(shadediff::compare::sweepErrors(ref, shadediff::Frame(2, 2), 0.05),
+                 shadediff::Error);
+}
+
+TEST(Plot, FitsPowerLawsAndHidesWhatALogAxisCannotShow) {
+    std::vector<shadediff::plot::Point> pts;
+    for (double x : {1.0, 2.0, 4.0, 8.0}) pts.push_back({x, 3.0 * std::pow(x, -2.0), ""});
+    const shadediff::plot::LogLogFit f = shadediff::plot::fitLogLog(pts);
+    EXPECT_NEAR(f.slope, -2.0, 1e-12);
+    EXPECT_NEAR(f.intercept, std::log10(3.0), 1e-12);
+    EXPECT_EQ(f.points, 4);
+    EXPECT_TRUE(std::isnan(shadediff::plot::fitLogLog({{1, 1, ""}}).slope));
+
+    shadediff::plot::Plot p;
+    p.title = "a < b & c";
+    shadediff::plot::Series s;
+    s.name = "series";
+    s.points = {{1, 0.1, "t=1"}, {2, 0.0, ""}, {4, 0.01, ""}};
+    p.series.push_back(s);
+    const std::string svg = shadediff::plot::toSvg(p);
+    EXPECT_NE(svg.find("a &lt; b &amp; c"), std::string::npos);
+    EXPECT_NE(svg.find("1 point(s) not shown"), std::string::npos);
+    EXPECT_EQ(std::count(svg.begin(), svg.end(), '\n') > 10, true);
+    // librsvg renders it to the stated size.
+    const fs::path png = fs::temp_directory_path() / ("shadediff_plot_" + std::to_string(getpid()));
+    shadediff::plot::writePlot(p, png.string());
+    const shadediff::Frame image = shadediff::readFrame(png.string() + ".png");
+    EXPECT_EQ(image.width, p.width);
+    EXPECT_EQ(image.height, p.height);
+    fs::remove(png.string() + ".png");
+    fs::remove(png.string() + ".svg");
+}
+
+}  // namespace
