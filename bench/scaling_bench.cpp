@@ -83,11 +83,15 @@ Point measure(double tessellation, int size) {
     return p;
 }
 
-double slope(const std::vector<Point>& pts, bool byPixels, bool raster) {
+// The fitted exponent over the points from `first` on (the high end shows
+// the asymptotic growth, where fixed per-frame costs no longer dominate).
+double slope(const std::vector<Point>& pts, bool byPixels, bool raster, std::size_t first = 0) {
     std::vector<shadediff::plot::Point> v;
-    for (const Point& p : pts)
+    for (std::size_t i = first; i < pts.size(); ++i) {
+        const Point& p = pts[i];
         v.push_back({byPixels ? double(p.size) * p.size : double(p.triangles),
                      raster ? p.rasterFrame : p.rayFrame, ""});
+    }
     return shadediff::plot::fitLogLog(v).slope;
 }
 
@@ -178,6 +182,9 @@ int main(int argc, char** argv) {
     try {
         fs::create_directories(out);
         std::vector<Point> byTriangles, byPixels;
+        // The first Rasterizer of a process compiles the program (or loads it
+        // from the cache) and initialises llvmpipe: not the setup's growth.
+        measure(1.0, 64);
         std::printf(
             "scaling: one sphere, phong shading, colour-only raster frame (draw + "
             "readback) vs ray-traced frame (casting + shading)\n");
@@ -199,6 +206,9 @@ int main(int argc, char** argv) {
         }
         const double kRt = slope(byTriangles, false, true), kYt = slope(byTriangles, false, false);
         const double kRp = slope(byPixels, true, true), kYp = slope(byPixels, true, false);
+        const std::size_t high = byTriangles.size() - 3;  // the upper three: 65k..1M
+        const double kRtHigh = slope(byTriangles, false, true, high);
+        const double kYtHigh = slope(byTriangles, false, false, high);
         const Crossover ct = crossover(byTriangles, false, true);
         const Crossover ctSetup = crossover(byTriangles, false, false);
         const Crossover cp = crossover(byPixels, true, true);
@@ -219,12 +229,13 @@ int main(int argc, char** argv) {
         std::printf(
             "{\"benchmark\": \"scaling\", \"exponent_triangles_raster\": %.3f, "
             "\"exponent_triangles_raytrace\": %.3f, \"exponent_pixels_raster\": %.3f, "
-            "\"exponent_pixels_raytrace\": %.3f, \"crossover_triangles_frame\": %.4g, "
+            "\"exponent_pixels_raytrace\": %.3f, \"exponent_triangles_raster_high\": %.3f, "
+            "\"exponent_triangles_raytrace_high\": %.3f, \"crossover_triangles_frame\": %.4g, "
             "\"crossover_triangles_frame_measured\": %s, \"crossover_triangles_one_shot\": %.4g, "
             "\"crossover_triangles_one_shot_measured\": %s, \"crossover_pixels_frame\": %.4g, "
             "\"crossover_pixels_frame_measured\": %s, \"raster_ms_1m_triangles\": %.2f, "
             "\"raytrace_ms_1m_triangles\": %.2f}\n",
-            kRt, kYt, kRp, kYp, ct.n, ct.inside ? "true" : "false", ctSetup.n,
+            kRt, kYt, kRp, kYp, kRtHigh, kYtHigh, ct.n, ct.inside ? "true" : "false", ctSetup.n,
             ctSetup.inside ? "true" : "false", cp.n, cp.inside ? "true" : "false",
             1e3 * byTriangles.back().rasterFrame, 1e3 * byTriangles.back().rayFrame);
     } catch (const shadediff::Error& e) {

@@ -54,11 +54,19 @@ std::string fmt(double v) {
 std::string tickLabel(double v) {
     char b[32];
     const double a = std::abs(v);
-    if (a != 0 && (a < 1e-3 || a >= 1e5))
-        std::snprintf(b, sizeof b, "%.0e", v);
-    else
+    if (a == 0 || (a >= 1e-3 && a < 1e5)) {
         std::snprintf(b, sizeof b, "%g", v);
-    return b;
+        return b;
+    }
+    // "1e+05" -> "1e5", "2e-04" -> "2e-4".
+    std::snprintf(b, sizeof b, "%.0e", v);
+    std::string s = b;
+    const std::size_t e = s.find('e');
+    std::string mantissa = s.substr(0, e), exponent = s.substr(e + 1);
+    const bool negative = exponent[0] == '-';
+    exponent = exponent.substr(1);
+    while (exponent.size() > 1 && exponent[0] == '0') exponent.erase(0, 1);
+    return mantissa + "e" + (negative ? "-" : "") + exponent;
 }
 
 struct Axis {
@@ -100,7 +108,7 @@ struct Axis {
     }
 };
 
-// Fits the axis range to the values it shows, with a margin of 5%; log axes
+// Fits the axis range to the values it shows, with a margin; log axes
 // snap outwards to whole decades when that adds less than half a decade.
 Axis makeAxis(bool log, const std::vector<double>& values, double pixelLo, double pixelHi) {
     Axis a;
@@ -120,7 +128,8 @@ Axis makeAxis(bool log, const std::vector<double>& values, double pixelLo, doubl
         lo -= pad;
         hi += pad;
     }
-    const double margin = 0.05 * (hi - lo);
+    // 8% on each side: room for the point labels, which are drawn to the right.
+    const double margin = 0.08 * (hi - lo);
     lo -= margin;
     hi += margin;
     if (log) {
