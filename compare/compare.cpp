@@ -49,6 +49,8 @@ const char* toString(Cause c) {
             return "other";
         case Cause::NonFinite:
             return "non_finite";
+        case Cause::Transparency:
+            return "transparency";
     }
     return "?";
 }
@@ -173,12 +175,26 @@ Region regionOf(const Frame& ref, const Frame& test, int x, int y) {
     return Region::Interior;
 }
 
+// True when both frames hit something at pixel i and either's nearest surface
+// is a transparent object. Different ids count too: the rasterizer's ids are
+// those of the last transparent surface it blended, the ray tracer's the
+// nearest, so a wrong blending order also shows as an id mismatch.
+bool transparentAt(const std::vector<bool>& transparent, const Frame& ref, const Frame& test,
+                   std::size_t i) {
+    if (transparent.empty()) return false;
+    const std::uint32_t a = ref.objectId[i], b = test.objectId[i];
+    if (a == kNoHit || b == kNoHit) return false;  // a silhouette: geometry
+    auto is = [&](std::uint32_t id) { return id < transparent.size() && transparent[id]; };
+    return is(a) || is(b);
+}
+
 Cause causeOf(bool finite, float pixelError, const glm::vec4& a, const glm::vec4& b, int channels,
-              bool hasIds, Region region) {
+              bool hasIds, Region region, bool transparent) {
     if (!finite) return Cause::NonFinite;
     if (pixelError == 0.0f) return Cause::None;
     if (withinHalfStep(a, b, channels)) return Cause::Quantization;
     if (!hasIds) return Cause::Other;
+    if (transparent) return Cause::Transparency;
     switch (region) {
         case Region::Coverage:
         case Region::Edge:
@@ -385,6 +401,7 @@ struct ScanInputs {
     const Frame& ref;
     const Frame& test;
     float warnThreshold, failThreshold;  // compared as float, as idiff does
+    const std::vector<bool>& transparentObjects;
 };
 
 // Pass 1 over rows [y0, y1): C compared channels, with or without ids. The
@@ -482,7 +499,8 @@ void scanRows(const ScanInputs& in, int y0, int y1, ChunkResult& r, WorkerHistog
                 }
                 add(r.objects[lastSlot].second, s);
             }
-            ++causes[int(causeOf(s.finite, s.pixelError, a, b, C, kIds, region))];
+            ++causes[int(causeOf(s.finite, s.pixelError, a, b, C, kIds, region,
+                                 kIds && transparentAt(in.transparentObjects, ref, test, i)))];
         }
     }
     r.all = all;
@@ -583,8 +601,9 @@ std::vector<Cause> attributePixels(const Frame& ref, const Frame& test,
                 const std::size_t i = ref.index(x, y);
                 const PixelDifference d = pixelDifference(ref.rgba[i], test.rgba[i], channels);
                 const Region region = hasIds ? regionOf(ref, test, x, y) : Region::Background;
-                causes[i] = causeOf(d.finite, d.pixelError, ref.rgba[i], test.rgba[i], channels,
-                                    hasIds, region);
+                causes[i] = causeOf(
+                    d.finite, d.pixelError, ref.rgba[i], test.rgba[i], channels, hasIds, region,
+                    hasIds && transparentAt(options.transparentObjects, ref, test, i));
             }
     });
     return causes;
@@ -602,7 +621,8 @@ CompareResult compareFrames(const Frame& ref, const Frame& test, const CompareOp
     std::vector<WorkerHistograms> histograms(workers);
 
     // Pass 1: everything but the exact percentiles.
-    const ScanInputs in{ref, test, float(options.warnThreshold), float(options.failThreshold)};
+    const ScanInputs in{ref, test, float(options.warnThreshold), float(options.failThreshold),
+                        options.transparentObjects};
     forEachChunk(chunks, workers, [&](int chunk, int worker) {
         const int y0 = chunk * kChunkRows, y1 = std::min(height, y0 + kChunkRows);
         ChunkResult& r = results[chunk];

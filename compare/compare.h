@@ -42,9 +42,14 @@ enum class Cause : std::uint8_t {
     Interpolation,  // interior pixel: shading (Gouraud, flat faceting, normal interpolation)
     Other,          // background pixels that differ, or frames without ids (no attribution)
     NonFinite,      // a compared channel is NaN or infinite in either frame
+    Transparency,   // differs where both frames hit and the nearest surface in either is
+                    // transparent (CompareOptions::transparentObjects), ids equal or not:
+                    // the blending order of sorted rasterization against exact
+                    // compositing, or shading of what is seen through the surface
 };
-inline constexpr int kCauseCount = 6;
-const char* toString(Cause c);  // "none", "quantization", "geometry", "interpolation", ...
+inline constexpr int kCauseCount = 7;
+const char* toString(Cause c);  // "none", "quantization", "geometry", "interpolation", ...,
+                                // "transparency"
 
 // The masks (a partition of the pixels when both frames carry ids).
 enum class Region : int {
@@ -72,6 +77,10 @@ struct CompareOptions {
     // Optional, indexed by object id: a name and a material name per object.
     // With objectMaterials, per-material statistics are produced as well.
     std::vector<std::string> objectNames, objectMaterials;
+    // Optional, indexed by object id: true where the object has a material
+    // with d < 1. Differing pixels whose nearest surface is such an object are
+    // attributed to Cause::Transparency.
+    std::vector<bool> transparentObjects;
 };
 
 // Nearest-rank percentiles: the smallest value v such that at least p% of

@@ -453,6 +453,8 @@ Colour causeColour(Cause c) {
             return {187, 187, 187};
         case Cause::NonFinite:
             return kNonFiniteColour;
+        case Cause::Transparency:
+            return {170, 51, 119};
     }
     return {255, 255, 255};
 }
@@ -482,6 +484,7 @@ RgbImage renderAttributionMap(const Frame& ref, const Frame& test, const Compare
         "interpolation: interior shading (Gouraud, flat, normals)",
         "other: differing background, or no ids",
         "non-finite: NaN or Inf in either image",
+        "transparency: under a transparent surface (blending order)",
     };
     std::vector<std::string> lines;
     for (int k = 0; k < kCauseCount; ++k) {

@@ -25,7 +25,60 @@ bool singleMaterialObjects(const Scene& scene) {
     return true;
 }
 
+bool transparentObject(const Scene& scene, const Object& o) {
+    for (std::uint32_t m : o.mesh.materials)
+        if (m < scene.materials.size() && scene.materials[m].d < 1.0f) return true;
+    return false;
+}
+
 namespace {
+
+bool anyTransparent(const Scene& scene) {
+    for (const Object& o : scene.objects)
+        if (transparentObject(scene, o)) return true;
+    return false;
+}
+
+// GLSL of the texel lookup, the twin of sampleBilinear (src/texture.cpp): the
+// same operations in the same order, texelFetch on RGBA32F textures whose row
+// 0 is the image's top row. One sampler per texture, chosen by a switch (an
+// index into a sampler array must be dynamically uniform; a material index
+// per triangle is not).
+std::string textureSource(const Scene& scene) {
+    std::ostringstream s;
+    const std::size_t n = scene.textures.size();
+    for (std::size_t i = 0; i < n; ++i) s << "uniform sampler2D sd_texture" << i << ";\n";
+    s << "vec4 sdFetch(int t, int i, int j) {\n    switch (t) {\n";
+    for (std::size_t i = 0; i < n; ++i)
+        s << "        case " << i << ": return texelFetch(sd_texture" << i
+          << ", ivec2(i, j), 0);\n";
+    s << "    }\n    return vec4(1.0);\n}\n";
+    s << "ivec2 sdTextureSize(int t) {\n    switch (t) {\n";
+    for (std::size_t i = 0; i < n; ++i)
+        s << "        case " << i << ": return ivec2(" << scene.textures[i].width << ", "
+          << scene.textures[i].height << ");\n";
+    s << "    }\n    return ivec2(1, 1);\n}\n";
+    s << R"(int sdWrap(float i, int n) {
+    float m = i - float(n) * floor(i / float(n));
+    return min(int(m), n - 1);
+}
+// The texel multiplying kd: bilinear, repeat wrap, no mipmaps; 1 untextured.
+vec3 sdTexel(int t, vec2 uv) {
+    if (t < 0) return vec3(1.0);
+    ivec2 size = sdTextureSize(t);
+    float x = uv.x * float(size.x) - 0.5;
+    float y = (1.0 - uv.y) * float(size.y) - 0.5;
+    float x0 = floor(x), y0 = floor(y);
+    float fx = x - x0, fy = y - y0;
+    int i0 = sdWrap(x0, size.x), i1 = sdWrap(x0 + 1.0, size.x);
+    int j0 = sdWrap(y0, size.y), j1 = sdWrap(y0 + 1.0, size.y);
+    vec4 top = mix(sdFetch(t, i0, j0), sdFetch(t, i1, j0), fx);
+    vec4 bottom = mix(sdFetch(t, i0, j1), sdFetch(t, i1, j1), fx);
+    return mix(top, bottom, fy).rgb;
+}
+)";
+    return s.str();
+}
 
 // A float as GLSL source that reads back to the same bits (9 significant digits).
 std::string glslFloat(float v) {
@@ -91,6 +144,9 @@ ShadingMaterial sdMaterial(uint index) {
     m.illum = int(r.nsIllum.y);
     return m;
 }
+// Index into the scene's textures (-1: untextured) and opacity d.
+int sdMaterialTexture(uint index) { return int(sd_materials[index].nsIllum.z); }
+float sdMaterialOpacity(uint index) { return sd_materials[index].nsIllum.w; }
 vec3 sdShade(vec3 P, vec3 N, ShadingMaterial m) {
     vec3 V = safeNormalize(u_eye - P, N);
     vec3 c = ambientTerm(m, u_ambient);
@@ -102,12 +158,14 @@ vec3 sdShade(vec3 P, vec3 N, ShadingMaterial m) {
         s << "    c += " << fn << "N, V, m, SD_LIGHT" << i << ", SD_REFLECTION);\n";
     }
     s << "    return finish(c);\n}\n";
+    if (!scene.textures.empty()) s << textureSource(scene);
     return s.str();
 }
 
 const char* kVertexInputs = R"(layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in uint a_material;
+layout(location = 3) in vec2 a_texcoord;
 uniform mat4 u_clipFromWorld;
 )";
 
@@ -174,17 +232,29 @@ unsigned compileShader(unsigned stage, const std::string& body, const char* name
 ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings) {
     ProgramSource p;
     // Gouraud colours: perspective-correct by default, `noperspective` for the
-    // historic screen-space variant.
+    // historic screen-space variant. Texture coordinates are always
+    // perspective-correct.
     const std::string interp =
         settings.interpolation == Interpolation::Screen ? "noperspective " : "";
+    const bool textured = !scene.textures.empty();
+    // Fragment stages that do not shade still read materials for textures or opacity.
+    const bool fragmentMaterials = textured || anyTransparent(scene);
+    // Alpha = d where a scene has transparency (drawn blended, rasterizer.cpp);
+    // else 1 and no lookup.
+    const std::string alpha =
+        anyTransparent(scene) ? "sdMaterialOpacity(SD_TRIANGLE_MATERIAL(gl_PrimitiveID))" : "1.0";
     switch (settings.shading) {
         case Shading::Flat:
             // The model once per triangle, at its centroid, with the face normal
-            // (both sides; the fragment picks by gl_FrontFacing).
+            // (both sides; the fragment picks by gl_FrontFacing). Textured: the
+            // colour without kd ("rest") too, and the texel multiplies the kd
+            // part per fragment (the model is linear in kd).
             p.vertex = commonSource(scene, settings, false) + kVertexInputs + R"(
 out vec3 g_position;
+out vec2 g_texcoord;
 void main() {
     g_position = a_position;
+    g_texcoord = a_texcoord;
     gl_Position = u_clipFromWorld * vec4(a_position, 1.0);
 }
 )";
@@ -192,59 +262,110 @@ void main() {
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
 in vec3 g_position[];
+in vec2 g_texcoord[];
 out vec3 v_position;
+out vec2 v_texcoord;
 flat out vec3 v_front;
 flat out vec3 v_back;
+flat out vec3 v_frontRest;
+flat out vec3 v_backRest;
 flat out vec3 v_face;
 void main() {
     vec3 a = g_position[0], b = g_position[1], c = g_position[2];
     vec3 centre = (a + b + c) / 3.0;  // ("centroid" is a GLSL keyword)
     vec3 n = safeNormalize(cross(b - a, c - a), vec3(0.0, 1.0, 0.0));
-    ShadingMaterial m = sdMaterial(SD_TRIANGLE_MATERIAL(gl_PrimitiveIDIn));
+    uint material = SD_TRIANGLE_MATERIAL(gl_PrimitiveIDIn);
+    ShadingMaterial m = sdMaterial(material);
     vec3 front = sdShade(centre, facingNormal(n, false, SD_TWO_SIDED), m);
     vec3 back = sdShade(centre, facingNormal(n, true, SD_TWO_SIDED), m);
+    vec3 frontRest = front, backRest = back;
+#if SD_TEXTURED
+    if (sdMaterialTexture(material) >= 0) {
+        ShadingMaterial noKd = m;
+        noKd.kd = vec3(0.0);
+        frontRest = sdShade(centre, facingNormal(n, false, SD_TWO_SIDED), noKd);
+        backRest = sdShade(centre, facingNormal(n, true, SD_TWO_SIDED), noKd);
+    }
+#endif
     for (int i = 0; i < 3; ++i) {
         gl_Position = gl_in[i].gl_Position;
         gl_PrimitiveID = gl_PrimitiveIDIn;
         v_position = g_position[i];
+        v_texcoord = g_texcoord[i];
         v_front = front;
         v_back = back;
+        v_frontRest = frontRest;
+        v_backRest = backRest;
         v_face = n;
         EmitVertex();
     }
     EndPrimitive();
 }
 )";
-            p.fragment = commonSource(scene, settings, false) + kFragmentOutputs + R"(
+            p.fragment = commonSource(scene, settings, fragmentMaterials) + kFragmentOutputs + R"(
 in vec3 v_position;
+in vec2 v_texcoord;
 flat in vec3 v_front;
 flat in vec3 v_back;
+flat in vec3 v_frontRest;
+flat in vec3 v_backRest;
 flat in vec3 v_face;
 void main() {
-    o_colour = vec4(gl_FrontFacing ? v_front : v_back, 1.0);
+    vec3 colour = gl_FrontFacing ? v_front : v_back;
+#if SD_TEXTURED
+    int t = sdMaterialTexture(SD_TRIANGLE_MATERIAL(gl_PrimitiveID));
+    if (t >= 0) {
+        vec3 rest = gl_FrontFacing ? v_frontRest : v_backRest;
+        colour = rest + sdTexel(t, v_texcoord) * (colour - rest);
+    }
+#endif
+    o_colour = vec4(colour, SD_ALPHA);
     sdWriteAovs(v_position, facingNormal(v_face, !gl_FrontFacing, SD_TWO_SIDED));
 }
 )";
             break;
         case Shading::Gouraud:
             // The model at each vertex, front and back; colours interpolated.
+            // Textured: also the colour without kd, and the texel multiplies
+            // the interpolated kd part per fragment.
             p.vertex = commonSource(scene, settings, true) + kVertexInputs +
-                       "out vec3 v_position;\n" + "out vec3 v_normal;\n" + interp +
-                       "out vec3 v_front;\n" + interp + "out vec3 v_back;\n" + R"(
+                       "out vec3 v_position;\nout vec3 v_normal;\nout vec2 v_texcoord;\n" + interp +
+                       "out vec3 v_front;\n" + interp + "out vec3 v_back;\n" + interp +
+                       "out vec3 v_frontRest;\n" + interp + "out vec3 v_backRest;\n" + R"(
 void main() {
     ShadingMaterial m = sdMaterial(a_material);
     v_front = sdShade(a_position, facingNormal(a_normal, false, SD_TWO_SIDED), m);
     v_back = sdShade(a_position, facingNormal(a_normal, true, SD_TWO_SIDED), m);
+    v_frontRest = v_front;
+    v_backRest = v_back;
+#if SD_TEXTURED
+    if (sdMaterialTexture(a_material) >= 0) {
+        ShadingMaterial noKd = m;
+        noKd.kd = vec3(0.0);
+        v_frontRest = sdShade(a_position, facingNormal(a_normal, false, SD_TWO_SIDED), noKd);
+        v_backRest = sdShade(a_position, facingNormal(a_normal, true, SD_TWO_SIDED), noKd);
+    }
+#endif
     v_position = a_position;
     v_normal = a_normal;
+    v_texcoord = a_texcoord;
     gl_Position = u_clipFromWorld * vec4(a_position, 1.0);
 }
 )";
-            p.fragment = commonSource(scene, settings, false) + kFragmentOutputs +
-                         "in vec3 v_position;\nin vec3 v_normal;\n" + interp +
-                         "in vec3 v_front;\n" + interp + "in vec3 v_back;\n" + R"(
+            p.fragment = commonSource(scene, settings, fragmentMaterials) + kFragmentOutputs +
+                         "in vec3 v_position;\nin vec3 v_normal;\nin vec2 v_texcoord;\n" + interp +
+                         "in vec3 v_front;\n" + interp + "in vec3 v_back;\n" + interp +
+                         "in vec3 v_frontRest;\n" + interp + "in vec3 v_backRest;\n" + R"(
 void main() {
-    o_colour = vec4(gl_FrontFacing ? v_front : v_back, 1.0);
+    vec3 colour = gl_FrontFacing ? v_front : v_back;
+#if SD_TEXTURED
+    int t = sdMaterialTexture(SD_TRIANGLE_MATERIAL(gl_PrimitiveID));
+    if (t >= 0) {
+        vec3 rest = gl_FrontFacing ? v_frontRest : v_backRest;
+        colour = rest + sdTexel(t, v_texcoord) * (colour - rest);
+    }
+#endif
+    o_colour = vec4(colour, SD_ALPHA);
     vec3 face = safeNormalize(cross(dFdx(v_position), dFdy(v_position)), vec3(0.0, 1.0, 0.0));
     sdWriteAovs(v_position,
                 facingNormal(safeNormalize(v_normal, face), !gl_FrontFacing, SD_TWO_SIDED));
@@ -257,25 +378,38 @@ void main() {
             p.vertex = commonSource(scene, settings, false) + kVertexInputs + R"(
 out vec3 v_position;
 out vec3 v_normal;
+out vec2 v_texcoord;
 void main() {
     v_position = a_position;
     v_normal = a_normal;
+    v_texcoord = a_texcoord;
     gl_Position = u_clipFromWorld * vec4(a_position, 1.0);
 }
 )";
             p.fragment = commonSource(scene, settings, true) + kFragmentOutputs + R"(
 in vec3 v_position;
 in vec3 v_normal;
+in vec2 v_texcoord;
 void main() {
     vec3 face = safeNormalize(cross(dFdx(v_position), dFdy(v_position)), vec3(0.0, 1.0, 0.0));
     vec3 N = facingNormal(safeNormalize(v_normal, face), !gl_FrontFacing, SD_TWO_SIDED);
-    ShadingMaterial m = sdMaterial(SD_TRIANGLE_MATERIAL(gl_PrimitiveID));
-    o_colour = vec4(sdShade(v_position, N, m), 1.0);
+    uint material = SD_TRIANGLE_MATERIAL(gl_PrimitiveID);
+    ShadingMaterial m = sdMaterial(material);
+#if SD_TEXTURED
+    m.kd *= sdTexel(sdMaterialTexture(material), v_texcoord);
+#endif
+    o_colour = vec4(sdShade(v_position, N, m), SD_ALPHA);
     sdWriteAovs(v_position, N);
 }
 )";
             break;
     }
+    // Compile-time switches, defined ahead of every stage's body.
+    const std::string defines = std::string("#define SD_TEXTURED ") + (textured ? "1" : "0") +
+                                "\n#define SD_ALPHA " + alpha + "\n";
+    p.vertex = defines + p.vertex;
+    if (!p.geometry.empty()) p.geometry = defines + p.geometry;
+    p.fragment = defines + p.fragment;
     p.key = fnv1a(p.vertex + "\x1f" + p.geometry + "\x1f" + p.fragment);
     return p;
 }

@@ -17,15 +17,20 @@ struct ProgramSource {
     std::string key;                         // hash of everything that affects the binary
 };
 
-// Vertex attributes: 0 position (world), 1 normal (world), 2 material (uint).
-// Storage buffers: 0 materials, 1 per-triangle material index (all objects,
-// uniform u_triangleBase offsets into it). Uniforms: u_clipFromWorld,
-// u_viewFromWorld, u_eye, u_ambient, u_objectId, u_triangleBase,
-// u_objectMaterial (lights are compile-time constants).
-// Fragment outputs: 0 colour (RGBA32F), 1 object and primitive id (RG32UI),
-// 2 shading normal and eye-space depth (RGBA32F: xyz, w). Three targets, not
-// five: llvmpipe's cost per frame grows with the bytes cleared and written.
+// Vertex attributes: 0 position (world), 1 normal (world), 2 material (uint),
+// 3 texture coordinates (u, v up). Storage buffers: 0 materials (vec4 ka, kd,
+// ks, (ns, illum, texture index or -1, d)), 1 per-triangle material index
+// (all objects, uniform u_triangleBase offsets into it). Uniforms:
+// u_clipFromWorld, u_viewFromWorld, u_eye, u_ambient, u_objectId,
+// u_triangleBase, u_objectMaterial, sd_texture<i> (texture unit i; lights
+// are compile-time constants). Fragment outputs: 0 colour (RGBA32F, alpha =
+// d where the scene has transparency), 1 object id, 2 primitive id (R32UI),
+// 3 eye-space depth (R32F), 4 shading normal (RGBA32F).
 ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings);
+
+// True when some triangle of `o` has a material with d < 1: the rasterizer
+// draws it blended, after the opaque objects.
+bool transparentObject(const Scene& scene, const Object& o);
 
 // True when each object's triangles all share one material: the program then
 // takes it from the uniform u_objectMaterial instead of a per-triangle lookup.

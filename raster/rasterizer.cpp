@@ -2,6 +2,7 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -79,6 +80,9 @@ struct Rasterizer::Impl {
     std::vector<std::string> sources;
     LinkedProgram program;
     std::vector<GpuMesh> meshes;
+    std::vector<GLuint> textures;                  // one per Scene::textures entry, unit i
+    std::vector<std::size_t> opaque, transparent;  // object indices by kind
+    glm::vec3 eye{0.0f};
     GLuint materialBuffer = 0, triangleMaterialBuffer = 0;
     Target aovTarget;      // single sample: colour + every AOV (the only pass when msaa == 1)
     Target msaaTarget;     // msaa > 1: colour + depth, multisampled
@@ -97,6 +101,7 @@ struct Rasterizer::Impl {
             glDeleteBuffers(1, &m.vertexBuffer);
             glDeleteBuffers(1, &m.indexBuffer);
         }
+        if (!textures.empty()) glDeleteTextures(GLsizei(textures.size()), textures.data());
         glDeleteBuffers(1, &materialBuffer);
         glDeleteBuffers(1, &triangleMaterialBuffer);
         aovTarget.release();
@@ -111,7 +116,7 @@ struct Rasterizer::Impl {
         for (const Material& m : scene.materials) {
             for (const glm::vec3& v : {m.ka, m.kd, m.ks})
                 records.insert(records.end(), {v.x, v.y, v.z, 0.0f});
-            records.insert(records.end(), {m.ns, float(m.illum), 0.0f, 0.0f});
+            records.insert(records.end(), {m.ns, float(m.illum), float(m.texture), m.d});
         }
         glCreateBuffers(1, &materialBuffer);
         glNamedBufferStorage(materialBuffer, GLsizeiptr(records.size() * sizeof(float)),
@@ -123,13 +128,17 @@ struct Rasterizer::Impl {
             g.triangleBase = GLuint(triangleMaterials.size());
             triangleMaterials.insert(triangleMaterials.end(), mesh.materials.begin(),
                                      mesh.materials.end());
-            // Interleaved: position (3 floats), normal (3 floats), material (uint).
+            // Interleaved: position (3 floats), normal (3 floats), material
+            // (uint), texture coordinates (2 floats; 0 where the mesh has none).
+            constexpr std::size_t kWords = 9;
             const std::vector<std::uint32_t> vertexMaterial = vertexMaterials(mesh);
-            std::vector<std::uint32_t> vertices(mesh.positions.size() * 7);
+            std::vector<std::uint32_t> vertices(mesh.positions.size() * kWords, 0u);
+            const bool uv = mesh.texcoords.size() == mesh.positions.size();
             for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-                std::memcpy(&vertices[7 * i], &mesh.positions[i], 12);
-                std::memcpy(&vertices[7 * i + 3], &mesh.normals[i], 12);
-                vertices[7 * i + 6] = vertexMaterial[i];
+                std::memcpy(&vertices[kWords * i], &mesh.positions[i], 12);
+                std::memcpy(&vertices[kWords * i + 3], &mesh.normals[i], 12);
+                vertices[kWords * i + 6] = vertexMaterial[i];
+                if (uv) std::memcpy(&vertices[kWords * i + 7], &mesh.texcoords[i], 8);
             }
             g.indexCount = GLsizei(mesh.triangles.size() * 3);
             glCreateBuffers(1, &g.vertexBuffer);
@@ -141,17 +150,30 @@ struct Rasterizer::Impl {
                                  GLsizeiptr(std::max<std::size_t>(g.indexCount, 1) * 4),
                                  mesh.triangles.empty() ? nullptr : mesh.triangles.data(), 0);
             glCreateVertexArrays(1, &g.vao);
-            glVertexArrayVertexBuffer(g.vao, 0, g.vertexBuffer, 0, 7 * 4);
+            glVertexArrayVertexBuffer(g.vao, 0, g.vertexBuffer, 0, kWords * 4);
             glVertexArrayElementBuffer(g.vao, g.indexBuffer);
-            for (GLuint a = 0; a < 3; ++a) {
+            for (GLuint a = 0; a < 4; ++a) {
                 glEnableVertexArrayAttrib(g.vao, a);
                 glVertexArrayAttribBinding(g.vao, a, 0);
             }
             glVertexArrayAttribFormat(g.vao, 0, 3, GL_FLOAT, GL_FALSE, 0);
             glVertexArrayAttribFormat(g.vao, 1, 3, GL_FLOAT, GL_FALSE, 12);
             glVertexArrayAttribIFormat(g.vao, 2, 1, GL_UNSIGNED_INT, 24);
+            glVertexArrayAttribFormat(g.vao, 3, 2, GL_FLOAT, GL_FALSE, 28);
             meshes.push_back(g);
         }
+        // Textures: RGBA32F, the image's top row first (texture row 0), read
+        // with texelFetch only (program.cpp), so no filtering state matters.
+        for (const Texture& t : scene.textures) {
+            GLuint id = 0;
+            glCreateTextures(GL_TEXTURE_2D, 1, &id);
+            glTextureStorage2D(id, 1, GL_RGBA32F, t.width, t.height);
+            glTextureSubImage2D(id, 0, 0, 0, t.width, t.height, GL_RGBA, GL_FLOAT, t.texels.data());
+            textures.push_back(id);
+        }
+        // Draw order: opaque objects in scene order, then the transparent ones.
+        for (std::size_t i = 0; i < scene.objects.size(); ++i)
+            (transparentObject(scene, scene.objects[i]) ? transparent : opaque).push_back(i);
         if (triangleMaterials.empty()) triangleMaterials.push_back(0);
         glCreateBuffers(1, &triangleMaterialBuffer);
         glNamedBufferStorage(triangleMaterialBuffer, GLsizeiptr(triangleMaterials.size() * 4),
@@ -168,6 +190,9 @@ struct Rasterizer::Impl {
                                   &camera.viewFromWorld[0][0]);
         glProgramUniform3fv(p, loc("u_eye"), 1, &camera.eye.x);
         glProgramUniform3fv(p, loc("u_ambient"), 1, &scene.ambient.x);
+        for (std::size_t i = 0; i < textures.size(); ++i)
+            glProgramUniform1i(p, loc("sd_texture" + std::to_string(i)), GLint(i));
+        eye = camera.eye;
         glCheck("setting uniforms");
     }
 
@@ -239,14 +264,50 @@ struct Rasterizer::Impl {
         const GLint objectLoc = glGetUniformLocation(program.id, "u_objectId");
         const GLint baseLoc = glGetUniformLocation(program.id, "u_triangleBase");
         const GLint materialLoc = glGetUniformLocation(program.id, "u_objectMaterial");
-        for (std::size_t i = 0; i < meshes.size(); ++i) {
-            if (meshes[i].indexCount == 0) continue;
+        for (std::size_t i = 0; i < textures.size(); ++i) glBindTextureUnit(GLuint(i), textures[i]);
+        auto drawObject = [&](std::size_t i) {
+            if (meshes[i].indexCount == 0) return;
             glProgramUniform1ui(program.id, objectLoc, GLuint(i));
             glProgramUniform1ui(program.id, baseLoc, meshes[i].triangleBase);
             const std::vector<std::uint32_t>& mats = scene.objects[i].mesh.materials;
             glProgramUniform1ui(program.id, materialLoc, mats.empty() ? 0u : mats.front());
             glBindVertexArray(meshes[i].vao);
             glDrawElements(GL_TRIANGLES, meshes[i].indexCount, GL_UNSIGNED_INT, nullptr);
+        };
+        for (std::size_t i : opaque) drawObject(i);
+        if (!transparent.empty()) {
+            // Transparent objects: after every opaque one, farthest first (by
+            // the distance from the eye to the centre of the object's bounds),
+            // depth-tested against the opaque depth but not writing it, and
+            // blended "over" into the colour (alpha = d; the frame's alpha stays
+            // 1). The AOV targets are not blended: the last surface drawn wins.
+            // Each object twice: its back faces (as the eye sees them), then its
+            // front faces, which orders a convex object exactly. What this gets
+            // wrong, and the ray tracer (front-to-back compositing of every
+            // hit) does not: objects that intersect or interleave in depth, and
+            // concave or self-overlapping meshes, whose triangles of one facing
+            // blend in index order.
+            std::vector<std::pair<float, std::size_t>> order;
+            for (std::size_t i : transparent) {
+                const Bounds b = bounds(scene.objects[i].mesh);
+                const float d = b.empty() ? 0.0f : glm::length(0.5f * (b.min + b.max) - eye);
+                order.push_back({-d, i});
+            }
+            std::stable_sort(order.begin(), order.end(),
+                             [](const auto& a, const auto& b) { return a.first < b.first; });
+            glEnablei(GL_BLEND, kColour);
+            glBlendFuncSeparatei(kColour, GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+            glDepthMask(GL_FALSE);
+            glEnable(GL_CULL_FACE);
+            for (const auto& [negativeDistance, i] : order) {
+                glCullFace(GL_FRONT);  // back faces first
+                drawObject(i);
+                glCullFace(GL_BACK);
+                drawObject(i);
+            }
+            glDisable(GL_CULL_FACE);
+            glDepthMask(GL_TRUE);
+            glDisablei(GL_BLEND, kColour);
         }
         glCheck("glDrawElements");
     }

@@ -4,14 +4,18 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+
+#include <glm/gtc/constants.hpp>
 
 #include "src/camera.h"
 #include "src/error.h"
@@ -146,9 +150,14 @@ private:
 };
 
 // Colours that gouraud and flat shading compute once per render: per vertex
-// (gouraud) or per triangle (flat), for the front and the back side.
+// (gouraud) or per triangle (flat), for the front and the back side. Where
+// the material is textured, the texel multiplies kd per pixel: the model is
+// linear in kd, so I = rest + texel * (full - rest) with `full` evaluated
+// with the material's kd and `rest` with kd = 0 (OpenGL's separate specular
+// colour, exactly). frontRest/backRest are empty for untextured objects.
 struct PrecomputedColours {
     std::vector<glm::vec3> front, back;
+    std::vector<glm::vec3> frontRest, backRest;
 };
 
 // Everything a hit needs, prepared once per render.
@@ -157,57 +166,94 @@ public:
     Shader(const Scene& scene, const Options& options, const CameraModel& camera)
         : scene_(scene), settings_(options.render), eye_(camera.eye) {
         for (const Light& l : scene.lights) lights_.push_back(toShadingLight<ShadingLight>(l));
-        for (const Material& m : scene.materials)
+        for (const Material& m : scene.materials) {
             materials_.push_back(toShadingMaterial<ShadingMaterial>(m));
+            textures_.push_back(m.texture >= 0 ? &scene.textures[std::size_t(m.texture)] : nullptr);
+        }
         reflection_ = shading::reflectionId(settings_.reflection);
         if (settings_.shading == Shading::Gouraud || settings_.shading == Shading::Flat)
             precompute();
     }
 
-    // The model at P with unit normal N (already facing-corrected).
-    glm::vec3 shade(glm::vec3 P, glm::vec3 N, std::uint32_t material) const {
-        const ShadingMaterial& m = materials_[material < materials_.size() ? material : 0];
+    // The model at P with unit normal N (already facing-corrected); a
+    // textured material's kd is multiplied by its texel at `uv`.
+    glm::vec3 shade(glm::vec3 P, glm::vec3 N, std::uint32_t material, glm::vec2 uv) const {
+        const std::size_t i = material < materials_.size() ? material : 0;
+        if (!textures_[i]) return evaluate(P, N, materials_[i]);
+        ShadingMaterial m = materials_[i];
+        m.kd *= glm::vec3(sampleBilinear(*textures_[i], uv));
+        return evaluate(P, N, m);
+    }
+
+    float opacity(std::uint32_t material) const {
+        return scene_.materials[material < scene_.materials.size() ? material : 0].d;
+    }
+
+    // The texel that multiplies kd, or nothing for an untextured material.
+    const Texture* texture(std::uint32_t material) const {
+        return textures_[material < textures_.size() ? material : 0];
+    }
+
+    const PrecomputedColours& colours(std::size_t object) const { return colours_[object]; }
+
+private:
+    glm::vec3 evaluate(glm::vec3 P, glm::vec3 N, const ShadingMaterial& m) const {
         Vec3 V = safeNormalize(eye_ - P, N);
         Vec3 c = ambientTerm(m, scene_.ambient);
         for (const ShadingLight& l : lights_) c += shadeLight(P, N, V, m, l, reflection_);
         return finish(c);
     }
 
-    const PrecomputedColours& colours(std::size_t object) const { return colours_[object]; }
+    // The untextured colour and, for a textured material, the part without kd.
+    void shadeSplit(glm::vec3 P, glm::vec3 N, std::uint32_t material, glm::vec3& full,
+                    glm::vec3* rest) const {
+        const std::size_t i = material < materials_.size() ? material : 0;
+        full = evaluate(P, N, materials_[i]);
+        if (!rest) return;
+        ShadingMaterial m = materials_[i];
+        m.kd = Vec3(0.0f);
+        *rest = textures_[i] ? evaluate(P, N, m) : full;
+    }
 
-private:
     void precompute() {
         colours_.resize(scene_.objects.size());
         tbb::parallel_for(std::size_t(0), scene_.objects.size(), [&](std::size_t id) {
             setFlushToZero();
             const Mesh& mesh = scene_.objects[id].mesh;
             PrecomputedColours& out = colours_[id];
-            if (settings_.shading == Shading::Gouraud) {
+            bool textured = false;
+            for (std::uint32_t m : mesh.materials) textured = textured || texture(m);
+            const bool gouraud = settings_.shading == Shading::Gouraud;
+            const std::size_t n = gouraud ? mesh.positions.size() : mesh.triangles.size();
+            out.front.resize(n);
+            out.back.resize(n);
+            if (textured) {
+                out.frontRest.resize(n);
+                out.backRest.resize(n);
+            }
+            auto rest = [&](std::vector<glm::vec3>& v, std::size_t i) {
+                return textured ? &v[i] : nullptr;
+            };
+            if (gouraud) {
                 const std::vector<std::uint32_t> vertexMaterial = vertexMaterials(mesh);
-                out.front.resize(mesh.positions.size());
-                out.back.resize(mesh.positions.size());
-                for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-                    glm::vec3 n = mesh.normals[v];
-                    out.front[v] =
-                        shade(mesh.positions[v], facingNormal(n, false, settings_.twoSided),
-                              vertexMaterial[v]);
-                    out.back[v] =
-                        shade(mesh.positions[v], facingNormal(n, true, settings_.twoSided),
-                              vertexMaterial[v]);
+                for (std::size_t v = 0; v < n; ++v) {
+                    glm::vec3 normal = mesh.normals[v];
+                    shadeSplit(mesh.positions[v], facingNormal(normal, false, settings_.twoSided),
+                               vertexMaterial[v], out.front[v], rest(out.frontRest, v));
+                    shadeSplit(mesh.positions[v], facingNormal(normal, true, settings_.twoSided),
+                               vertexMaterial[v], out.back[v], rest(out.backRest, v));
                 }
             } else {
-                out.front.resize(mesh.triangles.size());
-                out.back.resize(mesh.triangles.size());
-                for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+                for (std::size_t t = 0; t < n; ++t) {
                     const glm::uvec3& tri = mesh.triangles[t];
                     glm::vec3 a = mesh.positions[tri.x], b = mesh.positions[tri.y],
                               c = mesh.positions[tri.z];
                     glm::vec3 centroid = (a + b + c) / 3.0f;
-                    glm::vec3 n = safeNormalize(glm::cross(b - a, c - a), glm::vec3(0, 1, 0));
-                    out.front[t] = shade(centroid, facingNormal(n, false, settings_.twoSided),
-                                         mesh.materials[t]);
-                    out.back[t] = shade(centroid, facingNormal(n, true, settings_.twoSided),
-                                        mesh.materials[t]);
+                    glm::vec3 face = safeNormalize(glm::cross(b - a, c - a), glm::vec3(0, 1, 0));
+                    shadeSplit(centroid, facingNormal(face, false, settings_.twoSided),
+                               mesh.materials[t], out.front[t], rest(out.frontRest, t));
+                    shadeSplit(centroid, facingNormal(face, true, settings_.twoSided),
+                               mesh.materials[t], out.back[t], rest(out.backRest, t));
                 }
             }
         });
@@ -219,11 +265,13 @@ private:
     int reflection_;
     std::vector<ShadingLight> lights_;
     std::vector<ShadingMaterial> materials_;
+    std::vector<const Texture*> textures_;  // per material; null: untextured
     std::vector<PrecomputedColours> colours_;
 };
 
 struct Sample {
     glm::vec3 colour;
+    float alpha = 1.0f;  // the hit material's opacity d (1 for the background)
     bool hit = false;
     float depth = std::numeric_limits<float>::infinity();
     glm::vec3 normal{0.0f};
@@ -267,9 +315,11 @@ public:
         rtcInitIntersectContext(&context);
         context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
         rtcIntersect16(valid, embree_.handle(), &context, &rh);
-        for (int i = 0; i < count; ++i)
+        for (int i = 0; i < count; ++i) {
             out[i] = shade(rays[i], {rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
                                      rh.ray.tfar[i]});
+            if (out[i].hit && out[i].alpha < 1.0f) composite(rays[i], rh.ray.tfar[i], out[i]);
+        }
     }
 
 private:
@@ -278,6 +328,50 @@ private:
         float u, v;  // Embree's barycentrics
         float t;     // world units along the ray
     };
+
+    // A first hit on a surface with d < 1: every further hit along the ray,
+    // composited front to back ("over": colour += T d c, T *= 1 - d), then
+    // the background with what is left — the exact answer the rasterizer's
+    // sorted blending approximates. Each next hit is searched from just past
+    // the last (t + 1e-5 t + 1e-6 world units: surfaces closer together than
+    // that along the ray count as one). At most kMaxLayers surfaces. The
+    // AOVs stay those of the first hit.
+    void composite(const Ray& ray, float t, Sample& s) const {
+        constexpr int kMaxLayers = 256;
+        glm::vec3 c = s.alpha * s.colour;
+        float transmitted = 1.0f - s.alpha;
+        bool background = false;  // the ray left the scene: the background is in `c`
+        for (int layer = 1; layer < kMaxLayers && transmitted > 0.0f; ++layer) {
+            RTCRayHit rh;
+            rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y, rh.ray.org_z = ray.origin.z;
+            rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y,
+            rh.ray.dir_z = ray.direction.z;
+            rh.ray.tnear = t + 1e-5f * t + 1e-6f;
+            rh.ray.tfar = ray.tMax;
+            rh.ray.time = 0.0f;
+            rh.ray.mask = 0xFFFFFFFFu;
+            rh.ray.id = 0;
+            rh.ray.flags = 0;
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            if (!(rh.ray.tnear < rh.ray.tfar)) break;
+            RTCIntersectContext context;
+            rtcInitIntersectContext(&context);
+            rtcIntersect1(embree_.handle(), &context, &rh);
+            const Sample next =
+                shade(ray, {rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar});
+            c += transmitted * next.alpha * next.colour;
+            transmitted *= 1.0f - next.alpha;
+            if (!next.hit) {
+                background = true;
+                break;
+            }
+            t = rh.ray.tfar;
+        }
+        // Out of layers (or of ray) with light still coming through: the background.
+        if (!background && transmitted > 0.0f) c += transmitted * scene_.image.background;
+        s.colour = c;
+    }
 
     Sample shade(const Ray& ray, const Hit& hit) const {
         Sample s;
@@ -305,7 +399,15 @@ private:
         glm::vec3 N = facingNormal(radial, back, settings_.twoSided);
         s.primitiveId = 0;
         s.normal = N;
-        s.colour = shader_.shade(P, N, o.mesh.materials.empty() ? 0 : o.mesh.materials[0]);
+        // makeSphere's texture coordinates of the object-space direction.
+        const glm::vec3 d =
+            safeNormalize(o.sphere->objectFromWorld * (P - o.sphere->center), glm::vec3(0, 1, 0));
+        float u = std::atan2(d.x, d.z) / glm::two_pi<float>();
+        if (u < 0.0f) u += 1.0f;
+        const float v = 1.0f - std::acos(std::clamp(d.y, -1.0f, 1.0f)) / glm::pi<float>();
+        const std::uint32_t material = o.mesh.materials.empty() ? 0 : o.mesh.materials[0];
+        s.colour = shader_.shade(P, N, material, {u, v});
+        s.alpha = shader_.opacity(material);
         return P;
     }
 
@@ -323,10 +425,20 @@ private:
         const glm::vec3 face = safeNormalize(ng, -ray.direction);
         const glm::vec3 smooth = safeNormalize(
             b.x * m.normals[tri.x] + b.y * m.normals[tri.y] + b.z * m.normals[tri.z], face);
+        s.alpha = shader_.opacity(m.materials[t]);
+        // Texture coordinates, perspective-correct (world-space barycentrics).
+        const glm::vec2 uv =
+            m.texcoords.empty()
+                ? glm::vec2(0.0f)
+                : b.x * m.texcoords[tri.x] + b.y * m.texcoords[tri.y] + b.z * m.texcoords[tri.z];
         switch (settings_.shading) {
             case Shading::Flat: {
                 const PrecomputedColours& c = shader_.colours(hit.geomID);
                 s.colour = back ? c.back[t] : c.front[t];
+                if (const Texture* tex = shader_.texture(m.materials[t])) {
+                    const glm::vec3 rest = back ? c.backRest[t] : c.frontRest[t];
+                    s.colour = rest + glm::vec3(sampleBilinear(*tex, uv)) * (s.colour - rest);
+                }
                 s.normal = facingNormal(face, back, settings_.twoSided);
                 break;
             }
@@ -342,6 +454,14 @@ private:
                     w /= (w.x + w.y + w.z);
                 }
                 s.colour = w.x * vc[tri.x] + w.y * vc[tri.y] + w.z * vc[tri.z];
+                if (!c.frontRest.empty()) {
+                    // Interpolated like the full colour; the texel (of the pixel's
+                    // triangle material) multiplies the kd part.
+                    const std::vector<glm::vec3>& vr = back ? c.backRest : c.frontRest;
+                    const glm::vec3 rest = w.x * vr[tri.x] + w.y * vr[tri.y] + w.z * vr[tri.z];
+                    if (const Texture* tex = shader_.texture(m.materials[t]))
+                        s.colour = rest + glm::vec3(sampleBilinear(*tex, uv)) * (s.colour - rest);
+                }
                 s.normal = facingNormal(smooth, back, settings_.twoSided);
                 break;
             }
@@ -349,7 +469,7 @@ private:
             case Shading::Exact: {
                 glm::vec3 N = facingNormal(smooth, back, settings_.twoSided);
                 s.normal = N;
-                s.colour = shader_.shade(P, N, m.materials[t]);
+                s.colour = shader_.shade(P, N, m.materials[t], uv);
                 break;
             }
         }

@@ -223,14 +223,16 @@ void checkOutputPath(const std::string& path) {
     checkWritableLocation(path);
 }
 
-void writePng8(const std::string& path, int width, int height, int channels,
-               const std::uint8_t* pixels) {
+void writeImage8(const std::string& path, int width, int height, int channels,
+                 const std::uint8_t* pixels) {
     if (width <= 0 || height <= 0 || channels < 1 || channels > 4 || !pixels)
         throw writeError(path, "invalid image");
+    const std::string extension = lowerCase(fs::path(path).extension().string());
+    if (extension.size() < 2) throw writeError(path, "no file extension to choose a format by");
     ImageSpec spec(width, height, channels, TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", "sRGB");
     std::vector<unsigned char> encoded;
-    const std::string reason = encodeImage(".png", spec, pixels, encoded);
+    const std::string reason = encodeImage(extension, spec, pixels, encoded);
     if (!reason.empty()) throw writeError(path, reason);
     checkWritableLocation(path);
     writeFileAtomically(
@@ -368,12 +370,35 @@ double colourDecoding(const ImageSpec& spec, int channel) {
 // is never decoded, and is 1 when the file has none. Only subimage 0 is read.
 Frame readFrame(const std::string& path) {
     std::error_code ec;
-    if (fs::is_directory(path, ec)) throw readError(path, "is a directory");
-    if (!fs::exists(path, ec) && !ec) throw readError(path, "no such file");
+    // Built-in files (textures of the built-in scenes) are decoded from memory.
+    std::string bytes;
+    std::unique_ptr<OIIO::Filesystem::IOMemReader> memory;  // outlives `in`
+    if (isBuiltinPath(path)) {
+        bytes = readFile(path);
+        memory = std::make_unique<OIIO::Filesystem::IOMemReader>(bytes.data(), bytes.size());
+    } else {
+        if (fs::is_directory(path, ec)) throw readError(path, "is a directory");
+        if (!fs::exists(path, ec) && !ec) throw readError(path, "no such file");
+    }
 
     ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);  // alpha as stored, see top
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path, &config);
+    std::unique_ptr<OIIO::ImageInput> in;
+    if (memory) {
+        // By extension, with the bytes as its input (OIIO's open() with an
+        // ioproxy still wants the name to be a file).
+        in = OIIO::ImageInput::create(fs::path(path).extension().string(), false, &config,
+                                      memory.get());
+        ImageSpec opened, withProxy = config;
+        void* proxy = memory.get();
+        withProxy.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+        if (in && !in->open(path, opened, withProxy)) {
+            const std::string why = in->geterror();
+            throw readError(path, why.empty() ? "cannot decode the built-in file" : why);
+        }
+    } else {
+        in = OIIO::ImageInput::open(path, &config);
+    }
     if (!in) throw readError(path, OIIO::geterror());
     const ImageSpec spec = in->spec();
     if (spec.deep) throw readError(path, "deep images are not supported");

@@ -46,9 +46,10 @@ struct Frame {
 void writeFrame(const Frame& frame, const std::string& path);
 
 // Writes interleaved 8-bit pixels (`channels` 1 to 4, already encoded for
-// display, row 0 at the top) as a PNG, atomically, as writeFrame does.
-void writePng8(const std::string& path, int width, int height, int channels,
-               const std::uint8_t* pixels);
+// display, row 0 at the top) in the format of the path's extension (.png,
+// .bmp, ...), atomically, as writeFrame does.
+void writeImage8(const std::string& path, int width, int height, int channels,
+                 const std::uint8_t* pixels);
 
 // Throws what writeFrame would for a bad extension, a missing directory or a
 // directory in the way: lets a command fail before a long render, not after.
@@ -57,6 +58,7 @@ void checkOutputPath(const std::string& path);
 // Reads any image OIIO reads. RGB(A) channels become rgba (alpha 1 when
 // absent; greyscale is replicated); shadediff's AOV channels are read back
 // when present. 8-bit sRGB files (PNG, JPEG, BMP...) are decoded to linear.
+// Built-in paths ("builtin:...") are read from the binary.
 // Throws Error(BadInput) "cannot read PATH: reason".
 Frame readFrame(const std::string& path);
 

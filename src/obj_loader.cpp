@@ -620,7 +620,16 @@ Material toMaterial(const tinyobj::material_t& m, const MaterialOrigin& origin,
             out.d = std::clamp(out.d, 0.0f, 1.0f);
         }
     }
-    if (b.illum.line) out.illum = m.illum;
+    if (b.illum.line) {
+        out.illum = m.illum;
+        // The lecture's model has illum 0, 1 and 2; 3..10 add ray-traced
+        // reflection, glass and shadows, which a local model does not have.
+        if (out.illum > 2) {
+            warn(b.illum.line, "illum " + std::to_string(out.illum) + " of \"" + m.name +
+                                   "\" is not modelled (shadediff has 0, 1 and 2); treated as 2");
+            out.illum = 2;
+        }
+    }
     if (!m.diffuse_texname.empty()) {
         out.mapKd = resolveRelative(origin.file, m.diffuse_texname);
         // Downloaded OBJs often lack their textures: a warning, not an error;
@@ -914,6 +923,24 @@ ObjMesh loadObj(const std::string& path) {
                 " triangles lost in triangulating non-simple or degenerate polygons"));
     if (triangles == 0)
         out.warnings.push_back(formatDiagnostic(SourceLocation{path, 0, 0}, "no faces"));
+    return out;
+}
+
+}  // namespace shadediff
+
+namespace shadediff {
+
+std::vector<Material> loadMtl(const std::string& path, std::vector<std::string>& warnings) {
+    const std::string name = path.substr(path.find_last_of('/') + 1);  // relative to itself
+    const std::vector<MtllibName> names{{name, 0}};
+    MtlReader reader(path, names, warnings);
+    std::vector<tinyobj::material_t> parsed;
+    std::map<std::string, int> map;
+    reader(name, &parsed, &map, nullptr, nullptr);
+    if (reader.failure) std::rethrow_exception(reader.failure);
+    std::vector<Material> out;
+    for (std::size_t i = 0; i < parsed.size(); ++i)
+        out.push_back(toMaterial(parsed[i], reader.origins[i], warnings));
     return out;
 }
 

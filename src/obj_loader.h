@@ -29,4 +29,9 @@ struct ObjMesh {
 // at all is treated as one smooth group (most scanned meshes have none).
 ObjMesh loadObj(const std::string& path);
 
+// The materials of one MTL file (disk or "builtin:" path), in file order,
+// with the same checks and warnings as an OBJ's mtllib (appended to
+// `warnings`). Used by scene files' top-level "mtllib".
+std::vector<Material> loadMtl(const std::string& path, std::vector<std::string>& warnings);
+
 }  // namespace shadediff

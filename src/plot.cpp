@@ -290,7 +290,7 @@ void writeSvgAsPng(const std::string& svg, int width, int height, const std::str
     }
     cairo_surface_destroy(surface);
     if (!ok) throw Error(ExitCode::RenderFailure, "plot: librsvg cannot render the SVG: " + why);
-    writePng8(path, width, height, 3, rgb.data());
+    writeImage8(path, width, height, 3, rgb.data());
 }
 
 void writePlot(const Plot& plot, const std::string& stem) {

@@ -101,6 +101,12 @@ std::uint64_t fingerprint(const Scene& scene) {
     h.i(std::int64_t(scene.materials.size()));
     for (const Material& m : scene.materials) {
         h.v(m.ka), h.v(m.kd), h.v(m.ks), h.f(m.ns), h.f(m.d), h.i(m.illum), h.s(m.mapKd);
+        h.i(m.texture);
+    }
+    h.i(std::int64_t(scene.textures.size()));
+    for (const Texture& t : scene.textures) {
+        h.i(t.width), h.i(t.height);
+        h.array(t.texels);
     }
     h.i(std::int64_t(scene.objects.size()));
     for (const Object& o : scene.objects) {
@@ -108,7 +114,10 @@ std::uint64_t fingerprint(const Scene& scene) {
         h.array(o.mesh.positions), h.array(o.mesh.normals), h.array(o.mesh.texcoords);
         h.array(o.mesh.triangles), h.array(o.mesh.materials);
         h.i(o.sphere.has_value());
-        if (o.sphere) h.v(o.sphere->center), h.f(o.sphere->radius);
+        if (o.sphere) {
+            h.v(o.sphere->center), h.f(o.sphere->radius);
+            for (int c = 0; c < 3; ++c) h.v(o.sphere->objectFromWorld[c]);
+        }
     }
     const RenderSettings& r = scene.render;
     h.i(int(r.reflection)), h.i(int(r.shading)), h.i(int(r.interpolation)), h.i(r.spp);

@@ -12,6 +12,7 @@
 #include <glm/glm.hpp>
 
 #include "src/error.h"
+#include "src/texture.h"
 
 namespace shadediff {
 
@@ -68,6 +69,7 @@ struct Material {
     float d = 1.0f;        // opacity in [0, 1] (MTL "d"; 1 = opaque)
     int illum = 2;         // MTL illumination model: 0 kd only, 1 ambient + diffuse, 2 all
     std::string mapKd;     // diffuse texture path (resolved, may be "builtin:..."), or empty
+    int texture = -1;      // index into Scene::textures of mapKd, or -1 (untextured)
     SourceLocation where;  // where it was defined (scene file or MTL file)
 };
 
@@ -88,6 +90,9 @@ struct Mesh {
 struct AnalyticSphere {
     glm::vec3 center{0.0f};  // world space
     float radius = 1.0f;     // world units, > 0
+    // Rotation (and mirror) from world to object space: the texture
+    // coordinates of a point P are makeSphere's at objectFromWorld * (P - center).
+    glm::mat3 objectFromWorld{1.0f};
 };
 
 // worldFromObject = T * R * S: scale first, then rotate (X, then Y, then Z,
@@ -137,6 +142,7 @@ struct Scene {
     glm::vec3 ambient{0.05f};  // Ia: linear RGB ambient light
     std::vector<Light> lights;
     std::vector<Material> materials;  // [0] is the default material
+    std::vector<Texture> textures;    // every distinct map_Kd, loaded once
     std::vector<Object> objects;
     RenderSettings render;
     std::vector<std::string> warnings;  // loader warnings, "FILE:LINE: text"

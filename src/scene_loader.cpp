@@ -409,8 +409,12 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess) {
             // Kept analytic when worldFromObject is a similarity (uniform |scale|).
             glm::vec3 s = glm::abs(o.transform.scale);
             if (s.x == s.y && s.y == s.z) {
-                glm::vec3 c = glm::vec3(worldFromObject(o.transform) * glm::vec4(centre, 1.0f));
-                o.sphere = AnalyticSphere{c, radius * s.x};
+                const glm::mat4 world = worldFromObject(o.transform);
+                glm::vec3 c = glm::vec3(world * glm::vec4(centre, 1.0f));
+                // The linear part is R * S with |S| uniform: its inverse, scaled
+                // back to unit length, is the rotation (with any mirror) to object space.
+                const glm::mat3 objectFromWorld = glm::inverse(glm::mat3(world)) * s.x;
+                o.sphere = AnalyticSphere{c, radius * s.x, objectFromWorld};
             } else {
                 scene.warnings.push_back(formatDiagnostic(
                     n.loc(), "sphere \"" + o.name +
@@ -508,6 +512,38 @@ RenderSettings readRender(const Node& root) {
     return r;
 }
 
+// Loads every distinct map_Kd once into Scene::textures and points the
+// materials at them. A texture that cannot be decoded is an error at the
+// material that names it; a textured object without texture coordinates is
+// a warning (it samples the texel at (0, 0)).
+void loadTextures(Scene& scene) {
+    for (Material& m : scene.materials) {
+        if (m.mapKd.empty()) continue;
+        for (std::size_t i = 0; i < scene.textures.size(); ++i)
+            if (scene.textures[i].file == m.mapKd) m.texture = int(i);
+        if (m.texture >= 0) continue;
+        try {
+            scene.textures.push_back(loadTexture(m.mapKd));
+        } catch (const Error& e) {
+            throwBadInput(m.where,
+                          std::string(e.what()) + " (map_Kd of material \"" + m.name + "\")");
+        }
+        m.texture = int(scene.textures.size() - 1);
+    }
+    for (const Object& o : scene.objects) {
+        if (!o.mesh.texcoords.empty()) continue;
+        for (std::uint32_t id : o.mesh.materials)
+            if (id < scene.materials.size() && scene.materials[id].texture >= 0) {
+                scene.warnings.push_back(formatDiagnostic(
+                    o.where, "object \"" + o.name +
+                                 "\" has no texture coordinates but material \"" +
+                                 scene.materials[id].name +
+                                 "\" is textured: it samples the texel at (0, 0)"));
+                break;
+            }
+    }
+}
+
 // nlohmann's parse_error text without its "[json.exception...] parse error
 // at line L, column C: " prefix (we print our own location).
 std::string parseErrorText(const json::parse_error& e) {
@@ -601,12 +637,31 @@ Scene loadSceneFromText(const std::string& path, const std::string& text,
         }
     }
     scene.render = readRender(root);
+    if (root.has("mtllib")) {
+        // MTL materials for primitives: named "FILE:NAME", as an OBJ's are.
+        Node libs = root["mtllib"];
+        std::vector<Node> entries;
+        if (libs.j.is_string())
+            entries.push_back(libs);
+        else
+            for (std::size_t i = 0; i < libs.j.size(); ++i) entries.push_back(libs[i]);
+        for (const Node& e : entries) {
+            const std::string file = resolveRelative(path, e.j.get<std::string>());
+            if (!fileExists(file)) e.fail("cannot read material library " + file);
+            const std::string stem = std::filesystem::path(file).filename().string();
+            for (Material& m : loadMtl(file, scene.warnings)) {
+                m.name = stem + ":" + m.name;
+                scene.materials.push_back(std::move(m));
+            }
+        }
+    }
 
     Node objects = root["objects"];
     for (std::size_t i = 0; i < objects.j.size(); ++i)
         scene.objects.push_back(readObject(scene, objects[i], i, options.tessellation));
     if (scene.objects.empty())
         scene.warnings.push_back(formatDiagnostic(objects.loc(), "the scene has no objects"));
+    loadTextures(scene);
     return scene;
 }
 

@@ -13,6 +13,7 @@
 #include "src/cli/scene_commands.h"
 #include "src/cli/stability_command.h"
 #include "src/cli/sweep_command.h"
+#include "src/cli/texture_command.h"
 
 namespace shadediff::cli {
 namespace {
@@ -29,6 +30,7 @@ void registerCommands(CLI::App& app) {
     for (auto& [sub, run] : registerRunCommands(app)) handlers()[sub] = std::move(run);
     for (auto& [sub, run] : registerSweepCommands(app)) handlers()[sub] = std::move(run);
     for (auto& [sub, run] : registerStabilityCommands(app)) handlers()[sub] = std::move(run);
+    for (auto& [sub, run] : registerTextureCommands(app)) handlers()[sub] = std::move(run);
 }
 
 int runSelected(CLI::App& app) {

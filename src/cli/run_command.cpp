@@ -69,7 +69,13 @@ std::string explanation(Shading mode, const json& c) {
                              pct("geometry") +
                              "% on edges and silhouettes (geometry); the largest "
                              "error is " +
-                             num(c["error"]["max"]["value"].get<double>()) + ".";
+                             num(c["error"]["max"]["value"].get<double>()) + "." +
+                             (causes["transparency"].get<double>() > 0
+                                  ? " " + pct("transparency") +
+                                        "% lie under a transparent surface: the rasterizer "
+                                        "blends objects sorted back to front, the reference "
+                                        "composites every surface along the ray in depth order."
+                                  : std::string());
     switch (mode) {
         case Shading::Flat:
             return "Flat: the model runs once per triangle, at its centroid with the face "
@@ -186,6 +192,9 @@ int runJob(const RunArgs& a, const std::string& commandLine) {
         copt.objectNames.push_back(o.name);
         const std::uint32_t m = o.mesh.materials.empty() ? 0 : o.mesh.materials[0];
         copt.objectMaterials.push_back(scene.materials[m].name);
+        bool transparent = false;
+        for (std::uint32_t id : o.mesh.materials) transparent |= scene.materials[id].d < 1.0f;
+        copt.transparentObjects.push_back(transparent);
     }
 
     ProgressBar bar("run " + scene.name);
