@@ -315,9 +315,10 @@ TEST_F(Teaching, SpherePointPhongErrorIsTheSilhouette) {
     EXPECT_GT(floorG, 100 * floorP);
 }
 
-// cornell-box: the point light hangs 0.29 m under the ceiling, whose two
-// triangles have their corners metres away. Per pixel the ceiling above the
-// light is the brightest thing in the picture; Gouraud only sees the corners.
+// cornell-box: the point light hangs 0.29 m under the ceiling lamp (a
+// two-triangle quad 1.3 x 1.05 m) and the ceiling (two triangles, 5.6 m
+// across). Per pixel the lamp right above the light is the brightest thing
+// in the picture; Gouraud only sees the corners, 0.88 m and more away.
 TEST_F(Teaching, CornellBoxCeilingHotSpotIsLostByGouraud) {
     RUN_OR_SKIP(r, "cornell-box", "96x96");
     const Frame ref = frame("cornell-box", "reference");
@@ -327,8 +328,8 @@ TEST_F(Teaching, CornellBoxCeilingHotSpotIsLostByGouraud) {
     const double yRef = luminance(ref.rgba[brightest]);
     const double yGouraud = luminance(frame("cornell-box", "raster-gouraud").rgba[brightest]);
     const double yPhong = luminance(frame("cornell-box", "raster-phong").rgba[brightest]);
-    // Measured at 96x96: the reference's brightest pixel is 73.2 (luminance),
-    // Gouraud 2.8 there (3.8%), Phong 73.2 (to 4e-6 relative).
+    // Measured at 96x96: the reference's brightest pixel, on the lamp, is 73.2
+    // (luminance), Gouraud 2.8 there (3.8%), Phong 73.2 (to 4e-6 relative).
     EXPECT_GT(yRef, 20.0);
     EXPECT_LT(yGouraud, 0.1 * yRef);
     EXPECT_NEAR(yPhong, yRef, 1e-4 * yRef);
