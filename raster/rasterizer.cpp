@@ -2,6 +2,7 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -172,6 +173,20 @@ struct Rasterizer::Impl {
     }
 
     void makeTargets() {
+        // The render targets are textures: each side is bounded by the GL
+        // (16384 on llvmpipe), whatever the scene loader's pixel limit allows.
+        GLint maxSize = 0, maxWidth = 0, maxHeight = 0;
+        glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+        glGetIntegerv(GL_MAX_FRAMEBUFFER_WIDTH, &maxWidth);
+        glGetIntegerv(GL_MAX_FRAMEBUFFER_HEIGHT, &maxHeight);
+        const int maxSide = std::min({maxSize, maxWidth, maxHeight});
+        if (maxSide > 0 && (width > maxSide || height > maxSide))
+            throw Error(ExitCode::RenderFailure,
+                        "raster: image " + std::to_string(width) + "x" + std::to_string(height) +
+                            " exceeds this GL's largest render target side (" +
+                            std::to_string(maxSide) +
+                            ": GL_MAX_TEXTURE_SIZE, GL_MAX_FRAMEBUFFER_WIDTH/HEIGHT); "
+                            "the ray tracer has no such limit");
         GLint maxSamples = 1;
         glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
         const int requested = std::max(1, options.render.msaa);

@@ -313,11 +313,29 @@ private:
         const Mesh& m = o.mesh;
         const std::uint32_t t = hit.primID;
         const glm::uvec3 tri = m.triangles[t];
-        // Embree's barycentrics: P = (1 - u - v) p0 + u p1 + v p2, perspective-correct
-        // by construction (they are the hit's world-space barycentrics).
-        const glm::vec3 b(1.0f - hit.u - hit.v, hit.u, hit.v);
+        // The hit's world-space barycentrics (perspective-correct by
+        // construction): P = (1 - u - v) p0 + u p1 + v p2. Embree's u, v come
+        // from float 2D edge functions whose relative error grows with the
+        // triangle's aspect ratio (~6e-8 x aspect: a 1e6 sliver put P 4% of a
+        // colour off, tests/extremes_test.cpp), so they are recomputed in
+        // double, where that error is 1e-10: the ray meets the triangle's plane
+        // at t = (p0 - o).n / d.n, and u, v are sub-triangle areas over n.n.
+        // Embree still decides which triangle is hit. Grazing rays keep Embree's.
         const glm::vec3 p0 = m.positions[tri.x], p1 = m.positions[tri.y], p2 = m.positions[tri.z];
-        const glm::vec3 P = b.x * p0 + b.y * p1 + b.z * p2;
+        glm::vec3 b(1.0f - hit.u - hit.v, hit.u, hit.v);
+        glm::vec3 P = b.x * p0 + b.y * p1 + b.z * p2;
+        {
+            const glm::dvec3 d0(p0), e1 = glm::dvec3(p1) - d0, e2 = glm::dvec3(p2) - d0;
+            const glm::dvec3 n = glm::cross(e1, e2), o(ray.origin), d(ray.direction);
+            const double nn = glm::dot(n, n), dn = glm::dot(d, n);
+            if (nn > 0.0 && std::abs(dn) > 1e-12 * std::sqrt(nn * glm::dot(d, d))) {
+                const glm::dvec3 q = o + (glm::dot(d0 - o, n) / dn) * d - d0;
+                const double u = glm::dot(glm::cross(q, e2), n) / nn;
+                const double v = glm::dot(glm::cross(e1, q), n) / nn;
+                b = glm::vec3(glm::dvec3(1.0 - u - v, u, v));
+                P = glm::vec3(d0 + u * e1 + v * e2);
+            }
+        }
         const glm::vec3 ng = glm::cross(p1 - p0, p2 - p0);
         const bool back = glm::dot(ng, ray.direction) > 0.0f;
         const glm::vec3 face = safeNormalize(ng, -ray.direction);

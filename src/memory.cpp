@@ -1,8 +1,14 @@
 #include "src/memory.h"
 
 #include <sys/mman.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 namespace shadediff {
 
@@ -12,6 +18,70 @@ void adviseHugePages(void* data, std::size_t bytes) {
         (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
     const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
     if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
+namespace {
+
+// The number after `key` in /proc/meminfo, in bytes (the file says kB); 0 if absent.
+std::uint64_t meminfoBytes(const std::string& key) {
+    std::ifstream in("/proc/meminfo");
+    std::string name;
+    std::uint64_t kb = 0;
+    std::string unit;
+    while (in >> name >> kb) {
+        std::getline(in, unit);
+        if (name == key + ":") return kb * 1024;
+    }
+    return 0;
+}
+
+// limit - usage of this process's memory cgroup (v2: memory.max and
+// memory.current; v1: memory.limit_in_bytes and memory.usage_in_bytes); 0
+// without a limit. A container sees its own cgroup at the mount's root, so
+// the root is tried when the path from /proc/self/cgroup is not there.
+std::uint64_t cgroupHeadroom() {
+    std::ifstream self("/proc/self/cgroup");
+    std::string line, v2, v1;
+    while (std::getline(self, line)) {
+        if (line.rfind("0::", 0) == 0) v2 = line.substr(3);
+        const std::size_t at = line.find(":memory:");
+        if (at != std::string::npos) v1 = line.substr(at + 8);
+    }
+    auto headroom = [](const std::string& limitPath, const std::string& usagePath) {
+        std::ifstream limitFile(limitPath), usageFile(usagePath);
+        std::string limitText;
+        std::uint64_t usage = 0;
+        if (!(limitFile >> limitText) || limitText == "max" || !(usageFile >> usage))
+            return std::uint64_t(0);
+        const std::uint64_t limit = std::strtoull(limitText.c_str(), nullptr, 10);
+        if (limit == 0 || limit >= (std::uint64_t(1) << 62)) return std::uint64_t(0);  // none
+        return limit > usage ? limit - usage : std::uint64_t(1);
+    };
+    std::uint64_t best = 0;
+    auto consider = [&best](std::uint64_t h) {
+        if (h && (best == 0 || h < best)) best = h;
+    };
+    for (const std::string& dir :
+         {"/sys/fs/cgroup" + (v2 == "/" ? std::string() : v2), std::string("/sys/fs/cgroup")})
+        if (!v2.empty()) consider(headroom(dir + "/memory.max", dir + "/memory.current"));
+    for (const std::string& dir : {"/sys/fs/cgroup/memory" + (v1 == "/" ? std::string() : v1),
+                                   std::string("/sys/fs/cgroup/memory")})
+        if (!v1.empty())
+            consider(headroom(dir + "/memory.limit_in_bytes", dir + "/memory.usage_in_bytes"));
+    return best;
+}
+
+}  // namespace
+
+std::uint64_t availableMemoryBytes() {
+    std::uint64_t bytes = meminfoBytes("MemAvailable");
+    if (bytes == 0) {
+        const long pages = ::sysconf(_SC_AVPHYS_PAGES), size = ::sysconf(_SC_PAGESIZE);
+        if (pages > 0 && size > 0) bytes = std::uint64_t(pages) * std::uint64_t(size);
+    }
+    if (const std::uint64_t cgroup = cgroupHeadroom(); cgroup && (bytes == 0 || cgroup < bytes))
+        bytes = cgroup;
+    return bytes;
 }
 
 }  // namespace shadediff

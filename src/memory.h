@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 namespace shadediff {
 
@@ -11,5 +12,13 @@ namespace shadediff {
 // 256 MiB); with 2 MiB pages it takes a third to a half less time. Only
 // advice: failure changes nothing.
 void adviseHugePages(void* data, std::size_t bytes);
+
+// Bytes this process can still allocate without swapping or meeting the OOM
+// killer, as far as the system says: Linux's MemAvailable (/proc/meminfo),
+// lowered to the headroom of this process's memory cgroup (v2 memory.max -
+// memory.current, v1 memory.limit_in_bytes - memory.usage_in_bytes) when it
+// has a limit; without MemAvailable, sysconf's free physical pages.
+// 0 when nothing can be read (the caller should then not limit).
+std::uint64_t availableMemoryBytes();
 
 }  // namespace shadediff

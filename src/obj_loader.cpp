@@ -842,7 +842,8 @@ void buildMesh(const std::string& path, const tinyobj::attrib_t& attrib,
 
 }  // namespace
 
-ObjMesh loadObj(const std::string& path) {
+ObjMesh loadObj(const std::string& path,
+                const std::function<void(std::size_t triangles)>& checkTriangles) {
     const std::string text = readFile(path);
     // OBJ is text: a NUL or another control byte means this is not an OBJ
     // (a binary file, a wrong path) — say so instead of reading "no faces".
@@ -859,6 +860,7 @@ ObjMesh loadObj(const std::string& path) {
         }
     }
     const ObjScan scan = ObjScanner(path).scan(text);
+    if (checkTriangles) checkTriangles(scan.expectedTriangles);
 
     ObjMesh out;
     out.warnings = scan.warnings;

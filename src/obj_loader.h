@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,10 @@ struct ObjMesh {
 // otherwise faces in the same non-zero smoothing group share averaged
 // normals, `s off`/`s 0` faces are faceted, and a file with no `s` statement
 // at all is treated as one smooth group (most scanned meshes have none).
-ObjMesh loadObj(const std::string& path);
+// `checkTriangles`, when given, is called with the number of triangles the
+// file's faces make (from a scan of its lines) before the mesh is parsed and
+// built, so a caller can refuse a mesh too large for memory by throwing.
+ObjMesh loadObj(const std::string& path,
+                const std::function<void(std::size_t triangles)>& checkTriangles = {});
 
 }  // namespace shadediff

@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -16,6 +20,7 @@
 
 #include "src/files.h"
 #include "src/json_locations.h"
+#include "src/memory.h"
 #include "src/obj_loader.h"
 #include "src/primitives.h"
 
@@ -351,10 +356,61 @@ ObjectType objectType(const std::string& s) {
     return ObjectType::Mesh;
 }
 
-void checkTriangleBudget(const Node& n, std::size_t triangles) {
+// "1.5 GiB", "320 MiB", "12 KiB", "100 bytes".
+std::string formatBytes(std::uint64_t bytes) {
+    const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB"};
+    double v = double(bytes);
+    int u = 0;
+    while (v >= 1024.0 && u < 5) {
+        v /= 1024.0;
+        ++u;
+    }
+    char buf[48];
+    std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.3g %s", v, units[u]);
+    return buf;
+}
+
+// What the scene loaded so far is estimated to need (LoadOptions::maxMemoryBytes).
+struct MemoryBudget {
+    std::uint64_t limit = 0;      // bytes; 0: no limit (nothing could be read)
+    bool fromSystem = true;       // limit is the memory available, not a setting
+    std::uint64_t triangles = 0;  // objects before this one
+    std::uint64_t bytes = 0;      // estimate for all of the above
+};
+
+// The end of a memory-limit message: the limit and how to change it.
+std::string memoryLimitText(const MemoryBudget& budget) {
+    return (budget.fromSystem ? "more than the memory available, " + formatBytes(budget.limit)
+                              : "more than the limit of " + formatBytes(budget.limit)) +
+           "; set SHADEDIFF_MAX_MEMORY (bytes, e.g. 64G) to " +
+           (budget.fromSystem ? "allow more" : "change the limit");
+}
+
+void checkTriangleBudget(const Node& n, std::size_t triangles, MemoryBudget& budget,
+                         std::uint64_t bytesPerTriangle = kBytesPerTriangle) {
     if (triangles > kMaxObjectTriangles)
         n.fail("object would have " + std::to_string(triangles) + " triangles (limit " +
                std::to_string(kMaxObjectTriangles) + ")");
+    const std::uint64_t bytes = budget.bytes + std::uint64_t(triangles) * bytesPerTriangle;
+    if (budget.limit && bytes > budget.limit)
+        n.fail("this object's " + std::to_string(triangles) +
+               " triangles would bring the scene to " +
+               std::to_string(budget.triangles + triangles) + " triangles and about " +
+               formatBytes(bytes) + " (" + std::to_string(bytesPerTriangle) +
+               " bytes a triangle and " + std::to_string(kBytesPerPixel) +
+               " a pixel, either renderer), " + memoryLimitText(budget) +
+               (bytesPerTriangle == kBytesPerObjTriangle ? ", or use a smaller mesh"
+                                                         : ", or lower the tessellation"));
+    budget.bytes = bytes;
+    budget.triangles += triangles;
+}
+
+// Where an image-size error points: /image/width, else /image/height, else
+// /image, else the top level.
+Node imageNode(const Node& root) {
+    if (!root.has("image")) return root;
+    Node image = root["image"];
+    return image.has("width") ? image["width"] : image.has("height") ? image["height"] : image;
 }
 
 // Index of material `name` in scene.materials, or an error listing the known ones.
@@ -369,7 +425,8 @@ std::uint32_t materialIndex(const Scene& scene, const Node& at, const std::strin
                            : " (known: " + quoteList(known) + ")"));
 }
 
-Object readObject(Scene& scene, const Node& n, std::size_t index, double tess) {
+Object readObject(Scene& scene, const Node& n, std::size_t index, double tess,
+                  MemoryBudget& budget) {
     auto scaled = [tess](int count, int minimum) {
         return scaledTessellation(count, tess, minimum);
     };
@@ -386,11 +443,12 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess) {
             glm::vec2 size(1.0f);
             if (n.has("size")) size = {n.j["size"][0].get<float>(), n.j["size"][1].get<float>()};
             int s = scaled(n.integer("subdivisions", 1), 1);
-            checkTriangleBudget(n, planeTriangles(s));
+            checkTriangleBudget(n, planeTriangles(s), budget);
             o.mesh = makePlane(size, s);
             break;
         }
         case ObjectType::Cube: {
+            checkTriangleBudget(n, 12, budget);
             glm::vec3 size(1.0f);
             if (n.has("size"))
                 size = n.j["size"].is_number() ? glm::vec3(n.j["size"].get<float>())
@@ -403,7 +461,7 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess) {
             float radius = n.number("radius", 1.0f);
             int segments = scaled(n.integer("segments", 32), 3);
             int rings = scaled(n.integer("rings", 16), 2);
-            checkTriangleBudget(n, sphereTriangles(segments, rings));
+            checkTriangleBudget(n, sphereTriangles(segments, rings), budget);
             o.mesh = makeSphere(radius, segments, rings);
             for (glm::vec3& p : o.mesh.positions) p += centre;
             // Kept analytic when worldFromObject is a similarity (uniform |scale|).
@@ -422,7 +480,7 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess) {
         case ObjectType::Cylinder: {
             int segments = scaled(n.integer("segments", 32), 3);
             bool caps = n.boolean("caps", true);
-            checkTriangleBudget(n, cylinderTriangles(segments, caps));
+            checkTriangleBudget(n, cylinderTriangles(segments, caps), budget);
             o.mesh =
                 makeCylinder(n.number("radius", 0.5f), n.number("height", 1.0f), segments, caps);
             break;
@@ -435,13 +493,13 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess) {
                 n["minor_radius"].fail("minor_radius (" + describeJson(minor) +
                                        ") must not exceed major_radius (" + describeJson(major) +
                                        "): the torus would intersect itself");
-            checkTriangleBudget(n, torusTriangles(segments, rings));
+            checkTriangleBudget(n, torusTriangles(segments, rings), budget);
             o.mesh = makeTorus(major, minor, segments, rings);
             break;
         }
         case ObjectType::Teapot: {
             int t = scaled(n.integer("tessellation", 8), 1);
-            checkTriangleBudget(n, teapotTriangles(t));
+            checkTriangleBudget(n, teapotTriangles(t), budget);
             o.mesh = makeTeapot(t);
             break;
         }
@@ -451,7 +509,9 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess) {
             if (o.file ==
                 resolveRelative(scene.file, std::filesystem::path(scene.file).filename().string()))
                 n["file"].fail("the mesh file is this scene file itself");
-            ObjMesh obj = loadObj(o.file);
+            ObjMesh obj = loadObj(o.file, [&](std::size_t triangles) {
+                checkTriangleBudget(n["file"], triangles, budget, kBytesPerObjTriangle);
+            });
             for (std::string& w : obj.warnings) scene.warnings.push_back(std::move(w));
             if (obj.mesh.triangles.empty())
                 scene.warnings.push_back(
@@ -526,6 +586,39 @@ int scaledTessellation(int count, double factor, int minimum) {
     return std::max(minimum, int(v));
 }
 
+namespace {
+
+// `name`'s value as a count, with an optional K, M, G or T (powers of 1024)
+// when `suffixes`; nullopt when unset or empty.
+std::optional<std::uint64_t> environmentCount(const char* name, bool suffixes) {
+    const char* text = std::getenv(name);
+    if (!text || !*text) return std::nullopt;
+    static const std::regex plain("([0-9]{1,19})"), withSuffix("([0-9]{1,19})([KMGT]?)i?B?");
+    std::cmatch m;
+    if (!std::regex_match(text, m, suffixes ? withSuffix : plain))
+        throw Error(ExitCode::Usage,
+                    std::string(name) + "=\"" + text + "\": expected a whole number" +
+                        (suffixes ? " of bytes, optionally with K, M, G or T (x 1024^n)" : ""));
+    std::uint64_t v = std::strtoull(m[1].str().c_str(), nullptr, 10);
+    const std::string unit = suffixes ? m[2].str() : "";
+    const int shift = unit == "K" ? 10 : unit == "M" ? 20 : unit == "G" ? 30 : unit == "T" ? 40 : 0;
+    if (shift && v > (std::numeric_limits<std::uint64_t>::max() >> shift))
+        throw Error(ExitCode::Usage, std::string(name) + "=\"" + text + "\": too large");
+    return v << shift;
+}
+
+}  // namespace
+
+LoadOptions withEnvironmentLimits(LoadOptions base) {
+    if (auto v = environmentCount("SHADEDIFF_MAX_IMAGE_PIXELS", false)) {
+        if (*v == 0)
+            throw Error(ExitCode::Usage, "SHADEDIFF_MAX_IMAGE_PIXELS=0: the limit must be >= 1");
+        base.maxImagePixels = *v;
+    }
+    if (auto v = environmentCount("SHADEDIFF_MAX_MEMORY", true)) base.maxMemoryBytes = *v;
+    return base;
+}
+
 Scene loadScene(const std::string& path, const LoadOptions& options) {
     return loadSceneFromText(path, readFile(path), options);
 }
@@ -535,6 +628,8 @@ Scene loadSceneFromText(const std::string& path, const std::string& text,
     if (!(options.tessellation > 0.0) || !std::isfinite(options.tessellation))
         throw Error(ExitCode::Usage, "the tessellation factor must be a positive number, got " +
                                          std::to_string(options.tessellation));
+    if (options.maxImagePixels == 0)
+        throw Error(ExitCode::Usage, "the image pixel limit must be at least 1");
     json doc;
     try {
         doc = json::parse(text);
@@ -577,6 +672,24 @@ Scene loadSceneFromText(const std::string& path, const std::string& text,
         scene.image.height = image.integer("height", scene.image.height);
         scene.image.background = image.vec3("background", scene.image.background);
     }
+    if (const std::uint64_t pixels = std::uint64_t(scene.image.width) * scene.image.height;
+        pixels > options.maxImagePixels) {
+        const Node at = imageNode(root);
+        at.fail(std::to_string(scene.image.width) + " x " + std::to_string(scene.image.height) +
+                " = " + std::to_string(pixels) + " pixels is more than the limit of " +
+                std::to_string(options.maxImagePixels) + " pixels" +
+                (options.maxImagePixels == kDefaultMaxImagePixels ? " (16384 x 16384)" : "") +
+                "; set SHADEDIFF_MAX_IMAGE_PIXELS to raise it");
+    }
+    MemoryBudget budget;
+    budget.fromSystem = options.maxMemoryBytes == 0;
+    budget.limit = budget.fromSystem ? availableMemoryBytes() : options.maxMemoryBytes;
+    budget.bytes = std::uint64_t(scene.image.width) * scene.image.height * kBytesPerPixel;
+    if (budget.limit && budget.bytes > budget.limit)
+        imageNode(root).fail("a " + std::to_string(scene.image.width) + " x " +
+                             std::to_string(scene.image.height) + " image needs about " +
+                             formatBytes(budget.bytes) + " (" + std::to_string(kBytesPerPixel) +
+                             " bytes a pixel, either renderer), " + memoryLimitText(budget));
     scene.camera = readCamera(root);
     scene.ambient = root.vec3("ambient", scene.ambient);
     if (root.has("lights")) {
@@ -604,7 +717,7 @@ Scene loadSceneFromText(const std::string& path, const std::string& text,
 
     Node objects = root["objects"];
     for (std::size_t i = 0; i < objects.j.size(); ++i)
-        scene.objects.push_back(readObject(scene, objects[i], i, options.tessellation));
+        scene.objects.push_back(readObject(scene, objects[i], i, options.tessellation, budget));
     if (scene.objects.empty())
         scene.warnings.push_back(formatDiagnostic(objects.loc(), "the scene has no objects"));
     return scene;

@@ -3,11 +3,32 @@
 // every object's world-space mesh.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "src/scene.h"
 
 namespace shadediff {
+
+// Resource limits (docs/scene-format.md, "Limits"). Each is a LoadOptions
+// field; the CLI reads overrides from the environment (withEnvironmentLimits).
+
+// Default LoadOptions::maxImagePixels: 16384 x 16384, the largest square the
+// schema allowed before the limit became a setting.
+inline constexpr std::uint64_t kDefaultMaxImagePixels = std::uint64_t(16384) * 16384;
+
+// Estimated peak bytes of loading and rendering once, per triangle and per
+// image pixel, whichever renderer runs (the larger of the two). Measured as
+// peak RSS (/usr/bin/time %M) over a small-scene baseline, 2026-12-14:
+// a sphere of 16.8 M triangles took 147 bytes a triangle to ray trace (scene
+// mesh + Embree buffers and BVH) and 76 to rasterize (llvmpipe); a 1000 x 1000
+// grid OBJ (2 M triangles, shared vertices) 283 (its text and tinyobjloader's
+// arrays are held while it loads); a 2048 x 2048 image 93 bytes a pixel ray
+// traced, 102 rasterized, 197 rasterized with msaa 4. Rounded up by a
+// quarter or more; msaa 8 and 16 need more than kBytesPerPixel.
+inline constexpr std::uint64_t kBytesPerTriangle = 200;
+inline constexpr std::uint64_t kBytesPerObjTriangle = 400;
+inline constexpr std::uint64_t kBytesPerPixel = 250;
 
 // How a scene is built from its file, beyond what the file says.
 struct LoadOptions {
@@ -18,7 +39,25 @@ struct LoadOptions {
     // cylinder 3, plane and teapot 1). 1 = as written; > 0. Meshes from OBJ
     // files and cubes are not affected.
     double tessellation = 1.0;
+    // Most pixels (width x height) the scene's image may have; more is
+    // Error(BadInput) at /image/width naming the limit. >= 1. The CLI checks
+    // --size against it too. Environment: SHADEDIFF_MAX_IMAGE_PIXELS.
+    std::uint64_t maxImagePixels = kDefaultMaxImagePixels;
+    // Most bytes the scene may need, estimated as triangles x kBytesPerTriangle
+    // (kBytesPerObjTriangle for OBJ meshes) + image pixels x kBytesPerPixel,
+    // checked object by object before its mesh is allocated (an OBJ after a
+    // scan that counts its faces): more is Error(BadInput) at the object,
+    // never std::bad_alloc or the OOM killer. 0: the memory available when the
+    // scene is loaded (availableMemoryBytes(), src/memory.h). Environment:
+    // SHADEDIFF_MAX_MEMORY.
+    std::uint64_t maxMemoryBytes = 0;
 };
+
+// `base` with the limits the environment sets, where it sets them:
+// SHADEDIFF_MAX_IMAGE_PIXELS=N (pixels, >= 1) and SHADEDIFF_MAX_MEMORY=N[K|M|G|T]
+// (bytes; the suffixes are powers of 1024; 0 = the memory available). Throws
+// Error(Usage) naming the variable and its value when it is not such a number.
+LoadOptions withEnvironmentLimits(LoadOptions base = {});
 
 // `path`: a disk path or a "builtin:" path (files.h). Throws Error(BadInput)
 // with file, line and column of the first problem; warnings go to

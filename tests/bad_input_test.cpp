@@ -20,7 +20,8 @@ struct BadInput {
     const char* name;
     const char* args;  // after "shadediff"; CORPUS and OUT are replaced
     int exitCode;
-    const char* message;  // a fragment of stderr (CORPUS replaced)
+    const char* message;   // a fragment of stderr (CORPUS replaced)
+    const char* env = "";  // VAR=VALUE ... set for the command (resource limits)
 };
 
 const BadInput kCorpus[] = {
@@ -65,6 +66,46 @@ const BadInput kCorpus[] = {
      "/objects/0/file: the mesh file is this scene file itself"},
     {"SceneMissingMesh", "render CORPUS/scene-missing-mesh.json -o OUT/out.png", 4,
      "CORPUS/scene-missing-mesh.json:3:30: /objects/0/file: cannot read mesh"},
+    // Resource limits (docs/scene-format.md, "Limits").
+    {"ImageOverThePixelLimit", "render CORPUS/scene-image-too-large.json -o OUT/out.png", 4,
+     "CORPUS/scene-image-too-large.json:2:22: /image/width: 20000 x 20000 = 400000000 pixels is "
+     "more than the limit of 268435456 pixels (16384 x 16384); set SHADEDIFF_MAX_IMAGE_PIXELS to "
+     "raise it"},
+    {"ImageRaisedPixelLimitStillNeedsMemory",
+     "render CORPUS/scene-image-too-large.json -o OUT/out.png", 4,
+     "CORPUS/scene-image-too-large.json:2:22: /image/width: a 20000 x 20000 image needs about "
+     "93.1 GiB (250 bytes a pixel, either renderer), more than the limit of 16 GiB; set "
+     "SHADEDIFF_MAX_MEMORY",
+     "SHADEDIFF_MAX_IMAGE_PIXELS=400000000 SHADEDIFF_MAX_MEMORY=16G"},
+    {"SizeOptionOverThePixelLimit", "render sphere-point --size 20000x20000 -o OUT/out.png", 64,
+     "--size 20000x20000: 400000000 pixels is more than the limit of 268435456 pixels (16384 x "
+     "16384); set SHADEDIFF_MAX_IMAGE_PIXELS to raise it"},
+    {"SizeOptionUnderALoweredPixelLimit",
+     "render CORPUS/obj-over-memory-limit.scene.json --size 64x64 -o OUT/out.png", 64,
+     "--size 64x64: 4096 pixels is more than the limit of 1000 pixels;",
+     "SHADEDIFF_MAX_IMAGE_PIXELS=1000"},
+    {"SceneImageUnderALoweredPixelLimit", "render sphere-point -o OUT/out.png", 4,
+     "builtin:sphere-point.json:5:22: /image/width: 384 x 384 = 147456 pixels is more than the "
+     "limit of 1000 pixels; set SHADEDIFF_MAX_IMAGE_PIXELS to raise it",
+     "SHADEDIFF_MAX_IMAGE_PIXELS=1000"},
+    {"MalformedMemoryLimit", "check sphere-point", 64,
+     "SHADEDIFF_MAX_MEMORY=\"lots\": expected a whole number of bytes",
+     "SHADEDIFF_MAX_MEMORY=lots"},
+    {"TrianglesOverThePerObjectCap", "render CORPUS/scene-too-many-triangles.json -o OUT/out.png",
+     4,
+     "CORPUS/scene-too-many-triangles.json:3:15: /objects/0: object would have 8589803520 "
+     "triangles (limit 67108864)"},
+    {"TrianglesOverTheMemoryLimit", "render CORPUS/scene-over-memory-limit.json -o OUT/out.png", 4,
+     "CORPUS/scene-over-memory-limit.json:3:15: /objects/0: this object's 67092480 triangles would "
+     "bring the scene to 67092480 triangles and about 12.5 GiB (200 bytes a triangle and 250 a "
+     "pixel, either renderer), more than the limit of 1 GiB; set SHADEDIFF_MAX_MEMORY",
+     "SHADEDIFF_MAX_MEMORY=1G"},
+    {"ObjOverTheMemoryLimit", "render CORPUS/obj-over-memory-limit.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-over-memory-limit.scene.json:3:40: /objects/0/file: this object's 32 "
+     "triangles would bring the scene to 32 triangles and about 12.7 KiB (400 bytes a triangle "
+     "and 250 a pixel, either renderer), more than the limit of 9.77 KiB; set "
+     "SHADEDIFF_MAX_MEMORY (bytes, e.g. 64G) to change the limit, or use a smaller mesh",
+     "SHADEDIFF_MAX_MEMORY=10000"},
     {"CompareTruncatedPng",
      "compare CORPUS/img-8x8.png CORPUS/img-truncated.png --json OUT/j.json --heatmap OUT/h.png", 4,
      "cannot read CORPUS/img-truncated.png"},
@@ -101,9 +142,11 @@ TEST_P(Corpus, AnsweredClearlyWithNothingWritten) {
     fs::create_directories(out);
     std::string args = replaceAll(replaceAll(c.args, "CORPUS", corpus), "OUT", out.string());
     const auto start = std::chrono::steady_clock::now();
-    FILE* p = popen(
-        ("timeout 10 " + std::string(SHADEDIFF_CLI) + " " + args + " 2>&1 >/dev/null").c_str(),
-        "r");
+    const std::string env = *c.env ? "env " + std::string(c.env) + " " : "";
+    FILE* p =
+        popen((env + "timeout 10 " + std::string(SHADEDIFF_CLI) + " " + args + " 2>&1 >/dev/null")
+                  .c_str(),
+              "r");
     std::string err;
     std::array<char, 4096> buf;
     while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) err.append(buf.data(), n);

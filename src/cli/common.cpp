@@ -17,18 +17,24 @@ Scene loadSceneArgument(const std::string& arg) {
         throw Error(ExitCode::BadInput,
                     "no scene file or built-in scene \"" + arg + "\" (built-in: " + names + ")");
     }
-    Scene scene = loadScene(*path);
+    Scene scene = loadScene(*path, withEnvironmentLimits());
     for (const std::string& w : scene.warnings) std::cerr << "shadediff: warning: " << w << "\n";
     return scene;
 }
 
 void parseSize(const std::string& s, int& width, int& height) {
-    static const std::regex re("([0-9]{1,5})x([0-9]{1,5})");
+    static const std::regex re("([0-9]{1,7})x([0-9]{1,7})");
     std::smatch m;
-    if (!std::regex_match(s, m, re) || std::stoi(m[1]) < 1 || std::stoi(m[2]) < 1 ||
-        std::stoi(m[1]) > 16384 || std::stoi(m[2]) > 16384)
+    if (!std::regex_match(s, m, re) || std::stoi(m[1]) < 1 || std::stoi(m[2]) < 1)
+        throw Error(ExitCode::Usage, "--size: expected WxH with W, H >= 1, got \"" + s + "\"");
+    const std::uint64_t limit = withEnvironmentLimits().maxImagePixels;
+    const std::uint64_t pixels = std::stoull(m[1]) * std::stoull(m[2]);
+    if (pixels > limit)
         throw Error(ExitCode::Usage,
-                    "--size: expected WxH with 1 <= W, H <= 16384, got \"" + s + "\"");
+                    "--size " + s + ": " + std::to_string(pixels) +
+                        " pixels is more than the limit of " + std::to_string(limit) + " pixels" +
+                        (limit == kDefaultMaxImagePixels ? " (16384 x 16384)" : "") +
+                        "; set SHADEDIFF_MAX_IMAGE_PIXELS to raise it");
     width = std::stoi(m[1]);
     height = std::stoi(m[2]);
 }

@@ -16,10 +16,12 @@ namespace shadediff::cli {
 using Command = std::pair<CLI::App*, std::function<int()>>;
 
 // Loads a scene argument (a path, or the name of a built-in scene), printing
-// its warnings to stderr. Throws Error(BadInput) when it is neither.
+// its warnings to stderr, with the resource limits the environment sets
+// (withEnvironmentLimits). Throws Error(BadInput) when it is neither.
 Scene loadSceneArgument(const std::string& arg);
 
-// --size WxH (1 <= W, H <= 16384); throws Error(Usage) for anything else.
+// --size WxH (W, H >= 1, W x H at most SHADEDIFF_MAX_IMAGE_PIXELS, default
+// 16384 x 16384); throws Error(Usage) for anything else.
 void parseSize(const std::string& s, int& width, int& height);
 
 }  // namespace shadediff::cli
