@@ -463,7 +463,7 @@ int sweepJob(const SweepArgs& a, const std::string& commandLine) {
         if (it != scenes.end()) return it->second;
         LoadOptions lo;
         lo.tessellation = t;
-        return scenes.emplace(t, loadScene(base.file, lo)).first->second;
+        return scenes.emplace(t, loadScene(base.file, withEnvironmentLimits(lo))).first->second;
     };
     std::map<std::tuple<int, int, int>, Reference> refs;
     for (const Config& c : configs) refs[{c.width, c.height, int(c.reflection)}];
@@ -474,7 +474,7 @@ int sweepJob(const SweepArgs& a, const std::string& commandLine) {
     {
         LoadOptions lo;
         lo.tessellation = refTess;
-        const Scene refScene = loadScene(base.file, lo);
+        const Scene refScene = loadScene(base.file, withEnvironmentLimits(lo));
         for (auto& [key, r] : refs) {
             Config c;
             std::tie(c.width, c.height, std::ignore) = key;
