@@ -22,6 +22,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 
 include(cmake/dependencies.cmake)
+include(cmake/sanitize.cmake)
 include(cmake/embed.cmake)
 
 add_subdirectory(src)
@@ -38,3 +39,4 @@ if(SHADEDIFF_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)

@@ -26,6 +26,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <new>
@@ -324,6 +325,44 @@ void allocatePlane(std::vector<T>& plane, std::size_t n, T fill) {
     plane.resize(n, fill);
 }
 
+// OIIO 2.4's PNG reader leaks a string whenever libpng's read comes up short
+// (its read callback builds the message in a std::string, then libpng
+// longjmps past the string's destructor; found by fuzz/fuzz_image, input in
+// tests/fuzz-regressions/image). So a file with the PNG signature is checked
+// here before OIIO opens it: its chunks, walked by their lengths, must reach
+// IEND inside the file. Only the 8-byte chunk headers are read.
+void checkPngChunks(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    char signature[8];
+    if (!in.read(signature, sizeof signature) ||
+        std::memcmp(signature, "\x89PNG\r\n\x1a\n", sizeof signature) != 0)
+        return;  // not a PNG: OIIO decides what it is
+    in.seekg(0, std::ios::end);
+    const std::uint64_t size = std::uint64_t(in.tellg());
+    std::uint64_t offset = sizeof signature;
+    for (;;) {
+        // Each chunk: 4-byte big-endian length, 4-byte type, data, 4-byte CRC.
+        unsigned char header[8];
+        in.seekg(std::streamoff(offset));
+        if (size - offset < 12 || !in.read(reinterpret_cast<char*>(header), sizeof header))
+            throw readError(path, "truncated PNG: the file ends at byte " + std::to_string(size) +
+                                      " before its IEND chunk");
+        const std::uint64_t length =
+            std::uint64_t(header[0]) << 24 | header[1] << 16 | header[2] << 8 | header[3];
+        std::string type(reinterpret_cast<const char*>(header + 4), 4);
+        if (type != "IEND")
+            for (char& c : type)
+                if (!std::isalpha(static_cast<unsigned char>(c))) c = '?';  // printable
+        if (length > size - offset - 12)
+            throw readError(path, "truncated PNG: chunk \"" + type + "\" at byte " +
+                                      std::to_string(offset) + " has " + std::to_string(length) +
+                                      " bytes of data, the file ends at byte " +
+                                      std::to_string(size));
+        if (type == "IEND") return;
+        offset += 12 + length;
+    }
+}
+
 bool isFloatType(TypeDesc t) {
     return t.basetype == TypeDesc::HALF || t.basetype == TypeDesc::FLOAT ||
            t.basetype == TypeDesc::DOUBLE;
@@ -356,6 +395,7 @@ Frame readFrame(const std::string& path) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw readError(path, "is a directory");
     if (!fs::exists(path, ec) && !ec) throw readError(path, "no such file");
+    checkPngChunks(path);
 
     ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);  // alpha as stored, see top

@@ -18,3 +18,15 @@ add_dependencies(shadediff_tests shadediff)
 gtest_discover_tests(shadediff_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                      PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+# Sanitized builds (cmake/sanitize.cmake): every discovered test runs with the
+# sanitizers' options. gtest_discover_tests flattens list-valued PROPERTIES, so
+# the ENVIRONMENT list is set by a script ctest includes after the discovered
+# tests (the list of their names is shadediff_tests_TESTS).
+if(SHADEDIFF_SANITIZE)
+    set(sanitizer_environment_script ${CMAKE_CURRENT_BINARY_DIR}/sanitizer_environment.cmake)
+    file(WRITE ${sanitizer_environment_script}
+         "set_tests_properties(\${shadediff_tests_TESTS} PROPERTIES ENVIRONMENT\n"
+         "    [==[${SHADEDIFF_SANITIZER_ENVIRONMENT}]==])\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${sanitizer_environment_script})
+endif()

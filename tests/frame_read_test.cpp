@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "src/error.h"
 #include "src/frame.h"
 
 namespace shadediff {
@@ -111,3 +112,20 @@ TEST(FrameRead, RgbFloatFilesGetAlphaOne) {
 
 }  // namespace
 }  // namespace shadediff
+
+// fuzz/fuzz_image found that OIIO's PNG reader leaks when libpng's read comes
+// up short (a chunk longer than the file); readFrame answers such a file
+// before OIIO opens it. The input is the fuzzer's, as it found it.
+TEST(FrameRead, PngWithAChunkPastTheEndIsTruncatedNotLeaked) {
+    const std::string path = std::string(SHADEDIFF_SOURCE_DIR) +
+                             "/tests/fuzz-regressions/image/png-truncated-chunk-oiio-leak.png";
+    try {
+        shadediff::readFrame(path);
+        FAIL() << "read a truncated PNG";
+    } catch (const shadediff::Error& e) {
+        EXPECT_EQ(e.code(), shadediff::ExitCode::BadInput);
+        EXPECT_NE(std::string(e.what()).find("cannot read " + path + ": truncated PNG: chunk"),
+                  std::string::npos)
+            << e.what();
+    }
+}
