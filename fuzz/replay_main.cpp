@@ -3,7 +3,8 @@
 // LLVMFuzzerTestOneInput. Built by every build, so the seed corpora and the
 // regression inputs (tests/fuzz-regressions) run as ctest tests with gcc and
 // under the sanitizers. A crash, sanitizer report or escaping exception
-// fails the run; exit 1 also when no input was found.
+// fails the run; exit 1 also when no input was found. A missing path is
+// skipped.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -22,7 +23,10 @@ int main(int argc, char** argv) {
     std::vector<fs::path> inputs;
     for (int i = 1; i < argc; ++i) {
         const fs::path arg = argv[i];
-        if (fs::is_directory(arg)) {
+        if (!fs::exists(arg)) {
+            // A regression folder that has no input yet (git keeps no empty folder).
+            std::printf("replay: %s does not exist, skipped\n", arg.c_str());
+        } else if (fs::is_directory(arg)) {
             for (const fs::directory_entry& e : fs::recursive_directory_iterator(arg))
                 if (e.is_regular_file()) inputs.push_back(e.path());
         } else {
