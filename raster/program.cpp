@@ -184,6 +184,18 @@ void sdWriteAovs(vec3 P, vec3 N) {
 }
 )";
 
+// Flat and gouraud fragments: the front or back colour; on a textured
+// material, the texel multiplies its kd part (rest + texel * (full - rest)).
+const char* kSplitColour = R"(    vec3 colour = gl_FrontFacing ? v_front : v_back;
+#if SD_TEXTURED
+    int t = sdMaterialTexture(SD_TRIANGLE_MATERIAL(gl_PrimitiveID));
+    if (t >= 0) {
+        vec3 rest = gl_FrontFacing ? v_frontRest : v_backRest;
+        colour = rest + sdTexel(t, v_texcoord) * (colour - rest);
+    }
+#endif
+    o_colour = vec4(colour, SD_ALPHA);)";
+
 std::string fnv1a(const std::string& text) {
     std::uint64_t h = 1469598103934665603ull;
     for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
@@ -311,15 +323,7 @@ flat in vec3 v_frontRest;
 flat in vec3 v_backRest;
 flat in vec3 v_face;
 void main() {
-    vec3 colour = gl_FrontFacing ? v_front : v_back;
-#if SD_TEXTURED
-    int t = sdMaterialTexture(SD_TRIANGLE_MATERIAL(gl_PrimitiveID));
-    if (t >= 0) {
-        vec3 rest = gl_FrontFacing ? v_frontRest : v_backRest;
-        colour = rest + sdTexel(t, v_texcoord) * (colour - rest);
-    }
-#endif
-    o_colour = vec4(colour, SD_ALPHA);
+)" + kSplitColour + R"(
     sdWriteAovs(v_position, facingNormal(v_face, !gl_FrontFacing, SD_TWO_SIDED));
 }
 )";
@@ -357,15 +361,7 @@ void main() {
                          "in vec3 v_front;\n" + interp + "in vec3 v_back;\n" + interp +
                          "in vec3 v_frontRest;\n" + interp + "in vec3 v_backRest;\n" + R"(
 void main() {
-    vec3 colour = gl_FrontFacing ? v_front : v_back;
-#if SD_TEXTURED
-    int t = sdMaterialTexture(SD_TRIANGLE_MATERIAL(gl_PrimitiveID));
-    if (t >= 0) {
-        vec3 rest = gl_FrontFacing ? v_frontRest : v_backRest;
-        colour = rest + sdTexel(t, v_texcoord) * (colour - rest);
-    }
-#endif
-    o_colour = vec4(colour, SD_ALPHA);
+)" + kSplitColour + R"(
     vec3 face = safeNormalize(cross(dFdx(v_position), dFdy(v_position)), vec3(0.0, 1.0, 0.0));
     sdWriteAovs(v_position,
                 facingNormal(safeNormalize(v_normal, face), !gl_FrontFacing, SD_TWO_SIDED));
