@@ -23,4 +23,6 @@ find_path(KAINJOW_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
 
 # librsvg renders the plots' SVG to PNG (src/plot.cpp).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
+# pangocairo and fontconfig: only to release their caches at exit under
+# AddressSanitizer (src/plot.cpp).
+pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo pangocairo fontconfig)

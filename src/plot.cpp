@@ -9,6 +9,12 @@
 
 #include <cairo.h>
 #include <librsvg/rsvg.h>
+#if defined(__SANITIZE_ADDRESS__)
+#include <fontconfig/fontconfig.h>
+#include <pango/pangocairo.h>
+
+#include <mutex>
+#endif
 
 #include "src/error.h"
 #include "src/files.h"
@@ -250,7 +256,23 @@ std::string toSvg(const Plot& plot) {
     return o.str();
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+// librsvg renders text through pango and fontconfig, which keep their font
+// map and configuration for the life of the process. Under AddressSanitizer
+// they are released at exit, so that LeakSanitizer reports only real leaks
+// (a normal build leaves that memory to the operating system, as every
+// pango program does).
+void releaseFontCaches() {
+    pango_cairo_font_map_set_default(nullptr);
+    FcFini();
+}
+#endif
+
 void writeSvgAsPng(const std::string& svg, int width, int height, const std::string& path) {
+#if defined(__SANITIZE_ADDRESS__)
+    static std::once_flag once;
+    std::call_once(once, [] { std::atexit(releaseFontCaches); });
+#endif
     GError* error = nullptr;
     RsvgHandle* handle =
         rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg.data()), svg.size(), &error);
