@@ -336,3 +336,43 @@ TEST_F(Teaching, CornellBoxCeilingHotSpotIsLostByGouraud) {
 }
 
 }  // namespace
+
+namespace {
+
+// earth: the lecture's EarthMaterial (map_Kd ColorMap.bmp, d 0.5) on a sphere
+// before a checkered wall. The texture is the same in both renderers, the
+// globe shows what is behind it, and compare names the differences under it.
+TEST_F(Teaching, EarthIsTexturedHalfTransparentAndAttributedToTransparency) {
+    RUN_OR_SKIP(r, "earth", "128x96");
+    for (const json& m : r["modes"]) {
+        // Rasterizer against its ray-traced twin: the same texels, blended in
+        // the same order (a convex globe): measured 7.1e-6 to 7.5e-6.
+        EXPECT_LT(m["vs_twin"]["masks"]["interior"]["max"]["value"].get<double>(), 1e-4)
+            << m["mode"];
+        // Against the reference, differences under the globe are named
+        // transparency: measured 2489 (flat), 1050 (gouraud), 295 (phong) pixels.
+        EXPECT_GT(m["vs_reference"]["attribution"]["transparency"].get<double>(), 100) << m["mode"];
+    }
+    // Phong on the flat wall is the exact model: no interior shading
+    // difference outside the globe (measured 0 pixels).
+    EXPECT_EQ(vsReference(r, "phong")["attribution"]["interpolation"], 0);
+    // The texture is there: the globe has oceans (blue over green) and land
+    // (green over blue), and the half-transparent globe lets the wall's dark
+    // and light squares through (its luminance spans a wide range).
+    const Frame ref = frame("earth", "reference");
+    std::size_t ocean = 0, land = 0;
+    double lo = 1e9, hi = 0;
+    for (std::size_t i = 0; i < ref.rgba.size(); ++i) {
+        if (ref.objectId[i] != 0) continue;  // object 0: the globe
+        const glm::vec4 c = ref.rgba[i];
+        ocean += c.b > 1.1f * c.g;
+        land += c.g > 1.1f * c.b;
+        lo = std::min(lo, luminance(c));
+        hi = std::max(hi, luminance(c));
+    }
+    EXPECT_GT(ocean, 100u);
+    EXPECT_GT(land, 100u);
+    EXPECT_GT(hi, 2 * lo);
+}
+
+}  // namespace
