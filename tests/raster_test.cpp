@@ -11,6 +11,7 @@
 #include "raytrace/raytracer.h"
 #include "src/files.h"
 #include "src/scene_loader.h"
+#include "tests/agreement.h"
 
 namespace shadediff {
 namespace {
@@ -46,57 +47,8 @@ Frame raytraced(const Scene& s, Shading mode, int size = 0) {
     return raytrace::render(s, o);
 }
 
-struct Agreement {
-    std::size_t compared = 0;          // interior pixels: same object and primitive, not an edge
-    std::size_t coverageMismatch = 0;  // non-edge pixels whose object ids differ
-    // |raster - raytrace| / max(1, |raytrace|) over RGB of compared pixels:
-    // absolute for displayable values, relative above 1, since float noise
-    // grows with magnitude (the Cornell ceiling next to its lamp reaches ~80).
-    double maxDiff = 0, p999 = 0;
-    double maxDepthRel = 0;  // |depth difference| / depth
-    double maxNormal = 0;    // |normal difference|
-};
-
-// A pixel is on an edge when its 3x3 neighbourhood, in either image, holds
-// another (object, primitive) than the pixel itself.
-Agreement agree(const Frame& a, const Frame& b) {
-    Agreement r;
-    std::vector<double> diffs;
-    auto key = [](const Frame& f, std::size_t i) {
-        return (std::uint64_t(f.objectId[i]) << 32) | f.primitiveId[i];
-    };
-    for (int y = 0; y < a.height; ++y) {
-        for (int x = 0; x < a.width; ++x) {
-            const std::size_t i = a.index(x, y);
-            bool edge = false;
-            for (int dy = -1; dy <= 1 && !edge; ++dy)
-                for (int dx = -1; dx <= 1 && !edge; ++dx) {
-                    int nx = std::clamp(x + dx, 0, a.width - 1),
-                        ny = std::clamp(y + dy, 0, a.height - 1);
-                    const std::size_t j = a.index(nx, ny);
-                    edge = key(a, j) != key(a, i) || key(b, j) != key(b, i);
-                }
-            if (edge) continue;
-            if (a.objectId[i] != b.objectId[i]) ++r.coverageMismatch;
-            if (key(a, i) != key(b, i) || a.objectId[i] == kNoHit) continue;
-            ++r.compared;
-            double d = 0;
-            for (int c = 0; c < 3; ++c)
-                d = std::max(d, double(std::abs(a.rgba[i][c] - b.rgba[i][c])) /
-                                    std::max(1.0, double(std::abs(b.rgba[i][c]))));
-            diffs.push_back(d);
-            r.maxDepthRel =
-                std::max(r.maxDepthRel, double(std::abs(a.depth[i] - b.depth[i]) / b.depth[i]));
-            r.maxNormal = std::max(r.maxNormal, double(glm::length(a.normal[i] - b.normal[i])));
-        }
-    }
-    if (!diffs.empty()) {
-        std::sort(diffs.begin(), diffs.end());
-        r.maxDiff = diffs.back();
-        r.p999 = diffs[std::min(diffs.size() - 1, std::size_t(0.999 * double(diffs.size())))];
-    }
-    return r;
-}
+using testing_support::agree;
+using testing_support::Agreement;
 
 class RasterMatchesRaytrace : public testing::TestWithParam<std::tuple<std::string, Shading>> {};
 

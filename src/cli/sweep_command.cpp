@@ -458,6 +458,7 @@ int sweepJob(const SweepArgs& a, const std::string& commandLine) {
 
     // Scenes per tessellation, the reference scene, references per (size, reflection).
     std::map<double, Scene> scenes;
+    scenes.emplace(1.0, base);  // as written: already loaded
     auto sceneAt = [&](double t) -> const Scene& {
         auto it = scenes.find(t);
         if (it != scenes.end()) return it->second;
