@@ -6,6 +6,12 @@
 
 #include <string>
 #include <vector>
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+
+#include <cstring>
+#endif
 
 #include "raster/gl_context.h"
 #include "src/error.h"
@@ -40,6 +46,31 @@ std::string eglErrorName(EGLint e) {
     }
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer only: keeps the DRI driver that eglInitialize loaded
+// (Mesa's swrast_dri.so, the llvmpipe driver) mapped until the process ends.
+// libEGL_mesa dlcloses it at exit; what the driver's globals still hold (two
+// 56-byte callocs at swrast_dri.so+0xb8edab and +0xb8edcf in Mesa 22.3) then
+// looks unreachable, and LeakSanitizer reports it against the unloaded
+// module's addresses, which it misnames as the executable or libopenvdb. A
+// pinned driver keeps that memory reachable, as in any process that has not
+// unloaded it, and a real leak inside it is reported with the driver's name
+// (tests/sanitizer/lsan.supp).
+void pinDriDrivers() {
+    std::vector<std::string> drivers;
+    dl_iterate_phdr(
+        [](dl_phdr_info* info, size_t, void* out) {
+            const char* name = info->dlpi_name;
+            const size_t n = std::strlen(name);
+            if (n > 7 && std::strcmp(name + n - 7, "_dri.so") == 0)
+                static_cast<std::vector<std::string>*>(out)->push_back(name);
+            return 0;
+        },
+        &drivers);
+    for (const std::string& d : drivers) dlopen(d.c_str(), RTLD_LAZY | RTLD_NOLOAD | RTLD_NODELETE);
+}
+#endif
+
 [[noreturn]] void fail(const std::string& what) {
     throw Error(ExitCode::RenderFailure, "raster: cannot create an EGL context: " + what + ": " +
                                              eglErrorName(eglGetError()));
@@ -58,6 +89,9 @@ public:
         if (display_ == EGL_NO_DISPLAY) fail("neither the device nor the surfaceless platform");
         EGLint major = 0, minor = 0;
         if (!eglInitialize(display_, &major, &minor)) fail("eglInitialize");
+#if defined(__SANITIZE_ADDRESS__)
+        pinDriDrivers();
+#endif
         if (!eglBindAPI(EGL_OPENGL_API)) fail("eglBindAPI(EGL_OPENGL_API)");
         // A config is optional (EGL_KHR_no_config_context): rendering goes to FBOs.
         const EGLint configAttributes[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
