@@ -1,6 +1,7 @@
 #include "src/scene_loader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -606,6 +607,46 @@ void loadTextures(Scene& scene) {
 
 // nlohmann's parse_error text without its "[json.exception...] parse error
 // at line L, column C: " prefix (we print our own location).
+// The 1-based line and column of text[index] (its end when past it).
+SourceLocation positionOf(const std::string& path, const std::string& text, std::size_t index) {
+    int line = 1, column = 1;
+    for (std::size_t i = 0; i < index && i < text.size(); ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            column = 1;
+        } else {
+            ++column;
+        }
+    }
+    return {path, line, column};
+}
+
+// The literal in nlohmann's "number overflow parsing '1e400'".
+std::string numberLiteralOf(const json::out_of_range& e) {
+    const std::string s = e.what();
+    const std::size_t close = s.rfind('\'');
+    const std::size_t open =
+        close == std::string::npos || close == 0 ? std::string::npos : s.rfind('\'', close - 1);
+    if (open == std::string::npos) return "?";
+    return s.substr(open + 1, close - open - 1);
+}
+
+// Where `literal` first stands as a whole number token (not inside a longer
+// one), or text.size() when it does not.
+std::size_t findNumberLiteral(const std::string& text, const std::string& literal) {
+    const auto numberChar = [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+';
+    };
+    for (std::size_t at = text.find(literal); !literal.empty() && at != std::string::npos;
+         at = text.find(literal, at + 1)) {
+        const std::size_t end = at + literal.size();
+        if ((at == 0 || !numberChar(text[at - 1])) &&
+            (end == text.size() || !numberChar(text[end])))
+            return at;
+    }
+    return text.size();
+}
+
 std::string parseErrorText(const json::parse_error& e) {
     std::string s = e.what();
     static const std::regex prefix(
@@ -671,16 +712,15 @@ Scene loadSceneFromText(const std::string& path, const std::string& text,
         doc = json::parse(text);
     } catch (const json::parse_error& e) {
         // e.byte is the 1-based index of the last character read.
-        int line = 1, column = 1;
-        for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-            if (text[i] == '\n') {
-                ++line;
-                column = 1;
-            } else {
-                ++column;
-            }
-        }
-        throwBadInput({path, line, column}, parseErrorText(e));
+        throwBadInput(positionOf(path, text, e.byte == 0 ? 0 : e.byte - 1), parseErrorText(e));
+    } catch (const json::out_of_range& e) {
+        // 406: a number literal beyond double's range, such as 1e400. nlohmann
+        // gives no position, only the literal: the first place it stands alone.
+        const std::string literal = numberLiteralOf(e);
+        throwBadInput(positionOf(path, text, findNumberLiteral(text, literal)),
+                      "invalid JSON: the number " + literal +
+                          " is out of range (a scene's numbers are doubles, at most about "
+                          "1.8e308 in magnitude)");
     }
     JsonLocations where(path, text);
     if (!doc.is_object()) throwBadInput(where.value(""), "a scene file must be a JSON object");

@@ -56,6 +56,8 @@ const BadInput kCorpus[] = {
      "warning: CORPUS/missing-texture.mtl:1: cannot read texture CORPUS/no-such-texture.bmp"},
     {"SceneSyntaxError", "render CORPUS/scene-syntax-error.json -o OUT/out.png", 4,
      "CORPUS/scene-syntax-error.json:3:23: invalid JSON"},
+    {"SceneNumberOverflow", "render CORPUS/scene-number-overflow.json -o OUT/out.png", 4,
+     "CORPUS/scene-number-overflow.json:2:36: invalid JSON: the number 1e400 is out of range"},
     {"SceneWrongType", "render CORPUS/scene-wrong-type.json -o OUT/out.png", 4,
      "CORPUS/scene-wrong-type.json:3:34: /objects/0/radius: has the wrong type"},
     {"SceneUnknownKey", "render CORPUS/scene-unknown-key.json -o OUT/out.png", 4,
