@@ -379,6 +379,60 @@ void checkPngChunks(const std::string& path) {
     }
 }
 
+// OpenEXR 3.1 allocates each header attribute at the size the file declares
+// (up to 2 GiB) before it finds the file too short: a 431-byte file took 3.5 s
+// and gigabytes to fail in OIIO's open (found by fuzz/fuzz_image, input in
+// tests/fuzz-regressions/image). So a file with the EXR magic number has its
+// header walked here first: every attribute (name, type, 4-byte size, value)
+// must end inside the file. Headers only; the pixel data is OpenEXR's.
+void checkExrHeader(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char start[8];
+    if (!in.read(reinterpret_cast<char*>(start), sizeof start) ||
+        std::memcmp(start, "\x76\x2f\x31\x01", 4) != 0)
+        return;  // not an EXR: OIIO decides what it is
+    in.seekg(0, std::ios::end);
+    const std::uint64_t size = std::uint64_t(in.tellg());
+    in.seekg(sizeof start);
+    const bool multipart = start[5] & 0x10;  // version flags, bit 12
+    const auto truncated = [&](const std::string& what) {
+        return readError(
+            path, "truncated EXR: " + what + ", the file ends at byte " + std::to_string(size));
+    };
+    // A nul-terminated name of at most 255 characters; "" ends a header.
+    // Bytes other than printable ASCII are shown as '?'.
+    const auto readName = [&](const char* what) {
+        const std::uint64_t at = std::uint64_t(in.tellg());
+        std::string name;
+        for (char c; in.get(c);) {
+            if (c == '\0') return name;
+            if (name.size() == 255) break;
+            name += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+        }
+        throw truncated(std::string("the ") + what + " at byte " + std::to_string(at) +
+                        " has no end within 255 bytes");
+    };
+    // A multi-part file has one header per part, each ended by an empty name,
+    // and an empty header after the last.
+    do {
+        for (std::string name = readName("attribute name"); !name.empty();
+             name = readName("attribute name")) {
+            const std::string type = readName("attribute type");
+            unsigned char b[4];
+            if (!in.read(reinterpret_cast<char*>(b), 4))
+                throw truncated("attribute \"" + name + "\" has no size");
+            const std::int32_t length = std::int32_t(std::uint32_t(b[0]) | b[1] << 8 | b[2] << 16 |
+                                                     std::uint32_t(b[3]) << 24);
+            const std::uint64_t at = std::uint64_t(in.tellg());
+            if (length < 0 || std::uint64_t(length) > size - at)
+                throw truncated("attribute \"" + name + "\" (" + type + ") at byte " +
+                                std::to_string(at) + " declares " + std::to_string(length) +
+                                " bytes");
+            in.seekg(std::streamoff(at + std::uint64_t(length)));
+        }
+    } while (multipart && in.peek() != 0 && in.peek() != std::char_traits<char>::eof());
+}
+
 bool isFloatType(TypeDesc t) {
     return t.basetype == TypeDesc::HALF || t.basetype == TypeDesc::FLOAT ||
            t.basetype == TypeDesc::DOUBLE;
@@ -419,6 +473,7 @@ Frame readFrame(const std::string& path) {
         if (fs::is_directory(path, ec)) throw readError(path, "is a directory");
         if (!fs::exists(path, ec) && !ec) throw readError(path, "no such file");
         checkPngChunks(path);
+        checkExrHeader(path);
     }
 
     ImageSpec config;
