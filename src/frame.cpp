@@ -347,15 +347,9 @@ void allocatePlane(std::vector<T>& plane, std::size_t n, T fill) {
 // tests/fuzz-regressions/image). So a file with the PNG signature is checked
 // here before OIIO opens it: its chunks, walked by their lengths, must reach
 // IEND inside the file. Only the 8-byte chunk headers are read.
-void checkPngChunks(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    char signature[8];
-    if (!in.read(signature, sizeof signature) ||
-        std::memcmp(signature, "\x89PNG\r\n\x1a\n", sizeof signature) != 0)
-        return;  // not a PNG: OIIO decides what it is
-    in.seekg(0, std::ios::end);
-    const std::uint64_t size = std::uint64_t(in.tellg());
-    std::uint64_t offset = sizeof signature;
+// `in` holds the whole file, `size` bytes, and starts with PNG's signature.
+void checkPngChunks(const std::string& path, std::ifstream& in, std::uint64_t size) {
+    std::uint64_t offset = 8;  // the signature
     for (;;) {
         // Each chunk: 4-byte big-endian length, 4-byte type, data, 4-byte CRC.
         unsigned char header[8];
@@ -385,14 +379,10 @@ void checkPngChunks(const std::string& path) {
 // tests/fuzz-regressions/image). So a file with the EXR magic number has its
 // header walked here first: every attribute (name, type, 4-byte size, value)
 // must end inside the file. Headers only; the pixel data is OpenEXR's.
-void checkExrHeader(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    unsigned char start[8];
-    if (!in.read(reinterpret_cast<char*>(start), sizeof start) ||
-        std::memcmp(start, "\x76\x2f\x31\x01", 4) != 0)
-        return;  // not an EXR: OIIO decides what it is
-    in.seekg(0, std::ios::end);
-    const std::uint64_t size = std::uint64_t(in.tellg());
+// `in` holds the whole file, `size` bytes; `start` is its first 8 bytes: the
+// EXR magic number and the version field.
+void checkExrHeader(const std::string& path, std::ifstream& in, std::uint64_t size,
+                    const unsigned char (&start)[8]) {
     in.seekg(sizeof start);
     const bool multipart = start[5] & 0x10;  // version flags, bit 12
     const auto truncated = [&](const std::string& what) {
@@ -431,6 +421,18 @@ void checkExrHeader(const std::string& path) {
             in.seekg(std::streamoff(at + std::uint64_t(length)));
         }
     } while (multipart && in.peek() != 0 && in.peek() != std::char_traits<char>::eof());
+}
+
+// The checks above, for a file that claims to be a PNG or an EXR; any other
+// file is left to OIIO.
+void checkContainer(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char start[8];
+    if (!in.read(reinterpret_cast<char*>(start), sizeof start)) return;
+    in.seekg(0, std::ios::end);
+    const std::uint64_t size = std::uint64_t(in.tellg());
+    if (std::memcmp(start, "\x89PNG\r\n\x1a\n", 8) == 0) checkPngChunks(path, in, size);
+    if (std::memcmp(start, "\x76\x2f\x31\x01", 4) == 0) checkExrHeader(path, in, size, start);
 }
 
 bool isFloatType(TypeDesc t) {
@@ -472,8 +474,7 @@ Frame readFrame(const std::string& path) {
     } else {
         if (fs::is_directory(path, ec)) throw readError(path, "is a directory");
         if (!fs::exists(path, ec) && !ec) throw readError(path, "no such file");
-        checkPngChunks(path);
-        checkExrHeader(path);
+        checkContainer(path);
     }
 
     ImageSpec config;

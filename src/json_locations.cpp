@@ -165,16 +165,21 @@ SourceLocation JsonLocations::key(const std::string& pointer) const {
 }
 
 SourceLocation JsonLocations::at(std::size_t offset) const {
+    return locationOfOffset(file_, text_, offset);
+}
+
+SourceLocation locationOfOffset(const std::string& file, const std::string& text,
+                                std::size_t offset) {
     int line = 1, column = 1;
-    for (std::size_t i = 0; i < offset && i < text_.size(); ++i) {
-        if (text_[i] == '\n') {
+    for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+        if (text[i] == '\n') {
             ++line;
             column = 1;
         } else {
             ++column;
         }
     }
-    return {file_, line, column};
+    return {file, line, column};
 }
 
 }  // namespace shadediff

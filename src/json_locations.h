@@ -37,6 +37,11 @@ private:
     std::unordered_map<std::string, JsonPosition> positions_;
 };
 
+// Line and column (1-based) of byte offset `offset` (0-based) in `text`;
+// past the end, the end's.
+SourceLocation locationOfOffset(const std::string& file, const std::string& text,
+                                std::size_t offset);
+
 // Appends a reference token to a JSON pointer, escaping '~' and '/'.
 std::string jsonPointerAppend(const std::string& pointer, const std::string& token);
 

@@ -607,20 +607,6 @@ void loadTextures(Scene& scene) {
 
 // nlohmann's parse_error text without its "[json.exception...] parse error
 // at line L, column C: " prefix (we print our own location).
-// The 1-based line and column of text[index] (its end when past it).
-SourceLocation positionOf(const std::string& path, const std::string& text, std::size_t index) {
-    int line = 1, column = 1;
-    for (std::size_t i = 0; i < index && i < text.size(); ++i) {
-        if (text[i] == '\n') {
-            ++line;
-            column = 1;
-        } else {
-            ++column;
-        }
-    }
-    return {path, line, column};
-}
-
 // The literal in nlohmann's "number overflow parsing '1e400'".
 std::string numberLiteralOf(const json::out_of_range& e) {
     const std::string s = e.what();
@@ -712,12 +698,13 @@ Scene loadSceneFromText(const std::string& path, const std::string& text,
         doc = json::parse(text);
     } catch (const json::parse_error& e) {
         // e.byte is the 1-based index of the last character read.
-        throwBadInput(positionOf(path, text, e.byte == 0 ? 0 : e.byte - 1), parseErrorText(e));
+        throwBadInput(locationOfOffset(path, text, e.byte == 0 ? 0 : e.byte - 1),
+                      parseErrorText(e));
     } catch (const json::out_of_range& e) {
         // 406: a number literal beyond double's range, such as 1e400. nlohmann
         // gives no position, only the literal: the first place it stands alone.
         const std::string literal = numberLiteralOf(e);
-        throwBadInput(positionOf(path, text, findNumberLiteral(text, literal)),
+        throwBadInput(locationOfOffset(path, text, findNumberLiteral(text, literal)),
                       "invalid JSON: the number " + literal +
                           " is out of range (a scene's numbers are doubles, at most about "
                           "1.8e308 in magnitude)");
