@@ -16,23 +16,12 @@
 #include "raytrace/raytracer.h"
 #include "src/scene_loader.h"
 #include "tests/agreement.h"
+#include "tests/raster_or_skip.h"
 
 namespace shadediff {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Renders with the rasterizer, or skips the test when this machine cannot
-// make a GL context at all (ctest reports it as skipped, never as passed).
-#define RASTER_OR_SKIP(frame, scene, options)                                 \
-    Frame frame;                                                              \
-    try {                                                                     \
-        frame = raster::render(scene, options);                               \
-    } catch (const Error& e) {                                                \
-        if (std::string(e.what()).find("cannot create") != std::string::npos) \
-            GTEST_SKIP() << "no GL context on this machine: " << e.what();    \
-        throw;                                                                \
-    }
 
 raster::Options rasterOptions(const Scene& s, Shading mode) {
     raster::Options o;
@@ -129,6 +118,36 @@ std::string scaledScene(double s) {
 })";
 }
 
+// The image at scale s, compared with the unit-scale image `unit` as `a`,
+// is the unit-scale image to these bounds. Multiplying a coordinate by s = 1e+-4 (not a power of
+// two) re-rounds it: a relative change of up to 2^-24 = 6e-8, the
+// same at every magnitude, since float's relative precision does not
+// depend on the exponent (nothing here comes near the denormals at
+// 1e-38 or overflow at 3e38: the smallest length is near = 1e-5, the
+// largest kq d^2 ~ 1e-8 * 1e9). The pipeline amplifies input rounding
+// by its condition number: the specular pow with ns = 200 turns a
+// relative change e of N.H into 200 e; normals of a 1e-5-sized sphere
+// are computed from positions that differ by ~1e-5. Measured
+// 2026-12-13 (llvmpipe LLVM 15, Embree 3): max 1.1e-5 (raytrace) and
+// 1.9e-5 (raster), depth 2.4e-7 relative, normals 3.3e-6. The bounds
+// are raster_test.cpp's raster-vs-raytrace bounds: a scaled scene is
+// as close to the unit scene as the two renderers are to each other.
+void expectUnitScaleImage(const char* renderer, double s, Shading mode, const Agreement& a,
+                          const Frame& unit) {
+    SCOPED_TRACE(renderer);
+    std::printf(
+        "scale %g %-7s %-8s: %zu interior, coverage %zu, max %.3g, p99.9 %.3g, depth %.3g rel, "
+        "normal %.3g\n",
+        s, toString(mode), renderer, a.compared, a.coverageMismatch, a.maxDiff, a.p999,
+        a.maxDepthRel, a.maxNormal);
+    EXPECT_GT(a.compared, unit.pixelCount() / 4);
+    EXPECT_EQ(a.coverageMismatch, 0u);
+    EXPECT_LE(a.maxDiff, 1e-4);
+    EXPECT_LE(a.p999, 3e-5);
+    EXPECT_LE(a.maxDepthRel, 5e-6);
+    EXPECT_LE(a.maxNormal, 5e-5);
+}
+
 class SceneScale : public testing::TestWithParam<double> {};
 
 TEST_P(SceneScale, BothRenderersGiveTheUnitScaleImage) {
@@ -140,47 +159,12 @@ TEST_P(SceneScale, BothRenderersGiveTheUnitScaleImage) {
         SCOPED_TRACE(toString(mode));
         Frame rtUnit = raytraced(unit, mode), rtScaled = raytraced(scaled, mode);
         expectFinite(rtScaled, "raytrace");
-        Agreement rt = agree(rtScaled, rtUnit, false, s);
-        std::printf(
-            "scale %g %-7s raytrace: %zu interior, coverage %zu, max %.3g, p99.9 %.3g, "
-            "depth %.3g rel, normal %.3g\n",
-            s, toString(mode), rt.compared, rt.coverageMismatch, rt.maxDiff, rt.p999,
-            rt.maxDepthRel, rt.maxNormal);
-        // Tolerances. Multiplying a coordinate by s = 1e+-4 (not a power of
-        // two) re-rounds it: a relative change of up to 2^-24 = 6e-8, the
-        // same at every magnitude, since float's relative precision does not
-        // depend on the exponent (nothing here comes near the denormals at
-        // 1e-38 or overflow at 3e38: the smallest length is near = 1e-5, the
-        // largest kq d^2 ~ 1e-8 * 1e9). The pipeline amplifies input rounding
-        // by its condition number: the specular pow with ns = 200 turns a
-        // relative change e of N.H into 200 e; normals of a 1e-5-sized sphere
-        // are computed from positions that differ by ~1e-5. Measured
-        // 2026-12-13 (llvmpipe LLVM 15, Embree 3): max 1.1e-5 (raytrace) and
-        // 1.9e-5 (raster), depth 2.4e-7 relative, normals 3.3e-6. The bounds
-        // are raster_test.cpp's raster-vs-raytrace bounds: a scaled scene is
-        // as close to the unit scene as the two renderers are to each other.
-        EXPECT_GT(rt.compared, rtUnit.pixelCount() / 4);
-        EXPECT_EQ(rt.coverageMismatch, 0u);
-        EXPECT_LE(rt.maxDiff, 1e-4);
-        EXPECT_LE(rt.p999, 3e-5);
-        EXPECT_LE(rt.maxDepthRel, 5e-6);
-        EXPECT_LE(rt.maxNormal, 5e-5);
+        expectUnitScaleImage("raytrace", s, mode, agree(rtScaled, rtUnit, false, s), rtUnit);
         if (mode == Shading::Exact) continue;  // the rasterizer draws exact as phong
         RASTER_OR_SKIP(rUnit, unit, rasterOptions(unit, mode));
         RASTER_OR_SKIP(rScaled, scaled, rasterOptions(scaled, mode));
         expectFinite(rScaled, "raster");
-        Agreement r = agree(rScaled, rUnit, false, s);
-        std::printf(
-            "scale %g %-7s raster:   %zu interior, coverage %zu, max %.3g, p99.9 %.3g, "
-            "depth %.3g rel, normal %.3g\n",
-            s, toString(mode), r.compared, r.coverageMismatch, r.maxDiff, r.p999, r.maxDepthRel,
-            r.maxNormal);
-        EXPECT_GT(r.compared, rUnit.pixelCount() / 4);
-        EXPECT_EQ(r.coverageMismatch, 0u);
-        EXPECT_LE(r.maxDiff, 1e-4);
-        EXPECT_LE(r.p999, 3e-5);
-        EXPECT_LE(r.maxDepthRel, 5e-6);
-        EXPECT_LE(r.maxNormal, 5e-5);
+        expectUnitScaleImage("raster", s, mode, agree(rScaled, rUnit, false, s), rUnit);
         // And the scaled scene's two renderers agree with each other as well.
         Agreement both = agree(rScaled, rtScaled);
         EXPECT_EQ(both.coverageMismatch, 0u);

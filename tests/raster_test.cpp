@@ -12,21 +12,10 @@
 #include "src/files.h"
 #include "src/scene_loader.h"
 #include "tests/agreement.h"
+#include "tests/raster_or_skip.h"
 
 namespace shadediff {
 namespace {
-
-// Renders with the rasterizer, or skips the test when this machine cannot
-// make a GL context at all (ctest reports it as skipped, never as passed).
-#define RASTER_OR_SKIP(frame, scene, options)                                 \
-    Frame frame;                                                              \
-    try {                                                                     \
-        frame = raster::render(scene, options);                               \
-    } catch (const Error& e) {                                                \
-        if (std::string(e.what()).find("cannot create") != std::string::npos) \
-            GTEST_SKIP() << "no GL context on this machine: " << e.what();    \
-        throw;                                                                \
-    }
 
 raster::Options rasterOptions(const Scene& s, Shading mode, int size = 0) {
     raster::Options o;
