@@ -17,4 +17,8 @@ add_dependencies(compare_bench shadediff)
 
 add_executable(scaling_bench scaling_bench.cpp)
 target_link_libraries(scaling_bench PRIVATE shadediff::core shadediff::raster shadediff::raytrace
-                      shadediff::warnings)
+                      shadediff::report shadediff::warnings)
+
+foreach(bench raytrace_bench raster_bench compare_bench scaling_bench)
+    shadediff_export_folder(${bench} bench)
+endforeach()

@@ -17,7 +17,7 @@
 #include "raster/rasterizer.h"
 #include "raytrace/raytracer.h"
 #include "src/error.h"
-#include "src/plot.h"
+#include "report/plot.h"
 #include "src/scene_loader.h"
 
 namespace {

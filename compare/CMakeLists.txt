@@ -3,6 +3,7 @@
 find_package(Threads REQUIRED)
 add_library(shadediff_compare STATIC compare.cpp figures.cpp images.cpp json.cpp read.cpp)
 add_library(shadediff::compare ALIAS shadediff_compare)
+shadediff_export_folder(shadediff_compare compare)
 target_link_libraries(shadediff_compare
     PUBLIC shadediff::core
     PRIVATE shadediff::warnings OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json

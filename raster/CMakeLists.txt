@@ -25,6 +25,7 @@ add_library(shadediff_raster STATIC
     gl_context.cpp osmesa_context.cpp egl_context.cpp gl_check.cpp program.cpp rasterizer.cpp
     model_eval.cpp)
 add_library(shadediff::raster ALIAS shadediff_raster)
+shadediff_export_folder(shadediff_raster raster)
 target_include_directories(shadediff_raster SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR} ${EGL_INCLUDE_DIR})
 target_link_libraries(shadediff_raster
     PUBLIC shadediff::core

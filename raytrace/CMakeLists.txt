@@ -4,6 +4,7 @@ find_package(TBB REQUIRED)
 
 add_library(shadediff_raytrace STATIC raytracer.cpp)
 add_library(shadediff::raytrace ALIAS shadediff_raytrace)
+shadediff_export_folder(shadediff_raytrace raytrace)
 target_link_libraries(shadediff_raytrace
     PUBLIC shadediff::core
     PRIVATE shadediff::warnings embree TBB::tbb)

@@ -1,5 +1,6 @@
 # shadediff::core — scene model, loaders, primitives, camera, frame I/O, and
-# (src/shading) the one shading model shared by both renderers.
+# (src/shading) the one shading model shared by both renderers. Includes
+# nothing of the modules above it.
 
 file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/shading/*.cpp)
@@ -23,9 +24,9 @@ shadediff_embed_files(OUTPUT ${embedded_shaders_cpp} NAMESPACE shadediff::shader
 add_library(shadediff_core STATIC ${core_sources} ${embedded_scenes_cpp} ${embedded_schema_cpp}
             ${embedded_shaders_cpp})
 add_library(shadediff::core ALIAS shadediff_core)
-target_include_directories(shadediff_core PUBLIC ${PROJECT_SOURCE_DIR})
+shadediff_export_folder(shadediff_core src)
 target_include_directories(shadediff_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
 target_link_libraries(shadediff_core
     PUBLIC glm::glm
     PRIVATE shadediff::warnings nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
-            OpenImageIO::OpenImageIO PkgConfig::RSVG)
+            OpenImageIO::OpenImageIO)

@@ -4,8 +4,9 @@ include(GoogleTest)
 # One test program; each tests/*_test.cpp holds the tests of one module part.
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(shadediff_tests ${test_sources})
+shadediff_export_folder(shadediff_tests tests)
 target_link_libraries(shadediff_tests PRIVATE shadediff::core shadediff::raytrace shadediff::raster
-                      shadediff::compare shadediff::warnings
+                      shadediff::compare shadediff::report shadediff::warnings
                       GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 target_include_directories(shadediff_tests SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
 target_compile_definitions(shadediff_tests PRIVATE

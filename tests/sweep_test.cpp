@@ -15,7 +15,7 @@
 #include "compare/figures.h"
 #include "src/error.h"
 #include "src/frame.h"
-#include "src/plot.h"
+#include "report/plot.h"
 #include "tests/shell.h"
 
 namespace {

@@ -1,7 +1,7 @@
 // `shadediff texture NAME -o FILE`: writes a built-in procedural texture.
 #pragma once
 
-#include "src/cli/common.h"
+#include "cli/common.h"
 
 namespace shadediff::cli {
 

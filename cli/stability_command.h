@@ -1,7 +1,7 @@
 // `shadediff stability [SCENE]`: the shading model at its extremes, as a table.
 #pragma once
 
-#include "src/cli/common.h"
+#include "cli/common.h"
 
 namespace shadediff::cli {
 

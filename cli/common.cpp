@@ -1,4 +1,4 @@
-#include "src/cli/common.h"
+#include "cli/common.h"
 
 #include <iostream>
 #include <regex>

@@ -1,4 +1,4 @@
-#include "src/cli/compare_command.h"
+#include "cli/compare_command.h"
 
 #include <cstdio>
 #include <exception>

@@ -1,4 +1,4 @@
-#include "src/cli/scene_commands.h"
+#include "cli/scene_commands.h"
 
 #include <cstdio>
 #include <iostream>

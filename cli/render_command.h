@@ -1,7 +1,7 @@
 // `shadediff render`: one scene, one renderer, one image.
 #pragma once
 
-#include "src/cli/common.h"
+#include "cli/common.h"
 
 namespace shadediff::cli {
 

@@ -1,4 +1,4 @@
-#include "src/cli/stability_command.h"
+#include "cli/stability_command.h"
 
 #include <cmath>
 #include <cstdio>

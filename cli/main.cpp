@@ -6,7 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "src/cli/commands.h"
+#include "cli/commands.h"
 #include "src/error.h"
 
 int main(int argc, char** argv) {

@@ -2,7 +2,7 @@
 // ray-traced twin, every comparison, and DIR/report.html.
 #pragma once
 
-#include "src/cli/common.h"
+#include "cli/common.h"
 
 namespace shadediff::cli {
 

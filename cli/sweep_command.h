@@ -1,7 +1,7 @@
 // `shadediff sweep SCENE`: speed versus accuracy over configurations (sweep_command.cpp).
 #pragma once
 
-#include "src/cli/common.h"
+#include "cli/common.h"
 
 namespace shadediff::cli {
 

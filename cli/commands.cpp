@@ -1,4 +1,4 @@
-#include "src/cli/commands.h"
+#include "cli/commands.h"
 
 #include <cstdio>
 #include <functional>
@@ -6,14 +6,14 @@
 #include <map>
 #include <string>
 
-#include "src/cli/common.h"
-#include "src/cli/compare_command.h"
-#include "src/cli/render_command.h"
-#include "src/cli/run_command.h"
-#include "src/cli/scene_commands.h"
-#include "src/cli/stability_command.h"
-#include "src/cli/sweep_command.h"
-#include "src/cli/texture_command.h"
+#include "cli/common.h"
+#include "cli/compare_command.h"
+#include "cli/render_command.h"
+#include "cli/run_command.h"
+#include "cli/scene_commands.h"
+#include "cli/stability_command.h"
+#include "cli/sweep_command.h"
+#include "cli/texture_command.h"
 
 namespace shadediff::cli {
 namespace {

@@ -1,4 +1,4 @@
-#include "src/plot.h"
+#include "report/plot.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "src/cli/run_command.h"
+#include "cli/run_command.h"
 
 #include <chrono>
 #include <cstdio>
@@ -13,7 +13,7 @@
 #include "compare/json.h"
 #include "raster/rasterizer.h"
 #include "raytrace/raytracer.h"
-#include "src/cli/progress.h"
+#include "cli/progress.h"
 #include "src/embedded.h"
 #include "src/error.h"
 #include "src/files.h"

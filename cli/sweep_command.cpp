@@ -2,7 +2,7 @@
 // --vary (the cartesian product of their values), times each, compares each
 // against one cached, supersampled exact reference of the same size, and
 // writes sweep.csv, sweep.json and the plots (docs/sweep.md).
-#include "src/cli/sweep_command.h"
+#include "cli/sweep_command.h"
 
 #include <algorithm>
 #include <chrono>
@@ -20,12 +20,12 @@
 #include "compare/figures.h"
 #include "raster/rasterizer.h"
 #include "raytrace/raytracer.h"
-#include "src/cli/progress.h"
+#include "cli/progress.h"
 #include "src/error.h"
 #include "src/files.h"
 #include "src/frame.h"
 #include "src/memory.h"
-#include "src/plot.h"
+#include "report/plot.h"
 
 namespace shadediff::cli {
 namespace {

@@ -1,6 +1,6 @@
 // shadediff texture: the procedural textures of src/texture.h as image files
 // (the built-in Earth scene's ColorMap.bmp is made by this command).
-#include "src/cli/texture_command.h"
+#include "cli/texture_command.h"
 
 #include <cstdio>
 #include <memory>

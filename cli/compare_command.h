@@ -1,7 +1,7 @@
 // `shadediff compare REF TEST`: two images, their differences, a verdict.
 #pragma once
 
-#include "src/cli/common.h"
+#include "cli/common.h"
 
 namespace shadediff::cli {
 

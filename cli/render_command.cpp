@@ -1,4 +1,4 @@
-#include "src/cli/render_command.h"
+#include "cli/render_command.h"
 
 #include <cstdio>
 #include <memory>
@@ -6,7 +6,7 @@
 
 #include "raster/rasterizer.h"
 #include "raytrace/raytracer.h"
-#include "src/cli/progress.h"
+#include "cli/progress.h"
 #include "src/error.h"
 #include "src/frame.h"
 

@@ -1,7 +1,7 @@
 // `shadediff scenes` and `shadediff check`.
 #pragma once
 
-#include "src/cli/common.h"
+#include "cli/common.h"
 
 namespace shadediff::cli {
 
