@@ -13,35 +13,39 @@
 namespace shadediff::raster {
 namespace {
 
-// 14 vec4 per case, std430: see kCompute.
-constexpr int kVec4PerCase = 14;
+// A case as floats: P, N, V, ambient (3 each), the reflection model, then
+// the material's and the light's fields in field-list order (model.glsl).
+constexpr int kCaseHeader = 13;
+int caseStride() {
+    return kCaseHeader + shading::packedMaterialFloats() + shading::packedLightFloats();
+}
 
-const char* kCompute = R"(
+// One invocation per case: unpack, then the model's one entry point.
+std::string computeSource() {
+    const std::string stride = std::to_string(caseStride());
+    const std::string lightBase = std::to_string(kCaseHeader + shading::packedMaterialFloats());
+    return shading::glslPrelude() + shading::modelSource() + R"(
 layout(local_size_x = 1) in;
-struct CaseRecord {
-    vec4 P, N, V, ambient, ka, kd, ks;
-    vec4 material;  // ns, illum, reflection, light type
-    vec4 lightPosition, lightDirection, diffuse, specular, attenuation;
-    vec4 spot;      // falloff, cosCutoff, cosInner, exponent
-};
-layout(std430, binding = 0) readonly buffer Cases { CaseRecord sd_cases[]; };
+layout(std430, binding = 0) readonly buffer Cases { float d[]; };
 layout(std430, binding = 1) writeonly buffer Results { vec4 sd_results[]; };
+ShadingLight sd_caseLight;
+ShadingLight sdLight(int i) { return sd_caseLight; }
+vec3 sdVec3(int b) { return vec3(d[b], d[b + 1], d[b + 2]); }
 void main() {
     uint i = gl_GlobalInvocationID.x;
-    CaseRecord r = sd_cases[i];
+    int b = int(i) * )" + stride + R"(;
     ShadingMaterial m;
-    m.ka = r.ka.xyz; m.kd = r.kd.xyz; m.ks = r.ks.xyz; m.ns = r.material.x;
-    m.illum = int(r.material.y);
-    ShadingLight l;
-    l.type = int(r.material.w);
-    l.position = r.lightPosition.xyz; l.direction = r.lightDirection.xyz;
-    l.diffuse = r.diffuse.xyz; l.specular = r.specular.xyz; l.attenuation = r.attenuation.xyz;
-    l.falloff = int(r.spot.x); l.cosCutoff = r.spot.y; l.cosInner = r.spot.z; l.exponent = r.spot.w;
-    vec3 N = safeNormalize(r.N.xyz, vec3(0.0, 0.0, 1.0));
-    vec3 c = ambientTerm(m, r.ambient.xyz) + shadeLight(r.P.xyz, N, r.V.xyz, m, l, int(r.material.z));
-    sd_results[i] = vec4(finish(c), 0.0);
+)" + shading::glslUnpackMaterial("m", "d", "b + " + std::to_string(kCaseHeader)) +
+           shading::glslUnpackLight("sd_caseLight", "d", "b + " + lightBase) + R"(
+    ShadingLights lights;
+    lights.ambient = sdVec3(b + 9);
+    lights.reflection = int(d[b + 12]);
+    lights.count = 1;
+    vec3 N = safeNormalize(sdVec3(b + 3), vec3(0.0, 0.0, 1.0));
+    sd_results[i] = vec4(shadeSurface(sdVec3(b), N, sdVec3(b + 6), m, lights), 0.0);
 }
 )";
+}
 
 }  // namespace
 
@@ -50,30 +54,15 @@ std::vector<glm::vec3> evaluateCasesGlsl(const std::vector<shading::ModelCase>& 
     if (cases.empty()) return {};
     auto context = createContext(backend);
     std::vector<float> records;
-    records.reserve(cases.size() * kVec4PerCase * 4);
-    auto push = [&](glm::dvec3 v, double w = 0.0) {
-        records.insert(records.end(), {float(v.x), float(v.y), float(v.z), float(w)});
-    };
+    records.reserve(cases.size() * std::size_t(caseStride()));
     for (const shading::ModelCase& c : cases) {
-        push(c.P);
-        push(c.N);
-        push(c.V);
-        push(c.ambient);
-        push(c.ka);
-        push(c.kd);
-        push(c.ks);
-        records.insert(records.end(),
-                       {float(c.ns), float(c.illum), float(c.reflection), float(c.lightType)});
-        push(c.lightPosition);
-        push(c.lightDirection);
-        push(c.diffuse);
-        push(c.specular);
-        push(c.attenuation);
-        records.insert(records.end(), {float(c.falloff), float(c.cosCutoff), float(c.cosInner),
-                                       float(c.exponent)});
+        for (const glm::dvec3& v : {c.P, c.N, c.V, c.ambient})
+            records.insert(records.end(), {float(v.x), float(v.y), float(v.z)});
+        records.push_back(float(c.reflection));
+        shading::packFloats(shading::toFloat(c.material), records);
+        shading::packFloats(shading::toFloat(c.light), records);
     }
-    const std::string source =
-        "#define Real float\n#define Vec3 vec3\n" + shading::modelSource() + kCompute;
+    const std::string source = computeSource();
     const GLuint shader = compileShader(GL_COMPUTE_SHADER, source, "compute");
     GLuint program = glCreateProgram();
     glAttachShader(program, shader);

@@ -39,11 +39,10 @@ bool anyTransparent(const Scene& scene) {
     return false;
 }
 
-// GLSL of the texel lookup, the twin of sampleBilinear (src/texture.cpp): the
-// same operations in the same order, texelFetch on RGBA32F textures whose row
-// 0 is the image's top row. One sampler per texture, chosen by a switch (an
-// index into a sampler array must be dynamically uniform; a material index
-// per triangle is not).
+// The texel lookup: texture.glsl (the text sampleBilinear compiles in C++)
+// on texelFetch of RGBA32F textures whose row 0 is the image's top row. One
+// sampler per texture, chosen by a switch (an index into a sampler array
+// must be dynamically uniform; a material index per triangle is not).
 std::string textureSource(const Scene& scene) {
     std::ostringstream s;
     const std::size_t n = scene.textures.size();
@@ -58,52 +57,37 @@ std::string textureSource(const Scene& scene) {
         s << "        case " << i << ": return ivec2(" << scene.textures[i].width << ", "
           << scene.textures[i].height << ");\n";
     s << "    }\n    return ivec2(1, 1);\n}\n";
-    s << R"(int sdWrap(float i, int n) {
-    float m = i - float(n) * floor(i / float(n));
-    return min(int(m), n - 1);
-}
-// The texel multiplying kd: bilinear, repeat wrap, no mipmaps; 1 untextured.
+    s << "#define SD_TEXTURE int\n#define SD_TEXEL(t, i, j) sdFetch(t, i, j)\n"
+         "#define SD_TEXTURE_SIZE(t) sdTextureSize(t)\n"
+      << shading::textureSource() << R"(
+// The texel multiplying kd; 1 untextured.
 vec3 sdTexel(int t, vec2 uv) {
     if (t < 0) return vec3(1.0);
-    ivec2 size = sdTextureSize(t);
-    float x = uv.x * float(size.x) - 0.5;
-    float y = (1.0 - uv.y) * float(size.y) - 0.5;
-    float x0 = floor(x), y0 = floor(y);
-    float fx = x - x0, fy = y - y0;
-    int i0 = sdWrap(x0, size.x), i1 = sdWrap(x0 + 1.0, size.x);
-    int j0 = sdWrap(y0, size.y), j1 = sdWrap(y0 + 1.0, size.y);
-    vec4 top = mix(sdFetch(t, i0, j0), sdFetch(t, i1, j0), fx);
-    vec4 bottom = mix(sdFetch(t, i0, j1), sdFetch(t, i1, j1), fx);
-    return mix(top, bottom, fy).rgb;
+    return sampleTexture(t, uv).rgb;
 }
 )";
     return s.str();
 }
 
-// A float as GLSL source that reads back to the same bits (9 significant digits).
-std::string glslFloat(float v) {
-    if (std::isinf(v)) return v > 0 ? "(1.0 / 0.0)" : "(-1.0 / 0.0)";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.9g", double(v));
-    std::string s = buf;
-    if (s.find_first_of(".eE") == std::string::npos) s += ".0";
-    return s;
-}
-
-std::string glslVec3(glm::vec3 v) {
-    return "vec3(" + glslFloat(v.x) + ", " + glslFloat(v.y) + ", " + glslFloat(v.z) + ")";
-}
-
-// "const ShadingLight SD_LIGHT0 = ShadingLight(...);", the same values the ray
-// tracer converts with toShadingLight.
-std::string lightConstant(const Light& light, std::size_t index) {
-    const shading::f32::ShadingLight l = shading::toShadingLight<shading::f32::ShadingLight>(light);
+// sdLight(i) and sdSceneLights(): the scene's lights, ambient light and
+// reflection model as compile-time constants, field by field from the same
+// conversion the ray tracer uses (toShadingLight). shadeSurface's loop over
+// them unrolls, and each light's type, cone and attenuation fold away.
+std::string lightSource(const Scene& scene, const RenderSettings& settings) {
     std::ostringstream s;
-    s << "const ShadingLight SD_LIGHT" << index << " = ShadingLight(" << l.type << ", "
-      << glslVec3(l.position) << ", " << glslVec3(l.direction) << ", " << glslVec3(l.diffuse)
-      << ", " << glslVec3(l.specular) << ", " << glslVec3(l.attenuation) << ", " << l.falloff
-      << ", " << glslFloat(l.cosCutoff) << ", " << glslFloat(l.cosInner) << ", "
-      << glslFloat(l.exponent) << ");\n";
+    s << "ShadingLight sdLight(int i) {\n    ShadingLight l;\n";
+    for (std::size_t i = 0; i < scene.lights.size(); ++i)
+        s << "    if (i == " << i << ") {\n"
+          << shading::glslAssignments(
+                 shading::toShadingLight<shading::f32::ShadingLight>(scene.lights[i]), "    l")
+          << "    }\n";
+    s << "    return l;\n}\n"
+      << "ShadingLights sdSceneLights() {\n    ShadingLights s;\n"
+      << "    s.ambient = vec3(" << shading::glslFloat(scene.ambient.x) << ", "
+      << shading::glslFloat(scene.ambient.y) << ", " << shading::glslFloat(scene.ambient.z)
+      << ");\n    s.reflection = "
+      << (settings.reflection == Reflection::Phong ? "SD_REFLECTION_PHONG" : "SD_REFLECTION_BLINN")
+      << ";\n    s.count = " << scene.lights.size() << ";\n    return s;\n}\n";
     return s.str();
 }
 
@@ -112,12 +96,10 @@ std::string lightConstant(const Light& light, std::size_t index) {
 // Shader::shade (ambient first, then each light in scene order).
 std::string commonSource(const Scene& scene, const RenderSettings& settings, bool shadeHere) {
     std::ostringstream s;
-    s << "#define Real float\n#define Vec3 vec3\n"
-      << shading::modelSource() << "\n// ---- generated for scene \"" << scene.name << "\"\n"
+    s << shading::glslPrelude() << shading::modelSource() << "\n// ---- generated for scene \""
+      << scene.name << "\"\n"
       << "const bool SD_TWO_SIDED = " << (settings.twoSided ? "true" : "false") << ";\n"
-      << "const int SD_REFLECTION = "
-      << (settings.reflection == Reflection::Phong ? "SD_REFLECTION_PHONG" : "SD_REFLECTION_BLINN")
-      << ";\n";
+      << lightSource(scene, settings);
     if (!shadeHere) return s.str();
     // Where every object has one material, it is a per-draw uniform: no
     // per-fragment lookup by gl_PrimitiveID (2 ms a frame on the bunny).
@@ -125,39 +107,32 @@ std::string commonSource(const Scene& scene, const RenderSettings& settings, boo
               ? "#define SD_TRIANGLE_MATERIAL(primitive) u_objectMaterial\n"
               : "#define SD_TRIANGLE_MATERIAL(primitive) "
                 "sd_triangleMaterial[u_triangleBase + uint(primitive)]\n");
-    const std::size_t n = scene.lights.size();
-    s << "const int SD_LIGHT_COUNT = " << n << ";\n";
-    // Each light's parameters are compile-time constants too: the compiler
-    // folds what this light does not use (spot cone, attenuation terms).
-    for (std::size_t i = 0; i < n; ++i) s << lightConstant(scene.lights[i], i);
-    s << R"(uniform vec3 u_eye;
-uniform vec3 u_ambient;
-struct MaterialRecord { vec4 ka; vec4 kd; vec4 ks; vec4 nsIllum; };
-layout(std430, binding = 0) readonly buffer Materials { MaterialRecord sd_materials[]; };
+    // Material records (raster/rasterizer.cpp packs them): the model's
+    // material fields in field-list order, then the texture index (-1:
+    // untextured) and the opacity d.
+    const int fields = shading::packedMaterialFloats();
+    s << "const int SD_MATERIAL_STRIDE = " << fields + 2 << ";\n"
+      << R"(uniform vec3 u_eye;
+layout(std430, binding = 0) readonly buffer Materials { float sd_materialData[]; };
 layout(std430, binding = 1) readonly buffer TriangleMaterials { uint sd_triangleMaterial[]; };
 uniform uint u_triangleBase;
 uniform uint u_objectMaterial;
 ShadingMaterial sdMaterial(uint index) {
-    MaterialRecord r = sd_materials[index];
+    int b = int(index) * SD_MATERIAL_STRIDE;
     ShadingMaterial m;
-    m.ka = r.ka.xyz; m.kd = r.kd.xyz; m.ks = r.ks.xyz; m.ns = r.nsIllum.x;
-    m.illum = int(r.nsIllum.y);
-    return m;
-}
-// Index into the scene's textures (-1: untextured) and opacity d.
-int sdMaterialTexture(uint index) { return int(sd_materials[index].nsIllum.z); }
-float sdMaterialOpacity(uint index) { return sd_materials[index].nsIllum.w; }
+)" << shading::glslUnpackMaterial("m", "sd_materialData", "b")
+      << "    return m;\n}\n"
+      << "int sdMaterialTexture(uint index) {\n"
+         "    return int(sd_materialData[int(index) * SD_MATERIAL_STRIDE + "
+      << fields << "]);\n}\n"
+      << "float sdMaterialOpacity(uint index) {\n"
+         "    return sd_materialData[int(index) * SD_MATERIAL_STRIDE + "
+      << fields + 1 << "];\n}\n"
+      << R"(// The model at P seen from the eye: shadeSurface over the scene's lights.
 vec3 sdShade(vec3 P, vec3 N, ShadingMaterial m) {
-    vec3 V = safeNormalize(u_eye - P, N);
-    vec3 c = ambientTerm(m, u_ambient);
+    return shadeSurface(P, N, viewVector(u_eye, P, N), m, sdSceneLights());
+}
 )";
-    for (std::size_t i = 0; i < n; ++i) {
-        const char* fn = scene.lights[i].type == LightType::Point         ? "shadePoint(P, "
-                         : scene.lights[i].type == LightType::Directional ? "shadeDirectional("
-                                                                          : "shadeSpot(P, ";
-        s << "    c += " << fn << "N, V, m, SD_LIGHT" << i << ", SD_REFLECTION);\n";
-    }
-    s << "    return finish(c);\n}\n";
     if (!scene.textures.empty()) s << textureSource(scene);
     return s.str();
 }
@@ -191,7 +166,7 @@ const char* kSplitColour = R"(    vec3 colour = gl_FrontFacing ? v_front : v_bac
     int t = sdMaterialTexture(SD_TRIANGLE_MATERIAL(gl_PrimitiveID));
     if (t >= 0) {
         vec3 rest = gl_FrontFacing ? v_frontRest : v_backRest;
-        colour = rest + sdTexel(t, v_texcoord) * (colour - rest);
+        colour = texturedColour(rest, colour, sdTexel(t, v_texcoord));
     }
 #endif
     o_colour = vec4(colour, SD_ALPHA);)";

@@ -111,12 +111,13 @@ struct Rasterizer::Impl {
     }
 
     void upload() {
-        // Materials as std430 records: vec4 ka, kd, ks, (ns, illum, 0, 0).
+        // Material records (program.cpp, sdMaterial): the model's fields in
+        // field-list order, then the texture index and the opacity d.
         std::vector<float> records;
         for (const Material& m : scene.materials) {
-            for (const glm::vec3& v : {m.ka, m.kd, m.ks})
-                records.insert(records.end(), {v.x, v.y, v.z, 0.0f});
-            records.insert(records.end(), {m.ns, float(m.illum), float(m.texture), m.d});
+            shading::packFloats(shading::toShadingMaterial<shading::f32::ShadingMaterial>(m),
+                                records);
+            records.insert(records.end(), {float(m.texture), m.d});
         }
         glCreateBuffers(1, &materialBuffer);
         glNamedBufferStorage(materialBuffer, GLsizeiptr(records.size() * sizeof(float)),
@@ -189,7 +190,6 @@ struct Rasterizer::Impl {
         glProgramUniformMatrix4fv(p, loc("u_viewFromWorld"), 1, GL_FALSE,
                                   &camera.viewFromWorld[0][0]);
         glProgramUniform3fv(p, loc("u_eye"), 1, &camera.eye.x);
-        glProgramUniform3fv(p, loc("u_ambient"), 1, &scene.ambient.x);
         for (std::size_t i = 0; i < textures.size(); ++i)
             glProgramUniform1i(p, loc("sd_texture" + std::to_string(i)), GLint(i));
         eye = camera.eye;

@@ -25,7 +25,6 @@ namespace shadediff::raytrace {
 namespace {
 
 using namespace shading::f32;
-using shading::toShadingLight;
 using shading::toShadingMaterial;
 
 using Clock = std::chrono::steady_clock;
@@ -164,13 +163,14 @@ struct PrecomputedColours {
 class Shader {
 public:
     Shader(const Scene& scene, const Options& options, const CameraModel& camera)
-        : scene_(scene), settings_(options.render), eye_(camera.eye) {
-        for (const Light& l : scene.lights) lights_.push_back(toShadingLight<ShadingLight>(l));
+        : scene_(scene),
+          settings_(options.render),
+          eye_(camera.eye),
+          lights_(scene, options.render.reflection) {
         for (const Material& m : scene.materials) {
             materials_.push_back(toShadingMaterial<ShadingMaterial>(m));
             textures_.push_back(m.texture >= 0 ? &scene.textures[std::size_t(m.texture)] : nullptr);
         }
-        reflection_ = shading::reflectionId(settings_.reflection);
         if (settings_.shading == Shading::Gouraud || settings_.shading == Shading::Flat)
             precompute();
     }
@@ -181,7 +181,7 @@ public:
         const std::size_t i = material < materials_.size() ? material : 0;
         if (!textures_[i]) return evaluate(P, N, materials_[i]);
         ShadingMaterial m = materials_[i];
-        m.kd *= glm::vec3(sampleBilinear(*textures_[i], uv));
+        m.kd *= glm::vec3(sampleTexture(textures_[i], uv));
         return evaluate(P, N, m);
     }
 
@@ -198,10 +198,7 @@ public:
 
 private:
     glm::vec3 evaluate(glm::vec3 P, glm::vec3 N, const ShadingMaterial& m) const {
-        Vec3 V = safeNormalize(eye_ - P, N);
-        Vec3 c = ambientTerm(m, scene_.ambient);
-        for (const ShadingLight& l : lights_) c += shadeLight(P, N, V, m, l, reflection_);
-        return finish(c);
+        return shadeSurface(P, N, viewVector(eye_, P, N), m, lights_.lights());
     }
 
     // The untextured colour and, for a textured material, the part without kd.
@@ -262,8 +259,7 @@ private:
     const Scene& scene_;
     RenderSettings settings_;
     glm::vec3 eye_;
-    int reflection_;
-    std::vector<ShadingLight> lights_;
+    shading::SceneLightsF lights_;
     std::vector<ShadingMaterial> materials_;
     std::vector<const Texture*> textures_;  // per material; null: untextured
     std::vector<PrecomputedColours> colours_;
@@ -455,7 +451,7 @@ private:
                 s.colour = back ? c.back[t] : c.front[t];
                 if (const Texture* tex = shader_.texture(m.materials[t])) {
                     const glm::vec3 rest = back ? c.backRest[t] : c.frontRest[t];
-                    s.colour = rest + glm::vec3(sampleBilinear(*tex, uv)) * (s.colour - rest);
+                    s.colour = texturedColour(rest, s.colour, glm::vec3(sampleTexture(tex, uv)));
                 }
                 s.normal = facingNormal(face, back, settings_.twoSided);
                 break;
@@ -478,7 +474,8 @@ private:
                     const std::vector<glm::vec3>& vr = back ? c.backRest : c.frontRest;
                     const glm::vec3 rest = w.x * vr[tri.x] + w.y * vr[tri.y] + w.z * vr[tri.z];
                     if (const Texture* tex = shader_.texture(m.materials[t]))
-                        s.colour = rest + glm::vec3(sampleBilinear(*tex, uv)) * (s.colour - rest);
+                        s.colour =
+                            texturedColour(rest, s.colour, glm::vec3(sampleTexture(tex, uv)));
                 }
                 s.normal = facingNormal(smooth, back, settings_.twoSided);
                 break;

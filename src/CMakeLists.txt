@@ -19,7 +19,8 @@ shadediff_embed_files(OUTPUT ${embedded_schema_cpp} NAMESPACE shadediff::schema
 set(embedded_shaders_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
 shadediff_embed_files(OUTPUT ${embedded_shaders_cpp} NAMESPACE shadediff::shaders
                       BASE ${CMAKE_CURRENT_SOURCE_DIR}/shading
-                      FILES ${CMAKE_CURRENT_SOURCE_DIR}/shading/model.glsl)
+                      FILES ${CMAKE_CURRENT_SOURCE_DIR}/shading/model.glsl
+                            ${CMAKE_CURRENT_SOURCE_DIR}/shading/texture.glsl)
 
 add_library(shadediff_core STATIC ${core_sources} ${embedded_scenes_cpp} ${embedded_schema_cpp}
             ${embedded_shaders_cpp})

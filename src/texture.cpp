@@ -8,6 +8,7 @@
 
 #include "src/error.h"
 #include "src/frame.h"
+#include "src/shading/model.h"
 
 namespace shadediff {
 
@@ -22,23 +23,7 @@ Texture loadTexture(const std::string& path) {
 }
 
 glm::vec4 sampleBilinear(const Texture& t, glm::vec2 uv) {
-    // The same operations, in the same order, as sdTexel in raster/program.cpp.
-    const float x = uv.x * float(t.width) - 0.5f;
-    const float y = (1.0f - uv.y) * float(t.height) - 0.5f;
-    const float x0 = std::floor(x), y0 = std::floor(y);
-    const float fx = x - x0, fy = y - y0;
-    auto wrap = [](float i, int n) {
-        // Repeat: i mod n in [0, n), for any finite i (floats beyond 2^24 lose texels,
-        // as the GPU's do).
-        const float m = i - float(n) * std::floor(i / float(n));
-        return std::min(int(m), n - 1);
-    };
-    const int i0 = wrap(x0, t.width), i1 = wrap(x0 + 1.0f, t.width);
-    const int j0 = wrap(y0, t.height), j1 = wrap(y0 + 1.0f, t.height);
-    auto at = [&](int i, int j) { return t.texels[std::size_t(j) * t.width + i]; };
-    const glm::vec4 top = glm::mix(at(i0, j0), at(i1, j0), fx);
-    const glm::vec4 bottom = glm::mix(at(i0, j1), at(i1, j1), fx);
-    return glm::mix(top, bottom, fy);
+    return shading::f32::sampleTexture(&t, uv);  // src/shading/texture.glsl
 }
 
 namespace {

@@ -7,7 +7,8 @@
 //   (u, 1 - v)).
 // - bilinear filtering between the four nearest texel centres, repeat wrap
 //   in both directions, no mipmaps: both renderers compute exactly
-//   sampleBilinear() below (the rasterizer in GLSL, with texelFetch).
+//   sampleBilinear() below, the text of src/shading/texture.glsl (the
+//   rasterizer compiles the same text as GLSL, with texelFetch).
 // - the texel multiplies Kd (MTL: "the Kd value is multiplied by the
 //   texture"); Ka and Ks are not textured; the texture's alpha is not used.
 #pragma once

@@ -11,6 +11,7 @@
 #include "raytrace/raytracer.h"
 #include "src/files.h"
 #include "src/scene_loader.h"
+#include "src/shading/model.h"
 #include "tests/agreement.h"
 #include "tests/raster_or_skip.h"
 
@@ -178,17 +179,24 @@ TEST(Raster, GeneratedProgramHoldsOnlyWhatTheSceneNeeds) {
     try {
         raster::Rasterizer r(scene, o);
         const std::string& fragment = r.sources()[2];
-        EXPECT_NE(fragment.find("c += shadeSpot(P, N, V, m, SD_LIGHT0, SD_REFLECTION);"),
-                  std::string::npos);
-        EXPECT_NE(fragment.find("const int SD_LIGHT_COUNT = 1;"), std::string::npos);
-        EXPECT_NE(
-            fragment.find("const ShadingLight SD_LIGHT0 = ShadingLight(2, vec3(0.300000012, 3.0, "
-                          "0.200000003)"),
-            std::string::npos)
+        // The one light as compile-time constants, field by field (named, so
+        // no two fields can be swapped), its type a literal that folds the
+        // model's branch on light type; shading through shadeSurface only.
+        EXPECT_NE(fragment.find("    if (i == 0) {\n        l.type = 2;\n"
+                                "        l.position = vec3(0.300000012, 3.0, 0.200000003);\n"),
+                  std::string::npos)
             << fragment;
-        EXPECT_EQ(fragment.find("c += shadePoint("), std::string::npos);
-        EXPECT_EQ(fragment.find("c += shadeDirectional("), std::string::npos);
-        EXPECT_EQ(fragment.find("c += shadeLight("), std::string::npos);  // no type switch
+        EXPECT_NE(fragment.find("    s.count = 1;\n"), std::string::npos);
+        EXPECT_EQ(fragment.find("if (i == 1)"), std::string::npos);  // no second light
+        EXPECT_NE(fragment.find("return shadeSurface(P, N, viewVector(u_eye, P, N), m, "
+                                "sdSceneLights());"),
+                  std::string::npos);
+        // Nobody re-sums the lights: the one sum is shadeSurface's, in the model's text.
+        const std::size_t sum = fragment.find("c += shade");
+        ASSERT_NE(sum, std::string::npos);
+        EXPECT_EQ(fragment.find("c += shade", sum + 1), std::string::npos);
+        EXPECT_NE(shading::modelSource().find(fragment.substr(sum, 60)), std::string::npos);
+        EXPECT_EQ(fragment.find("uniform ShadingLight"), std::string::npos);
         EXPECT_TRUE(r.sources()[1].empty());  // no geometry shader outside flat
     } catch (const Error& e) {
         if (std::string(e.what()).find("cannot create") != std::string::npos)

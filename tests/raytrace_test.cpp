@@ -29,11 +29,8 @@ Frame renderScene(const Scene& scene, Shading shading, int spp = 1, int threads 
 dvec3 oracle(const Scene& s, dvec3 P, dvec3 N, std::size_t material = 1) {
     f64::ShadingMaterial m = toShadingMaterial<f64::ShadingMaterial>(s.materials[material]);
     dvec3 V = glm::normalize(dvec3(s.camera.position) - P);
-    dvec3 c = f64::ambientTerm(m, dvec3(s.ambient));
-    for (const Light& l : s.lights)
-        c += f64::shadeLight(P, N, V, m, toShadingLight<f64::ShadingLight>(l),
-                             reflectionId(s.render.reflection));
-    return f64::finish(c);
+    const SceneLightsD lights(s, s.render.reflection);
+    return f64::shadeSurface(P, N, V, m, lights.lights());
 }
 
 // Where the ray through pixel centre (x, y) meets the plane y = 0, in double.

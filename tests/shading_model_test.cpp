@@ -43,30 +43,12 @@ f64::ShadingLight light(int type) {
 const D kUp(0, 1, 0);
 
 // The float build of the same source, for the same inputs.
-f32::ShadingLight toF32(const f64::ShadingLight& l) {
-    f32::ShadingLight s;
-    s.type = l.type;
-    s.position = glm::vec3(l.position);
-    s.direction = glm::vec3(l.direction);
-    s.diffuse = glm::vec3(l.diffuse);
-    s.specular = glm::vec3(l.specular);
-    s.attenuation = glm::vec3(l.attenuation);
-    s.falloff = l.falloff;
-    s.cosCutoff = float(l.cosCutoff);
-    s.cosInner = float(l.cosInner);
-    s.exponent = float(l.exponent);
-    return s;
-}
-f32::ShadingMaterial toF32(const f64::ShadingMaterial& m) {
-    return {glm::vec3(m.ka), glm::vec3(m.kd), glm::vec3(m.ks), float(m.ns), m.illum};
-}
-
 // shadeLight in double, checked against the float build to 1e-5 relative.
 double shadeBoth(D P, D N, D V, const f64::ShadingMaterial& m, const f64::ShadingLight& l,
                  int reflection) {
     D d = f64::shadeLight(P, N, V, m, l, reflection);
     glm::vec3 f =
-        f32::shadeLight(glm::vec3(P), glm::vec3(N), glm::vec3(V), toF32(m), toF32(l), reflection);
+        f32::shadeLight(glm::vec3(P), glm::vec3(N), glm::vec3(V), toFloat(m), toFloat(l), reflection);
     EXPECT_NEAR(f.x, d.x, 1e-5 * std::max(1.0, std::abs(d.x)));
     EXPECT_EQ(d.x, d.y);  // grey inputs stay grey
     return d.x;
@@ -221,21 +203,31 @@ TEST(ShadingModel, GlslFormCompilesWithGlslang) {
     namespace fs = std::filesystem;
     const fs::path file =
         fs::temp_directory_path() / ("shadediff_model_" + std::to_string(::getpid()) + ".frag");
-    std::ofstream(file) << "#version 450\n#define Real float\n#define Vec3 vec3\n"
-                        << modelSource() << R"(
+    std::ofstream(file) << "#version 450\n"
+                        << glslPrelude() << modelSource() << R"(
+uniform sampler2D u_texture;
+#define SD_TEXTURE int
+#define SD_TEXEL(t, i, j) texelFetch(u_texture, ivec2(i, j), 0)
+#define SD_TEXTURE_SIZE(t) textureSize(u_texture, 0)
+)" << textureSource() << R"(
 layout(location = 0) out vec4 colour;
 uniform ShadingLight u_light;
 uniform ShadingMaterial u_material;
+ShadingLight sdLight(int i) { return u_light; }
 void main() {
     vec3 P = vec3(gl_FragCoord.xy, 0.0);
     vec3 N = facingNormal(safeNormalize(P, vec3(0.0, 1.0, 0.0)), !gl_FrontFacing, true);
-    vec3 V = vec3(0.0, 0.0, 1.0);
-    vec3 c = ambientTerm(u_material, vec3(0.05));
+    vec3 V = viewVector(vec3(0.0, 0.0, 5.0), P, N);
+    ShadingLights lights;
+    lights.ambient = vec3(0.05);
+    lights.reflection = SD_REFLECTION_PHONG;
+    lights.count = 1;
+    vec3 c = shadeSurface(P, N, V, u_material, lights);
     c += shadePoint(P, N, V, u_material, u_light, SD_REFLECTION_PHONG);
     c += shadeDirectional(N, V, u_material, u_light, SD_REFLECTION_BLINN);
     c += shadeSpot(P, N, V, u_material, u_light, SD_REFLECTION_BLINN);
-    c += shadeLight(P, N, V, u_material, u_light, SD_REFLECTION_BLINN);
-    colour = vec4(finish(c), 1.0);
+    vec3 texel = sampleTexture(0, P.xy).rgb;
+    colour = vec4(texturedColour(vec3(0.1), c, texel), 1.0);
 }
 )";
     const std::string cmd = "glslangValidator " + file.string() + " 2>&1";

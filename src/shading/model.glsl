@@ -39,26 +39,57 @@
 // Largest finite colour component we return (just under FLT_MAX).
 #define SD_MAX_RADIANCE Real(3.0e38)
 
+// The model's inputs, each written once as a field list: X(type, name) per
+// field. The structs below, the rasterizer's generated constants and material
+// records, the stability cases and the compute shader's unpacking are all
+// expanded from these lists, so a new field is added here (and where the
+// scene's value is converted: toShadingMaterial / toShadingLight in
+// model.h) and nowhere else.
+//   ShadingMaterial: ka, kd, ks reflectances (linear RGB; kd already times
+//     map_Kd where textured), ns the specular exponent (>= 0), illum 0 (kd
+//     only), 1 (ambient + diffuse) or 2 (all).
+//   ShadingLight: type SD_LIGHT_*; position (point, spot; world); direction
+//     (unit; directional: the way light travels; spot: the cone axis);
+//     diffuse Id and specular Is (linear RGB); attenuation (kc, kl, kq), not
+//     all zero; falloff SD_SPOT_*; cosCutoff = cos(cutoff_deg); cosInner =
+//     cos(inner_deg) (SD_SPOT_SMOOTHSTEP); exponent (SD_SPOT_EXPONENT, >= 0).
+#define SD_MATERIAL_FIELDS(X) X(Vec3, ka) X(Vec3, kd) X(Vec3, ks) X(Real, ns) X(int, illum)
+#define SD_LIGHT_FIELDS(X)                                                              \
+    X(int, type) X(Vec3, position) X(Vec3, direction) X(Vec3, diffuse) X(Vec3, specular) \
+    X(Vec3, attenuation) X(int, falloff) X(Real, cosCutoff) X(Real, cosInner) X(Real, exponent)
+#define SD_DECLARE_FIELD(T, name) T name;
+
 struct ShadingMaterial {
-    Vec3 ka;     // ambient reflectance
-    Vec3 kd;     // diffuse reflectance (already multiplied by map_Kd where textured)
-    Vec3 ks;     // specular reflectance
-    Real ns;     // specular exponent, >= 0
-    int illum;   // 0: kd only, 1: ambient + diffuse, 2: all
+    SD_MATERIAL_FIELDS(SD_DECLARE_FIELD)
 };
 
 struct ShadingLight {
-    int type;          // SD_LIGHT_*
-    Vec3 position;     // point, spot
-    Vec3 direction;    // unit; directional: the way light travels; spot: cone axis
-    Vec3 diffuse;      // Id
-    Vec3 specular;     // Is
-    Vec3 attenuation;  // (kc, kl, kq), not all zero; point, spot
-    int falloff;       // SD_SPOT_*
-    Real cosCutoff;    // cos(cutoff_deg)
-    Real cosInner;     // cos(inner_deg), SD_SPOT_SMOOTHSTEP
-    Real exponent;     // SD_SPOT_EXPONENT, >= 0
+    SD_LIGHT_FIELDS(SD_DECLARE_FIELD)
 };
+
+// What shadeSurface sums over: the ambient light, the reflection model and
+// the lights. C++ (model.h defines SD_CPP) points at an array of lights;
+// GLSL has no pointers, so the host program defines sdLight(i): the
+// rasterizer generates it from the scene's lights as compile-time constants
+// (its loop unrolls and every branch on a light's type folds away), the
+// stability compute shader returns the case's light.
+#ifdef SD_CPP
+struct ShadingLights {
+    Vec3 ambient;               // Ia, linear RGB
+    int reflection;             // SD_REFLECTION_*
+    int count;                  // number of lights
+    const ShadingLight* light;  // count lights
+};
+#define SD_LIGHT_AT(lights, i) lights.light[i]
+#else
+struct ShadingLights {
+    Vec3 ambient;    // Ia, linear RGB
+    int reflection;  // SD_REFLECTION_*
+    int count;       // number of lights
+};
+ShadingLight sdLight(int i);
+#define SD_LIGHT_AT(lights, i) sdLight(i)
+#endif
 
 // x^e for x in [0, 1], e >= 0, defined everywhere: x^0 = 1 (also 0^0, the
 // limit of the lobe as ns -> 0), 0^e = 0 for e > 0. GLSL's pow is undefined
@@ -147,8 +178,7 @@ SD_INLINE Vec3 shadeSpot(Vec3 P, Vec3 N, Vec3 V, ShadingMaterial m, ShadingLight
     return lightTerm(N, V, m, L, l.diffuse, l.specular, a * s, reflection);
 }
 
-// Any light, by its type (the ray tracer's loop; generated GLSL calls the
-// typed functions directly so that no program branches on light type).
+// Any light, by its type.
 SD_INLINE Vec3 shadeLight(Vec3 P, Vec3 N, Vec3 V, ShadingMaterial m, ShadingLight l, int reflection) {
     if (l.type == SD_LIGHT_DIRECTIONAL) return shadeDirectional(N, V, m, l, reflection);
     if (l.type == SD_LIGHT_SPOT) return shadeSpot(P, N, V, m, l, reflection);
@@ -166,4 +196,20 @@ SD_INLINE Vec3 ambientTerm(ShadingMaterial m, Vec3 Ia) {
 // maximum (an intensity of 1e30 over a tiny distance still returns a number).
 SD_INLINE Vec3 finish(Vec3 c) {
     return min(max(c, Vec3(Real(0.0))), Vec3(SD_MAX_RADIANCE));
+}
+
+// V for a point P seen from `eye` (world space); N where P is the eye.
+SD_INLINE Vec3 viewVector(Vec3 eye, Vec3 P, Vec3 N) {
+    return safeNormalize(eye - P, N);
+}
+
+// THE entry point (DESIGN.md): I = ka Ia + sum over the lights, finished.
+// P world space, N the unit shading normal (facing-corrected), V the unit
+// vector to the eye. The ray tracer, every generated shader, the stability
+// cases and the GLSL compute path call this; none sums the lights itself.
+SD_INLINE Vec3 shadeSurface(Vec3 P, Vec3 N, Vec3 V, ShadingMaterial m, ShadingLights lights) {
+    Vec3 c = ambientTerm(m, lights.ambient);
+    for (int i = 0; i < lights.count; ++i)
+        c += shadeLight(P, N, V, m, SD_LIGHT_AT(lights, i), lights.reflection);
+    return finish(c);
 }

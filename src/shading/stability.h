@@ -9,32 +9,32 @@
 #include <glm/glm.hpp>
 
 #include "src/scene.h"
+#include "src/shading/model.h"
 
 namespace shadediff::shading {
 
-// One evaluation of ambientTerm + shadeLight + finish at a point, with its
-// inputs in double. N is normalised the way the renderers do it
-// (safeNormalize, fallback +Z) before the model sees it.
+// One evaluation of shadeSurface with one light at a point, with its inputs
+// in double: the model's own structs (model.glsl's field lists), so a new
+// model field needs nothing here. N is normalised the way the renderers do
+// it (safeNormalize, fallback +Z) before the model sees it.
 struct ModelCase {
     std::string name;                           // e.g. "ns = 1e30"
     std::string behaviour;                      // the documented behaviour, in words
     glm::dvec3 P{0.0}, N{0, 0, 1}, V{0, 0, 1};  // world space; V unit
-    glm::dvec3 ambient{0.05};
-    // Material.
-    glm::dvec3 ka{0.2}, kd{0.6}, ks{0.4};
-    double ns = 32.0;
-    int illum = 2;
-    // Light (ShadingLight's fields).
-    int lightType = 0;  // SD_LIGHT_*
-    glm::dvec3 lightPosition{0, 0, 1}, lightDirection{0, 0, -1};
-    glm::dvec3 diffuse{1.0}, specular{1.0}, attenuation{0, 0, 1};
-    int falloff = 0;  // SD_SPOT_*
-    double cosCutoff = 0.5, cosInner = 1.0, exponent = 0.0;
-    int reflection = 1;  // SD_REFLECTION_*
+    glm::dvec3 ambient{0.05};                   // Ia
+    int reflection = SD_REFLECTION_BLINN;       // SD_REFLECTION_*
+    // ka 0.2, kd 0.6, ks 0.4, ns 32, illum 2.
+    f64::ShadingMaterial material = defaultCaseMaterial();
+    // A point light at (0, 0, 1), Id = Is = 1, inverse-square falloff; its
+    // spot fields (direction (0, 0, -1), hard cone of 60 deg) unused.
+    f64::ShadingLight light = defaultCaseLight();
     // What the case expects of the double result (checked by tests).
     enum class Expect { Finite, Zero, Positive } expect = Expect::Finite;
     // Largest relative float-vs-double error the case allows, and why.
     double floatBound = 1e-5;
+
+    static f64::ShadingMaterial defaultCaseMaterial();
+    static f64::ShadingLight defaultCaseLight();
 };
 
 // The named extremes of issue 7: ns, N.L, L = -V, light distance, intensity,
