@@ -16,8 +16,8 @@
 #include "bench/bench_common.h"
 #include "raster/rasterizer.h"
 #include "raytrace/raytracer.h"
-#include "src/error.h"
 #include "report/plot.h"
+#include "src/error.h"
 #include "src/scene_loader.h"
 
 namespace {

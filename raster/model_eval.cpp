@@ -33,7 +33,8 @@ ShadingLight sdLight(int i) { return sd_caseLight; }
 vec3 sdVec3(int b) { return vec3(d[b], d[b + 1], d[b + 2]); }
 void main() {
     uint i = gl_GlobalInvocationID.x;
-    int b = int(i) * )" + stride + R"(;
+    int b = int(i) * )" +
+           stride + R"(;
     ShadingMaterial m;
 )" + shading::glslUnpackMaterial("m", "d", "b + " + std::to_string(kCaseHeader)) +
            shading::glslUnpackLight("sd_caseLight", "d", "b + " + lightBase) + R"(

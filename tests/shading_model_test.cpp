@@ -47,8 +47,8 @@ const D kUp(0, 1, 0);
 double shadeBoth(D P, D N, D V, const f64::ShadingMaterial& m, const f64::ShadingLight& l,
                  int reflection) {
     D d = f64::shadeLight(P, N, V, m, l, reflection);
-    glm::vec3 f =
-        f32::shadeLight(glm::vec3(P), glm::vec3(N), glm::vec3(V), toFloat(m), toFloat(l), reflection);
+    glm::vec3 f = f32::shadeLight(glm::vec3(P), glm::vec3(N), glm::vec3(V), toFloat(m), toFloat(l),
+                                  reflection);
     EXPECT_NEAR(f.x, d.x, 1e-5 * std::max(1.0, std::abs(d.x)));
     EXPECT_EQ(d.x, d.y);  // grey inputs stay grey
     return d.x;

@@ -13,9 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "compare/figures.h"
+#include "report/plot.h"
 #include "src/error.h"
 #include "src/frame.h"
-#include "report/plot.h"
 #include "tests/shell.h"
 
 namespace {

@@ -128,9 +128,9 @@ int packedLightFloats() {
 }
 #undef SD_WIDTH
 
-#define SD_READ(T, name)                                                                     \
+#define SD_READ(T, name)                                                                         \
     s += "    " + var + "." #name " = " + read(static_cast<const T*>(nullptr), array, base, k) + \
-         ";\n";                                                                              \
+         ";\n";                                                                                  \
     k += width(static_cast<const T*>(nullptr));
 std::string glslUnpackMaterial(const std::string& var, const std::string& array,
                                const std::string& base) {

@@ -205,8 +205,9 @@ std::vector<ModelCase> sceneCases(const Scene& scene) {
             base.ambient = glm::dvec3(scene.ambient);
             const std::string who = material.name + " / light " + std::to_string(li);
             // Shaded point straight under (or facing) the light at distance 1.
-            glm::dvec3 toLight = base.light.type == SD_LIGHT_DIRECTIONAL ? -base.light.direction
-                                                                        : glm::dvec3(0.0, 0.0, 1.0);
+            glm::dvec3 toLight = base.light.type == SD_LIGHT_DIRECTIONAL
+                                     ? -base.light.direction
+                                     : glm::dvec3(0.0, 0.0, 1.0);
             if (base.light.type != SD_LIGHT_DIRECTIONAL) {
                 base.P = base.light.position - toLight;
                 if (base.light.type == SD_LIGHT_SPOT)
