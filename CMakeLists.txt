@@ -30,6 +30,7 @@ add_subdirectory(src)
 add_subdirectory(raytrace)
 add_subdirectory(raster)
 add_subdirectory(compare)
+add_subdirectory(pipeline)
 add_subdirectory(report)
 add_subdirectory(cli)
 

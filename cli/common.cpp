@@ -22,6 +22,29 @@ Scene loadSceneArgument(const std::string& arg, const LoadOptions& options) {
     return scene;
 }
 
+namespace {
+std::string& storedCommandLine() {
+    static std::string line;
+    return line;
+}
+}  // namespace
+
+void setCommandLine(int argc, char** argv) {
+    std::string line;
+    for (int i = 0; i < argc; ++i) {
+        std::string a = i == 0 ? "shadediff" : argv[i];
+        if (a.empty() || a.find_first_of(" \t'\"\\$") != std::string::npos) {
+            std::string quoted = "'";
+            for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+            a = quoted + "'";
+        }
+        line += (i ? " " : "") + a;
+    }
+    storedCommandLine() = line;
+}
+
+const std::string& commandLine() { return storedCommandLine(); }
+
 void parseSize(const std::string& s, int& width, int& height) {
     static const std::regex re("([0-9]{1,7})x([0-9]{1,7})");
     std::smatch m;

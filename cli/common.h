@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,6 +22,21 @@ using Command = std::pair<CLI::App*, std::function<int()>>;
 // environment sets (withEnvironmentLimits). Throws Error(BadInput) when it is
 // neither.
 Scene loadSceneArgument(const std::string& arg, const LoadOptions& options = {});
+
+// The command line as typed (argv joined, arguments with spaces or quotes
+// single-quoted): what run.json and sweep.json record. main() sets it.
+void setCommandLine(int argc, char** argv);
+const std::string& commandLine();
+
+// An option whose value is one of `values`, by toString's names, parsed
+// straight into the enum (an unknown name is a usage error listing them).
+template <typename E, std::size_t N>
+CLI::Option* addEnumOption(CLI::App* cmd, const std::string& name, E& target,
+                           const E (&values)[N], const std::string& help) {
+    std::map<std::string, E> names;
+    for (E v : values) names[toString(v)] = v;
+    return cmd->add_option(name, target, help)->transform(CLI::CheckedTransformer(names));
+}
 
 // --size WxH (W, H >= 1, W x H at most SHADEDIFF_MAX_IMAGE_PIXELS, default
 // 16384 x 16384); throws Error(Usage) for anything else.

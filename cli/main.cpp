@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "cli/common.h"
 #include "src/error.h"
 
 int main(int argc, char** argv) {
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.set_version_flag("--version", "shadediff 0.1.0");
     cli::registerCommands(app);
+    cli::setCommandLine(argc, argv);
     try {
         try {
             app.parse(argc, argv);

@@ -2,11 +2,9 @@
 
 #include <cstdio>
 #include <memory>
-#include <regex>
 
-#include "raster/rasterizer.h"
-#include "raytrace/raytracer.h"
 #include "cli/progress.h"
+#include "pipeline/render.h"
 #include "src/error.h"
 #include "src/frame.h"
 
@@ -16,70 +14,55 @@ namespace {
 struct RenderArgs {
     std::string scene;
     std::string output;
-    std::string renderer = "raytrace";
-    std::string shading, reflection, interpolation, size;
-    int spp = 0;   // 0: the scene's
-    int msaa = 0;  // 0: the scene's
-    std::string backend = "osmesa";
-    int threads = 0;
+    std::string size;
+    pipeline::RenderJob job;
+    // Set where the option was given; otherwise the scene's value stays.
+    CLI::Option *shading = nullptr, *reflection = nullptr, *interpolation = nullptr;
+    CLI::Option *spp = nullptr, *msaa = nullptr;
     bool time = false;
 };
+
+void printTimings(const pipeline::RenderJob& job, const pipeline::RenderTimings& t) {
+    if (job.renderer == pipeline::Renderer::Raster) {
+        const raster::Timings& r = t.raster;
+        std::printf(
+            "%s\ncontext  %.3f s\nsetup    %.3f s  (program %.3f s%s)\n"
+            "draw     %.3f s  (%d samples per pixel)\nreadback %.3f s\n",
+            r.renderer.c_str(), r.contextSeconds, r.setupSeconds, r.compileSeconds,
+            r.programFromCache ? ", from the cache" : ", compiled", r.drawSeconds, r.samples,
+            r.readbackSeconds);
+    } else {
+        std::printf("scene build %.3f s\nrender      %.3f s  (%zu rays, %.2f Mrays/s)\n",
+                    t.setupSeconds, t.renderSeconds, t.rays,
+                    t.renderSeconds > 0 ? double(t.rays) / t.renderSeconds / 1e6 : 0.0);
+    }
+}
 
 int render(const RenderArgs& a) {
     checkOutputPath(a.output);
     Scene scene = loadSceneArgument(a.scene);
-    RenderSettings settings = scene.render;
-    if (!a.shading.empty())
-        settings.shading = a.shading == "flat"      ? Shading::Flat
-                           : a.shading == "gouraud" ? Shading::Gouraud
-                           : a.shading == "phong"   ? Shading::Phong
-                                                    : Shading::Exact;
-    if (!a.reflection.empty())
-        settings.reflection = a.reflection == "phong" ? Reflection::Phong : Reflection::BlinnPhong;
-    if (!a.interpolation.empty())
-        settings.interpolation =
-            a.interpolation == "screen" ? Interpolation::Screen : Interpolation::Perspective;
-    if (a.spp > 0) settings.spp = a.spp;
-    if (a.msaa > 0) settings.msaa = a.msaa;
-    int width = 0, height = 0;
-    if (!a.size.empty()) parseSize(a.size, width, height);
-
-    Frame frame;
-    if (a.renderer == "raster") {
-        raster::Options options;
-        options.render = settings;
-        options.width = width;
-        options.height = height;
-        options.backend = a.backend == "egl" ? raster::Backend::Egl : raster::Backend::OSMesa;
-        raster::Timings t;
-        frame = raster::render(scene, options, &t);
-        writeFrame(frame, a.output);
-        if (a.time)
-            std::printf(
-                "%s\ncontext  %.3f s\nsetup    %.3f s  (program %.3f s%s)\n"
-                "draw     %.3f s  (%d samples)\nreadback %.3f s\n",
-                t.renderer.c_str(), t.contextSeconds, t.setupSeconds, t.compileSeconds,
-                t.programFromCache ? ", from the cache" : ", compiled", t.drawSeconds, t.samples,
-                t.readbackSeconds);
-    } else {
-        raytrace::Options options;
-        options.render = settings;
-        options.threads = a.threads;
-        options.width = width;
-        options.height = height;
-        ProgressBar bar("raytrace " + scene.name);
-        options.progress = [&bar](double f) { bar.update(f); };
-        raytrace::Timings t;
-        frame = raytrace::render(scene, options, &t);
-        writeFrame(frame, a.output);
-        if (a.time)
-            std::printf("scene build %.3f s\nrender      %.3f s  (%zu rays, %.2f Mrays/s)\n",
-                        t.sceneBuildSeconds, t.renderSeconds, t.rays,
-                        t.renderSeconds > 0 ? double(t.rays) / t.renderSeconds / 1e6 : 0.0);
-    }
-    std::printf("wrote %s (%dx%d, %s, %s shading, %s)\n", a.output.c_str(), frame.width,
-                frame.height, a.renderer.c_str(), toString(settings.shading),
-                toString(settings.reflection));
+    pipeline::RenderJob job = a.job;
+    const RenderSettings given = job.render;
+    job.render = scene.render;
+    if (a.shading->count()) job.render.shading = given.shading;
+    if (a.reflection->count()) job.render.reflection = given.reflection;
+    if (a.interpolation->count()) job.render.interpolation = given.interpolation;
+    if (a.spp->count()) job.render.spp = given.spp;
+    if (a.msaa->count()) job.render.msaa = given.msaa;
+    if (!a.size.empty()) parseSize(a.size, job.width, job.height);
+    ProgressBar bar(std::string(toString(job.renderer)) + " " + scene.name);
+    if (job.renderer == pipeline::Renderer::Raytrace)
+        job.progress = [&bar](double f) { bar.update(f); };
+    const pipeline::RenderOutput out = pipeline::renderFrame(scene, job);
+    writeFrame(out.frame, a.output);
+    if (a.time) printTimings(job, out.timings);
+    const int samples = job.renderer == pipeline::Renderer::Raster
+                            ? out.timings.raster.samples
+                            : int(out.samplePositions.size());
+    std::printf("wrote %s (%dx%d, %s, shading %s, reflection %s, %d sample%s per pixel)\n",
+                a.output.c_str(), out.frame.width, out.frame.height, toString(job.renderer),
+                toString(job.render.shading), toString(job.render.reflection), samples,
+                samples == 1 ? "" : "s");
     return 0;
 }
 
@@ -87,29 +70,31 @@ int render(const RenderArgs& a) {
 
 std::vector<Command> registerRenderCommands(CLI::App& app) {
     auto a = std::make_shared<RenderArgs>();
+    pipeline::RenderJob& j = a->job;
     CLI::App* cmd =
         app.add_subcommand("render", "Render a scene into an image (EXR with AOVs, or PNG)");
     cmd->add_option("SCENE", a->scene, "Scene file or built-in scene name")->required();
     cmd->add_option("-o,--output", a->output, "Output image: .exr (float + AOVs) or .png (sRGB)")
         ->required();
-    cmd->add_option("--renderer", a->renderer, "Renderer")
-        ->check(CLI::IsMember({"raytrace", "raster"}))
+    addEnumOption(cmd, "--renderer", j.renderer, pipeline::kRenderers, "Renderer")
         ->default_str("raytrace");
-    cmd->add_option("--shading", a->shading, "Shading mode (default: the scene's)")
-        ->check(CLI::IsMember({"flat", "gouraud", "phong", "exact"}));
-    cmd->add_option("--reflection", a->reflection, "Reflection model (default: the scene's)")
-        ->check(CLI::IsMember({"phong", "blinn-phong"}));
-    cmd->add_option("--interpolation", a->interpolation,
-                    "Gouraud colour interpolation (default: the scene's)")
-        ->check(CLI::IsMember({"perspective", "screen"}));
-    cmd->add_option("--spp", a->spp, "Ray-traced samples per pixel")->check(CLI::Range(1, 4096));
-    cmd->add_option("--msaa", a->msaa, "Raster samples per pixel (default: the scene's)")
-        ->check(CLI::IsMember({1, 2, 4, 8, 16}));
-    cmd->add_option("--gl-backend", a->backend, "Headless GL for the raster renderer")
-        ->check(CLI::IsMember({"osmesa", "egl"}))
+    a->shading = addEnumOption(cmd, "--shading", j.render.shading, kShadings,
+                               "Shading mode (default: the scene's)");
+    a->reflection = addEnumOption(cmd, "--reflection", j.render.reflection, kReflections,
+                                  "Reflection model (default: the scene's)");
+    a->interpolation = addEnumOption(cmd, "--interpolation", j.render.interpolation,
+                                     kInterpolations,
+                                     "Gouraud colour interpolation (default: the scene's)");
+    a->spp = cmd->add_option("--spp", j.render.spp, "Ray-traced samples per pixel")
+                 ->check(CLI::Range(1, 4096));
+    a->msaa = cmd->add_option("--msaa", j.render.msaa,
+                              "Raster samples per pixel (default: the scene's)")
+                  ->check(CLI::IsMember({1, 2, 4, 8, 16}));
+    addEnumOption(cmd, "--gl-backend", j.backend, raster::kBackends,
+                  "Headless GL for the raster renderer")
         ->default_str("osmesa");
     cmd->add_option("--size", a->size, "Image size WxH (default: the scene's)");
-    cmd->add_option("--threads", a->threads, "Worker threads (default: all cores)")
+    cmd->add_option("--threads", j.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     cmd->add_flag("--time", a->time,
                   "Print timings: raytrace scene build / render; raster setup / draw / readback");

@@ -17,7 +17,7 @@ namespace {
 struct StabilityArgs {
     std::string scene;
     std::string json;
-    std::string backend = "osmesa";
+    raster::Backend backend = raster::Backend::OSMesa;
 };
 
 bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
@@ -33,7 +33,7 @@ int stability(const StabilityArgs& a) {
     std::string glslNote;
     try {
         glsl = raster::evaluateCasesGlsl(
-            cases, a.backend == "egl" ? raster::Backend::Egl : raster::Backend::OSMesa);
+            cases, a.backend);
     } catch (const Error& e) {
         glslNote = e.what();  // the C++ columns still stand; the table says why GLSL is missing
     }
@@ -95,8 +95,8 @@ std::vector<Command> registerStabilityCommands(CLI::App& app) {
         "stability", "The shading model at its extremes in float, double and GLSL, as a table");
     cmd->add_option("SCENE", a->scene, "Also the scene's materials and lights at their extremes");
     cmd->add_option("--json", a->json, "Write the table as JSON");
-    cmd->add_option("--gl-backend", a->backend, "GL context for the GLSL column")
-        ->check(CLI::IsMember({"osmesa", "egl"}))
+    addEnumOption(cmd, "--gl-backend", a->backend, raster::kBackends,
+                  "GL context for the GLSL column")
         ->default_str("osmesa");
     return {{cmd, [a] { return stability(*a); }}};
 }

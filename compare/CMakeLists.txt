@@ -5,6 +5,6 @@ add_library(shadediff_compare STATIC compare.cpp figures.cpp images.cpp json.cpp
 add_library(shadediff::compare ALIAS shadediff_compare)
 shadediff_export_folder(shadediff_compare compare)
 target_link_libraries(shadediff_compare
-    PUBLIC shadediff::core
-    PRIVATE shadediff::warnings OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json
+    PUBLIC shadediff::core nlohmann_json::nlohmann_json
+    PRIVATE shadediff::warnings OpenImageIO::OpenImageIO
             Threads::Threads)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "compare/compare.h"
@@ -86,6 +87,30 @@ SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold, i
             if (ids && interior(ref, test, x, y)) inner.add(d, threshold, channels);
         }
     return {all.figures(channels), inner.figures(channels)};
+}
+
+LogLogFit fitLogLog(const std::vector<glm::dvec2>& points) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (const glm::dvec2& p : points)
+        if (p.x > 0 && p.y > 0 && std::isfinite(p.x) && std::isfinite(p.y)) {
+            const double x = std::log10(p.x), y = std::log10(p.y);
+            sx += x;
+            sy += y;
+            sxx += x * x;
+            sxy += x * y;
+            ++n;
+        }
+    LogLogFit f;
+    f.points = n;
+    const double d = n * sxx - sx * sx;
+    if (n < 2 || !(std::abs(d) > 1e-12)) {
+        f.slope = f.intercept = std::numeric_limits<double>::quiet_NaN();
+        return f;
+    }
+    f.slope = (n * sxy - sx * sy) / d;
+    f.intercept = (sy - f.slope * sx) / n;
+    return f;
 }
 
 }  // namespace shadediff::compare

@@ -5,6 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
 
 #include "src/frame.h"
 
@@ -33,5 +36,14 @@ struct SweepErrors {
 // other than 3 or 4. The interior needs object ids in both frames; without
 // them it is empty.
 SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold, int channels = 3);
+
+// The least-squares line through (log10 x, log10 y) of the points with
+// positive finite coordinates: y ~ x^slope (a convergence order, a growth
+// exponent). NaN with fewer than two such points or when every x is the same.
+struct LogLogFit {
+    double slope = 0, intercept = 0;  // log10 y = intercept + slope * log10 x
+    int points = 0;                   // the points that entered
+};
+LogLogFit fitLogLog(const std::vector<glm::dvec2>& points);
 
 }  // namespace shadediff::compare

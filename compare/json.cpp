@@ -48,7 +48,7 @@ json path(const std::string& p) { return p.empty() ? json(nullptr) : json({{"pat
 
 }  // namespace
 
-std::string toJsonText(const CompareResult& r, const OutputFiles& outputs) {
+nlohmann::ordered_json toJson(const CompareResult& r, const OutputFiles& outputs) {
     json channels = json::array();
     for (int c = 0; c < r.channels; ++c) channels.push_back(kChannelNames[c]);
     json attribution = json::object();
@@ -77,7 +77,7 @@ std::string toJsonText(const CompareResult& r, const OutputFiles& outputs) {
                    {"colormap", outputs.colormap},
                    {"scale", outputs.heatmapScale}};
 
-    const json doc = {
+    json doc = {
         {"schema", kJsonSchemaVersion},
         {"reference", {{"label", r.referenceLabel}}},
         {"test", {{"label", r.testLabel}}},
@@ -131,7 +131,11 @@ std::string toJsonText(const CompareResult& r, const OutputFiles& outputs) {
           {"side_by_side", path(outputs.sideBySide)},
           {"attribution_map", path(outputs.attribution)}}},
     };
-    return doc.dump(2) + "\n";
+    return doc;
+}
+
+std::string toJsonText(const CompareResult& r, const OutputFiles& outputs) {
+    return toJson(r, outputs).dump(2) + "\n";
 }
 
 void checkJsonPath(const std::string& path) { checkWritableLocation(path); }

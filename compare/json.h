@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "compare/compare.h"
 
 namespace shadediff::compare {
@@ -21,6 +23,11 @@ struct OutputFiles {
     std::string sideBySide;   // path or empty
     std::string attribution;  // path or empty
 };
+
+// The comparison as a JSON document (the schema above), for a caller that
+// embeds it in a document of its own (run.json) without printing and
+// parsing it again.
+nlohmann::ordered_json toJson(const CompareResult& result, const OutputFiles& outputs = {});
 
 // Pretty-printed (2-space indent) JSON text, ending with a newline.
 std::string toJsonText(const CompareResult& result, const OutputFiles& outputs = {});

@@ -16,7 +16,9 @@ namespace shadediff::raster {
 // Which headless GL: OSMesa (default; Mesa < 25.1) or EGL (device platform,
 // else surfaceless: Mesa here, a GPU driver elsewhere).
 enum class Backend { OSMesa, Egl };
-const char* toString(Backend b);
+const char* toString(Backend b);  // "osmesa", "egl"
+// Every backend, for parseEnum / enumNames (src/scene.h).
+inline constexpr Backend kBackends[] = {Backend::OSMesa, Backend::Egl};
 
 struct Options {
     RenderSettings render;  // shading (flat, gouraud, phong; exact draws as phong),

@@ -321,28 +321,10 @@ void writePlot(const Plot& plot, const std::string& stem) {
     writeSvgAsPng(svg, plot.width, plot.height, stem + ".png");
 }
 
-LogLogFit fitLogLog(const std::vector<Point>& points) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int n = 0;
-    for (const Point& p : points)
-        if (p.x > 0 && p.y > 0 && std::isfinite(p.x) && std::isfinite(p.y)) {
-            const double x = std::log10(p.x), y = std::log10(p.y);
-            sx += x;
-            sy += y;
-            sxx += x * x;
-            sxy += x * y;
-            ++n;
-        }
-    LogLogFit f;
-    f.points = n;
-    const double d = n * sxx - sx * sx;
-    if (n < 2 || !(std::abs(d) > 1e-12)) {
-        f.slope = f.intercept = std::numeric_limits<double>::quiet_NaN();
-        return f;
-    }
-    f.slope = (n * sxy - sx * sy) / d;
-    f.intercept = (sy - f.slope * sx) / n;
-    return f;
+compare::LogLogFit fitLogLog(const std::vector<Point>& points) {
+    std::vector<glm::dvec2> xy;
+    for (const Point& p : points) xy.emplace_back(p.x, p.y);
+    return compare::fitLogLog(xy);
 }
 
 }  // namespace shadediff::plot

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "compare/figures.h"
+
 namespace shadediff::plot {
 
 struct Point {
@@ -44,13 +46,8 @@ void writePlot(const Plot& plot, const std::string& stem);
 // and writes it as PNG to `path` (atomically).
 void writeSvgAsPng(const std::string& svg, int width, int height, const std::string& path);
 
-// The least-squares line through (log10 x, log10 y) of the points with
-// positive finite coordinates: y ~ x^slope. NaN with fewer than two such
-// points or when every x is the same.
-struct LogLogFit {
-    double slope = 0, intercept = 0;  // log10 y = intercept + slope * log10 x
-    int points = 0;
-};
+// compare::fitLogLog of the points' (x, y): y ~ x^slope.
+using LogLogFit = compare::LogLogFit;
 LogLogFit fitLogLog(const std::vector<Point>& points);
 
 }  // namespace shadediff::plot

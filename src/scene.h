@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -119,9 +120,32 @@ enum class Shading { Flat, Gouraud, Phong, Exact };
 // Gouraud colour interpolation: perspective-correct (default) or in screen
 // space (GL `noperspective`, the historic variant).
 enum class Interpolation { Perspective, Screen };
-const char* toString(Reflection r);
-const char* toString(Shading s);
-const char* toString(Interpolation i);
+const char* toString(Reflection r);     // "phong", "blinn-phong"
+const char* toString(Shading s);        // "flat", "gouraud", "phong", "exact"
+const char* toString(Interpolation i);  // "perspective", "screen"
+
+// Every value of each enum, in declaration order: what the scene file, the
+// CLI and the sweep accept, by toString's names.
+inline constexpr Reflection kReflections[] = {Reflection::Phong, Reflection::BlinnPhong};
+inline constexpr Shading kShadings[] = {Shading::Flat, Shading::Gouraud, Shading::Phong,
+                                        Shading::Exact};
+inline constexpr Interpolation kInterpolations[] = {Interpolation::Perspective,
+                                                    Interpolation::Screen};
+
+// The inverse of toString over `values`: nullopt for any other name.
+template <typename E, std::size_t N>
+std::optional<E> parseEnum(std::string_view name, const E (&values)[N]) {
+    for (E v : values)
+        if (name == toString(v)) return v;
+    return std::nullopt;
+}
+// "phong, blinn-phong": the names, for messages and help texts.
+template <typename E, std::size_t N>
+std::string enumNames(const E (&values)[N]) {
+    std::string s;
+    for (E v : values) s += (s.empty() ? "" : ", ") + std::string(toString(v));
+    return s;
+}
 
 struct RenderSettings {
     Reflection reflection = Reflection::BlinnPhong;

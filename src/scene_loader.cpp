@@ -542,31 +542,20 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess,
     return o;
 }
 
-template <typename E>
-E enumValue(const Node& n, const char* key, E fallback,
-            std::initializer_list<std::pair<const char*, E>> names) {
+template <typename E, std::size_t N>
+E enumValue(const Node& n, const char* key, E fallback, const E (&values)[N]) {
     if (!n.has(key)) return fallback;
-    std::string s = n.string(key, "");
-    for (const auto& [name, value] : names)
-        if (s == name) return value;
-    return fallback;  // the schema admits only the names above
+    // The schema admits only the names of `values`.
+    return parseEnum(n.string(key, ""), values).value_or(fallback);
 }
 
 RenderSettings readRender(const Node& root) {
     RenderSettings r;
     if (!root.has("render")) return r;
     Node n = root["render"];
-    r.reflection =
-        enumValue(n, "reflection", r.reflection,
-                  {{"phong", Reflection::Phong}, {"blinn-phong", Reflection::BlinnPhong}});
-    r.shading = enumValue(n, "shading", r.shading,
-                          {{"flat", Shading::Flat},
-                           {"gouraud", Shading::Gouraud},
-                           {"phong", Shading::Phong},
-                           {"exact", Shading::Exact}});
-    r.interpolation =
-        enumValue(n, "interpolation", r.interpolation,
-                  {{"perspective", Interpolation::Perspective}, {"screen", Interpolation::Screen}});
+    r.reflection = enumValue(n, "reflection", r.reflection, kReflections);
+    r.shading = enumValue(n, "shading", r.shading, kShadings);
+    r.interpolation = enumValue(n, "interpolation", r.interpolation, kInterpolations);
     r.spp = n.integer("spp", r.spp);
     r.msaa = n.integer("msaa", r.msaa);
     r.twoSided = n.boolean("two_sided", r.twoSided);

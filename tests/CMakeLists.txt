@@ -6,7 +6,7 @@ file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(shadediff_tests ${test_sources})
 shadediff_export_folder(shadediff_tests tests)
 target_link_libraries(shadediff_tests PRIVATE shadediff::core shadediff::raytrace shadediff::raster
-                      shadediff::compare shadediff::report shadediff::warnings
+                      shadediff::compare shadediff::pipeline shadediff::report shadediff::warnings
                       GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 target_include_directories(shadediff_tests SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
 target_compile_definitions(shadediff_tests PRIVATE
@@ -31,3 +31,35 @@ if(SHADEDIFF_SANITIZE)
          "    [==[${SHADEDIFF_SANITIZER_ENVIRONMENT}]==])\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${sanitizer_environment_script})
 endif()
+
+# Layering (DESIGN.md, cmake/layering.cmake). Each probe is one include,
+# compiled with the include path of one target alone (EXCLUDE_FROM_ALL: built
+# only by its test). A wrong include must fail with "No such file"; the
+# control (raster including core) must compile. And every include in the
+# module folders is checked against the allowed folders.
+set(layering_targets_core shadediff_core)
+set(layering_targets_raster shadediff_raster)
+set(layering_targets_raytrace shadediff_raytrace)
+set(layering_targets_compare shadediff_compare)
+set(layering_targets_pipeline shadediff_pipeline)
+foreach(probe raster_includes_raytrace raytrace_includes_raster compare_includes_raster
+              compare_includes_raytrace core_includes_compare core_includes_pipeline
+              pipeline_includes_report raster_includes_core)
+    string(REGEX MATCH "^[a-z]+" module ${probe})
+    add_library(layering_probe_${probe} OBJECT EXCLUDE_FROM_ALL layering/probe_${probe}.cpp)
+    target_include_directories(layering_probe_${probe} PRIVATE
+        $<TARGET_PROPERTY:${layering_targets_${module}},INTERFACE_INCLUDE_DIRECTORIES>)
+    add_test(NAME layering.${probe}
+             COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR}
+                     --target layering_probe_${probe})
+    if(probe STREQUAL "raster_includes_core")
+        continue()  # the control: must build (exit 0)
+    endif()
+    file(STRINGS layering/probe_${probe}.cpp include REGEX "^#include")
+    string(REGEX REPLACE "^#include \"(.*)\"$" "\\1" header "${include}")
+    set_tests_properties(layering.${probe} PROPERTIES
+        PASS_REGULAR_EXPRESSION "${header}: No such file or directory")
+endforeach()
+add_test(NAME layering.sources
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)

@@ -1,9 +1,11 @@
-// shadediff sweep end to end, its error figures and its plots. Timings are
-// read and printed, never asserted.
+// The sweep (pipeline::sweep, in process) end to end, its two errors, its
+// outputs (report::writeSweepReport) and its plots; the command line itself
+// in a few subprocess tests. Timings are read and printed, never asserted.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,17 +15,21 @@
 #include <nlohmann/json.hpp>
 
 #include "compare/figures.h"
+#include "pipeline/sweep.h"
 #include "report/plot.h"
+#include "report/sweep_report.h"
 #include "src/error.h"
 #include "src/frame.h"
+#include "src/scene_loader.h"
 #include "tests/shell.h"
 
+namespace shadediff {
 namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-using shadediff::testing_support::Process;
-using shadediff::testing_support::shell;
+using testing_support::Process;
+using testing_support::shell;
 
 std::string slurp(const fs::path& p) {
     std::ifstream in(p);
@@ -58,23 +64,34 @@ protected:
     static void SetUpTestSuite() {
         dir_ = fs::temp_directory_path() / ("shadediff_sweep_" + std::to_string(getpid()));
         fs::remove_all(dir_);
-        run_ = shell(std::string(SHADEDIFF_CLI) +
-                     " sweep sphere-point --size 128x128 --repeat 1 --reference-spp 4 "
-                     "--vary shading=gouraud,phong --vary tessellation=0.25,0.5,1,2 "
-                     "--target-error 0.02 -o " +
-                     dir_.string());
+        pipeline::SweepOptions o;
+        o.dir = dir_.string();
+        o.width = o.height = 128;
+        o.repeat = 1;
+        o.referenceSpp = 4;
+        o.axes.shading = {Shading::Gouraud, Shading::Phong};
+        o.axes.tessellation = {1, 2, 4, 8};
+        o.targetError = 0.02;
+        try {
+            result_ = pipeline::sweep(loadScene("builtin:sphere-point.json"), o);
+            report::writeSweepReport(result_, o.dir, "sweep test");
+        } catch (const Error& e) {
+            error_ = e.what();
+        }
     }
     static void TearDownTestSuite() { fs::remove_all(dir_); }
     void SetUp() override {
-        if (run_.code == 5 && run_.out.find("cannot create") != std::string::npos)
-            GTEST_SKIP() << "no GL context: " << run_.out;
-        ASSERT_EQ(run_.code, 0) << run_.out;
+        if (error_.find("cannot create") != std::string::npos)
+            GTEST_SKIP() << "no GL context: " << error_;
+        ASSERT_EQ(error_, "");
     }
     static fs::path dir_;
-    static Process run_;
+    static pipeline::SweepResult result_;
+    static std::string error_;
 };
 fs::path Sweep::dir_;
-Process Sweep::run_;
+pipeline::SweepResult Sweep::result_;
+std::string Sweep::error_;
 
 TEST_F(Sweep, WritesTheDocumentedFiles) {
     for (const char* f : {"sweep.csv", "sweep.json", "sweep.svg", "sweep.png",
@@ -109,6 +126,8 @@ TEST_F(Sweep, WritesTheDocumentedFiles) {
                                                  "interior_p99",
                                                  "interior_max",
                                                  "interior_percent_over",
+                                                 "shading_rmse",
+                                                 "shading_max",
                                                  "pareto"};
     EXPECT_EQ(header, documented);
     ASSERT_EQ(rows.size(), 8u);
@@ -122,14 +141,21 @@ TEST_F(Sweep, WritesTheDocumentedFiles) {
         EXPECT_GT(std::stod(r.at("peak_rss_mib")), 1);
         EXPECT_LE(std::stod(r.at("p99")), std::stod(r.at("max")));
     }
-    std::printf("%s\n", run_.out.c_str());  // the timings, for the log only
-
     const json j = json::parse(slurp(dir_ / "sweep.json"));
-    EXPECT_EQ(j["schema"], "shadediff-sweep/1");
+    EXPECT_EQ(j["schema"], "shadediff-sweep/2");
     ASSERT_EQ(j["configurations"].size(), 8u);
-    ASSERT_EQ(j["references"].size(), 1u);
-    EXPECT_EQ(j["references"][0]["spp"], 4);
-    EXPECT_TRUE(fs::exists(dir_ / j["references"][0]["file"].get<std::string>()));
+    // Two references, each named for the error it gives: the supersampled one
+    // (pixel error) and the exact render at the pixel centres (shading error).
+    ASSERT_EQ(j["references"].size(), 2u);
+    std::map<std::string, json> byKind;
+    for (const json& r : j["references"]) byKind[r["kind"]] = r;
+    EXPECT_EQ(byKind["pixel"]["samples"], 4);
+    EXPECT_EQ(byKind["shading"]["samples"], 1);
+    EXPECT_EQ(byKind["shading"]["positions"], "centre");
+    for (const json& r : j["references"])
+        EXPECT_TRUE(fs::exists(dir_ / r["file"].get<std::string>()));
+    EXPECT_NE(j["errors"]["interior"].get<std::string>().find("shading error"), std::string::npos);
+    EXPECT_NE(j["errors"]["error"].get<std::string>().find("pixel error"), std::string::npos);
     // The SVG is a whole document; the PNG is the plot's size.
     const std::string svg = slurp(dir_ / "sweep.svg");
     EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
@@ -138,32 +164,39 @@ TEST_F(Sweep, WritesTheDocumentedFiles) {
     const shadediff::Frame png = shadediff::readFrame((dir_ / "sweep.png").string());
     EXPECT_EQ(png.width, 900);
     EXPECT_EQ(png.height, 560);
-    EXPECT_NE(slurp(dir_ / "sweep-convergence.svg").find("gouraud interior, slope -"),
+    EXPECT_NE(slurp(dir_ / "sweep-convergence.svg").find("gouraud interior (shading), slope -"),
               std::string::npos);
 }
 
-TEST_F(Sweep, ErrorFallsAsTessellationRises) {
+// Shading error (same sample positions) falls with tessellation, in the
+// interior and over all pixels (silhouettes converge too); pixel error
+// (against the supersampled reference) levels off at the sampling floor of
+// one sample per pixel, which is why the two are never mixed.
+TEST_F(Sweep, ShadingErrorFallsAsTessellationRisesPixelErrorMeetsTheSamplingFloor) {
     const json j = json::parse(slurp(dir_ / "sweep.json"));
-    std::map<std::string, std::vector<std::pair<double, double>>> interior, all;
-    for (const json& c : j["configurations"]) {
-        interior[c["shading"]].push_back({c["tessellation"], c["interior"]["rmse"]});
-        all[c["shading"]].push_back({c["tessellation"], c["error"]["rmse"]});
-    }
+    std::map<std::string, std::vector<std::array<double, 4>>> rows;
+    for (const json& c : j["configurations"])
+        rows[c["shading"]].push_back(
+            {c["tessellation"].get<double>(), c["interior"]["rmse"].get<double>(),
+             c["shading_error"]["rmse"].get<double>(), c["error"]["rmse"].get<double>()});
     for (const char* mode : {"gouraud", "phong"}) {
-        auto& v = interior[mode];
+        auto& v = rows[mode];
         ASSERT_EQ(v.size(), 4u) << mode;
         std::sort(v.begin(), v.end());
-        auto& w = all[mode];
-        std::sort(w.begin(), w.end());
         for (std::size_t i = 1; i < v.size(); ++i) {
-            EXPECT_LT(v[i].second, v[i - 1].second) << mode << " interior at t=" << v[i].first;
-            EXPECT_LT(w[i].second, w[i - 1].second) << mode << " all pixels at t=" << v[i].first;
+            EXPECT_LT(v[i][1], v[i - 1][1]) << mode << " interior at t=" << v[i][0];
+            EXPECT_LT(v[i][2], v[i - 1][2]) << mode << " all pixels at t=" << v[i][0];
         }
+        // At the finest tessellation the pixel error is mostly sampling:
+        // several times the shading error over the same pixels.
+        EXPECT_GT(v.back()[3], 3.0 * v.back()[2]) << mode;
     }
-    // The fitted convergence orders are reported (and negative: error falls).
+    // Second order in the interior over t = 1..8 (measured -1.95 gouraud,
+    // -1.99 phong at 128x128).
     for (const json& c : j["convergence"]) {
         EXPECT_EQ(c["points"], 4);
-        EXPECT_LT(c["slope_interior_rmse"].get<double>(), 0.0) << c["series"];
+        EXPECT_GT(c["slope_interior_rmse"].get<double>(), -2.4) << c["series"];
+        EXPECT_LT(c["slope_interior_rmse"].get<double>(), -1.6) << c["series"];
     }
 }
 
@@ -178,21 +211,42 @@ TEST_F(Sweep, TargetErrorPicksTheCheapestConfigurationMeetingIt) {
             EXPECT_GE(c["frame_ms"]["median"].get<double>(),
                       picked["frame_ms"]["median"].get<double>());
         }
-    EXPECT_NE(run_.out.find("x cheaper than the reference"), std::string::npos) << run_.out;
+    const std::string line = report::targetLine(result_);
+    EXPECT_NE(line.find("x cheaper than the reference"), std::string::npos) << line;
 }
 
 TEST_F(Sweep, ReusesTheCachedReferenceAndAnUnmetTargetIsExit2) {
-    // Same scene, size and reference options: the cached reference is read back.
+    // The command line, same scene, size and reference options: the cached
+    // references are read back.
     Process again = shell(std::string(SHADEDIFF_CLI) +
                           " sweep sphere-point --size 128x128 --repeat 1 --reference-spp 4 "
-                          "--reference-tessellation 8 --vary shading=phong "
-                          "--vary tessellation=0.25 --target-error 1e-9 -o " +
+                          "--vary shading=phong --vary tessellation=1 --target-error 1e-9 -o " +
                           dir_.string() + " 2>&1");
     EXPECT_EQ(again.code, 2) << again.out;
     EXPECT_NE(again.out.find("no configuration meets it"), std::string::npos) << again.out;
     const json j = json::parse(slurp(dir_ / "sweep.json"));
-    EXPECT_TRUE(j["references"][0]["cached"].get<bool>()) << j["references"].dump();
+    for (const json& r : j["references"]) EXPECT_TRUE(r["cached"].get<bool>()) << r.dump();
     EXPECT_TRUE(j["target"]["configuration"].is_null());
+}
+
+TEST(SweepConfigs, ExpandInKeyOrderSkipRasterExactAndNormalise) {
+    pipeline::SweepAxes axes;
+    axes.renderer = {pipeline::Renderer::Raster, pipeline::Renderer::Raytrace};
+    axes.shading = {Shading::Phong, Shading::Exact};
+    axes.msaa = {1, 4};
+    pipeline::SweepConfig base;
+    base.width = base.height = 8;
+    int skipped = -1;
+    const std::vector<pipeline::SweepConfig> c = pipeline::expandSweep(axes, base, skipped);
+    // raster phong msaa 1, 4; raster exact x2 skipped; raytrace phong and
+    // exact, each once (msaa means nothing to the ray tracer).
+    EXPECT_EQ(skipped, 2);
+    ASSERT_EQ(c.size(), 4u);
+    EXPECT_EQ(pipeline::label(c[0]), "raster phong t=1");
+    EXPECT_EQ(pipeline::label(c[1]), "raster phong t=1 msaa=4");
+    EXPECT_EQ(pipeline::label(c[2]), "raytrace phong t=1");
+    EXPECT_EQ(pipeline::label(c[3]), "raytrace exact t=1");
+    EXPECT_EQ(c[3].msaa, 1);
 }
 
 TEST(SweepCli, BadVaryIsAUsageError) {
@@ -276,3 +330,4 @@ TEST(Plot, FitsPowerLawsAndHidesWhatALogAxisCannotShow) {
 }
 
 }  // namespace
+}  // namespace shadediff

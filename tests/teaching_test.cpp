@@ -1,5 +1,6 @@
 // The teaching scenes: every built-in scene that carries a lesson is run
-// through `shadediff run` (or `render`) at a small size, and the fact its
+// through the main job (pipeline::run and its report, in process; or
+// `shadediff render`) at a small size, and the fact its
 // description teaches is asserted with a margin. Each margin was measured on
 // llvmpipe (Mesa 22.3, Debian 12) at the sizes used here; the comment beside
 // it gives the measured value, so a change that weakens a lesson fails here.
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -16,7 +18,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/run.h"
+#include "report/run_report.h"
+#include "src/error.h"
 #include "src/frame.h"
+#include "src/scene_loader.h"
 #include "tests/shell.h"
 
 namespace {
@@ -40,16 +46,26 @@ protected:
     }
     void TearDown() override { fs::remove_all(dir_); }
 
-    // `shadediff run SCENE --size SIZE -o DIR/SCENE`; returns run.json. Skips
-    // the test when the machine has no GL context (exit 5, "cannot create").
+    // The main job on the built-in SCENE at SIZE ("WxH") into DIR/SCENE, as
+    // `shadediff run` does it; returns run.json. Skips the test when the
+    // machine has no GL context ("cannot create").
     json run(const std::string& scene, const std::string& size) {
         const fs::path out = dir_ / scene;
-        const auto r = shell(kCli + " run " + scene + " --size " + size + " -o " + out.string());
-        if (r.code == 5 && r.out.find("cannot create") != std::string::npos) {
-            skipped_ = true;
+        shadediff::pipeline::RunOptions o;
+        o.dir = out.string();
+        std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height);
+        try {
+            const shadediff::pipeline::RunResult r =
+                shadediff::pipeline::run(shadediff::loadScene("builtin:" + scene + ".json"), o);
+            shadediff::report::writeRunReport(r, o.dir, "teaching test");
+        } catch (const shadediff::Error& e) {
+            if (std::string(e.what()).find("cannot create") != std::string::npos) {
+                skipped_ = true;
+                return {};
+            }
+            ADD_FAILURE() << e.what();
             return {};
         }
-        EXPECT_EQ(r.code, 0) << r.out;
         return json::parse(std::ifstream(out / "run.json"));
     }
     Frame frame(const std::string& scene, const std::string& stem) const {

@@ -1,0 +1,155 @@
+// shadediff::pipeline — speed against accuracy: configurations (the
+// cartesian product of the swept values) rendered, timed and compared with
+// exact references. Two errors, never mixed (DESIGN.md):
+// - shading error: against an exact render at the configuration's own
+//   sample positions (pixel centres; the GL's MSAA positions; the ray
+//   tracer's spp pattern), so coverage and sampling cancel; the interior
+//   figures and the convergence slopes use it.
+// - pixel error: against a supersampled exact reference (stratified, box
+//   filter, SweepOptions::referenceSpp samples); the all-pixel figures use it.
+// Plain data in and out; progress as a callback; nothing printed or written
+// but the cached references (report/sweep_report.h writes the outputs).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compare/figures.h"
+#include "pipeline/render.h"
+#include "src/scene.h"
+
+namespace shadediff::pipeline {
+
+// One point of the sweep. Fields a renderer ignores are normalised (msaa 1
+// for the ray tracer, spp 1 for the rasterizer) so equal work is one config.
+struct SweepConfig {
+    Renderer renderer = Renderer::Raster;
+    Shading shading = Shading::Phong;
+    Reflection reflection = Reflection::BlinnPhong;
+    double tessellation = 1.0;  // factor on every primitive's tessellation counts
+    int msaa = 1, spp = 1;
+    int width = 0, height = 0;  // pixels
+};
+// "raster gouraud t=2 msaa=4": how tables and the target line name a config.
+std::string label(const SweepConfig& c);
+
+// The values swept, per key; an empty list keeps the base configuration's.
+struct SweepAxes {
+    std::vector<Renderer> renderer;
+    std::vector<Shading> shading;
+    std::vector<Reflection> reflection;
+    std::vector<double> tessellation;  // > 0
+    std::vector<int> msaa, spp;        // >= 1
+    std::vector<glm::ivec2> size;      // pixels
+    bool empty() const;
+};
+// What a sweep without axes runs: flat, gouraud, phong at tessellation
+// 1, 2, 4, 8, 16 (on the built-in scenes, where the shading error's
+// convergence order is already the asymptotic one).
+SweepAxes defaultSweepAxes();
+
+// The cartesian product in the order renderer, shading, reflection,
+// tessellation, msaa, spp, size, the last varying fastest. Raster + exact
+// cannot run and is dropped (counted in `skipped`); duplicates after
+// normalisation are kept once.
+std::vector<SweepConfig> expandSweep(const SweepAxes& axes, const SweepConfig& base,
+                                     int& skipped);
+
+// The figure --target-error reads, and the Pareto front is drawn for.
+enum class SweepMetric {
+    Rmse,          // pixel error, all pixels
+    MeanAbs,       // pixel error, all pixels
+    P99,           // pixel error, all pixels
+    Max,           // pixel error, all pixels
+    PercentOver,   // pixel error, all pixels
+    InteriorRmse,  // shading error, interior
+    InteriorP99,   // shading error, interior
+    InteriorMax,   // shading error, interior
+};
+const char* toString(SweepMetric m);  // "rmse", "mean-abs", ..., "interior-max"
+inline constexpr SweepMetric kSweepMetrics[] = {
+    SweepMetric::Rmse,         SweepMetric::MeanAbs,     SweepMetric::P99,
+    SweepMetric::Max,          SweepMetric::PercentOver, SweepMetric::InteriorRmse,
+    SweepMetric::InteriorP99,  SweepMetric::InteriorMax};
+
+struct SweepOptions {
+    std::string dir = "out/sweep";  // output folder; references are cached in DIR/cache
+    SweepAxes axes;                 // empty: defaultSweepAxes()
+    int width = 0, height = 0;      // pixels unless axes.size; 0 = the scene's
+    int repeat = 5;                 // timed frames per configuration, after one warm-up
+    int referenceSpp = 16;          // samples per pixel of the pixel-error reference
+    double referenceTessellation = 0;  // of the references' scene; 0: 1 (exact surfaces do
+                                       // not depend on it; meshes have none)
+    double threshold = 0.01;           // pixel error counted in percent-over (linear units)
+    raster::Backend backend = raster::Backend::OSMesa;
+    int threads = 0;                       // ray tracer threads; 0 = all cores
+    std::optional<double> targetError;     // find the cheapest config with metric <= this
+    SweepMetric targetMetric = SweepMetric::Rmse;
+    std::function<void(double)> progress;  // finished fraction in [0, 1]
+};
+
+struct SweepMeasured {
+    std::size_t triangles = 0;
+    double setupMs = 0;                                 // median over the timed frames
+    double frameMedianMs = 0, frameMinMs = 0, frameMaxMs = 0;
+    double peakRssMiB = 0, rssGrowthMiB = 0;            // VmHWM during the config; growth
+    compare::ErrorFigures pixel;     // pixel error over all pixels
+    compare::ErrorFigures interior;  // shading error over the interior
+    compare::ErrorFigures shading;   // shading error over all pixels
+    bool pareto = false;             // on the front of (frame time, rmse)
+};
+
+// One exact reference the sweep compared with.
+struct SweepReference {
+    std::string kind;  // "pixel" (supersampled) or "shading" (at the configs' positions)
+    int width = 0, height = 0;
+    Reflection reflection = Reflection::BlinnPhong;
+    int samples = 1;             // samples per pixel (pixel: referenceSpp)
+    std::string positions;       // "centre", "gl-msaa-4", "spp-4": where the samples are
+    double tessellation = 1;     // of the reference scene
+    std::string file;            // relative to the folder (DIR/cache/...)
+    double seconds = 0;          // what it cost to render (cached: when it was rendered)
+    bool cached = false;         // read from DIR/cache
+};
+
+// A convergence series: configurations alike but for their tessellation.
+struct SweepSeries {
+    std::string name;                 // from the fields that vary across the sweep
+    std::vector<std::size_t> configs; // indices, in sweep order
+    compare::LogLogFit pixelFit;      // all-pixel pixel-error RMSE against tessellation
+    compare::LogLogFit interiorFit;   // interior shading-error RMSE against tessellation
+    std::vector<double> localInteriorSlopes;  // between neighbours; NaN where undefined
+};
+
+struct SweepTarget {
+    SweepMetric metric = SweepMetric::Rmse;
+    double error = 0;
+    std::optional<std::size_t> best;  // the cheapest config meeting it; none: unmet
+    double lowest = 0;                // the lowest metric of any config (when unmet)
+    double referenceMs = 0;           // the pixel reference's cost, for the speed-up
+    double speedup = 0;               // referenceMs / best's frame time
+};
+
+struct SweepResult {
+    std::string sceneName, sceneFile;
+    std::vector<SweepConfig> configs;
+    std::vector<SweepMeasured> measured;  // per config
+    std::vector<SweepReference> references;
+    std::vector<SweepSeries> series;
+    int skipped = 0;  // raster + exact combinations dropped
+    int repeat = 5;
+    double threshold = 0.01;
+    int referenceSpp = 16;
+    double referenceTessellation = 1;
+    std::optional<SweepTarget> target;
+};
+
+double metric(const SweepMeasured& m, SweepMetric which);
+
+// Throws Error(Usage) when no configuration can run, Error(BadInput) when
+// the folder cannot be made, Error(RenderFailure) when a renderer fails.
+SweepResult sweep(const Scene& scene, const SweepOptions& options);
+
+}  // namespace shadediff::pipeline
