@@ -130,9 +130,12 @@ TEST(CliRender, RasterWritesAnExrAndReportsSetupDrawReadback) {
     if (r.code == 5 && r.out.find("cannot create") != std::string::npos)
         GTEST_SKIP() << "no GL context: " << r.out;
     EXPECT_EQ(r.code, 0) << r.out;
-    for (const char* line : {"osmesa: 4.5", "setup ", "draw ", "(4 samples per pixel)", "readback "})
+    for (const char* line :
+         {"osmesa: 4.5", "setup ", "draw ", "(4 samples per pixel)", "readback "})
         EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
-    EXPECT_NE(r.out.find("(40x30, raster, flat shading"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("(40x30, raster, shading flat, reflection phong, 4 samples per pixel)"),
+              std::string::npos)
+        << r.out;
     EXPECT_TRUE(std::filesystem::exists(out));
     std::filesystem::remove(out);
 }
