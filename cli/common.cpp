@@ -5,12 +5,14 @@
 
 #include "src/error.h"
 #include "src/files.h"
+#include "src/model_loader.h"
 #include "src/scene_loader.h"
 
 namespace shadediff::cli {
 
 Scene loadSceneArgument(const std::string& arg, const LoadOptions& options) {
     std::optional<std::string> path = resolveSceneArgument(arg);
+    if (!path && modelFormatOf(arg)) throw Error(ExitCode::BadInput, "cannot read model " + arg);
     if (!path) {
         std::string names;
         for (const BuiltinScene& s : builtinScenes()) names += (names.empty() ? "" : ", ") + s.name;

@@ -17,7 +17,8 @@ namespace shadediff::cli {
 // A registered subcommand and what runs it; the function returns the exit code.
 using Command = std::pair<CLI::App*, std::function<int()>>;
 
-// Loads a scene argument (a path, or the name of a built-in scene), printing
+// Loads a scene argument (a scene file, a model file loadScene builds a scene
+// for, or the name of a built-in scene), printing
 // its warnings to stderr, with `options` and the resource limits the
 // environment sets (withEnvironmentLimits). Throws Error(BadInput) when it is
 // neither.

@@ -1,10 +1,13 @@
 #include "cli/scene_commands.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include "src/error.h"
 #include "src/files.h"
+#include "src/model_loader.h"
 #include "src/scene_loader.h"
 
 namespace shadediff::cli {
@@ -83,6 +86,19 @@ int checkScene(const std::string& arg) {
     return 0;
 }
 
+// `scene from MODEL`: the scene a bare model gets, as JSON on stdout, the
+// model named by its absolute path so the text works from any folder.
+int sceneFrom(const std::string& model, bool recipe) {
+    if (!modelFormatOf(model))
+        throw Error(ExitCode::BadInput,
+                    "scene from: \"" + model + "\" is not a model file (" + kModelExtensions + ")");
+    const Scene scene = loadSceneArgument(model);
+    const std::string file =
+        isBuiltinPath(model) ? model : std::filesystem::absolute(model).lexically_normal().string();
+    std::fputs(modelSceneText(model, file, recipe ? nullptr : &scene).c_str(), stdout);
+    return std::fflush(stdout) == 0 ? 0 : 4;
+}
+
 }  // namespace
 
 std::vector<Command> registerSceneCommands(CLI::App& app) {
@@ -94,8 +110,20 @@ std::vector<Command> registerSceneCommands(CLI::App& app) {
                                          "Validate a scene; print its objects, "
                                          "triangles, lights and materials");
     auto scene = std::make_shared<std::string>();
-    check->add_option("SCENE", *scene, "Scene file or built-in scene name")->required();
+    check->add_option("SCENE", *scene, "Scene file, model file or built-in scene name")->required();
     out.emplace_back(check, [scene] { return checkScene(*scene); });
+
+    CLI::App* sceneCmd = app.add_subcommand("scene", "Scene files from other things");
+    sceneCmd->require_subcommand(1);
+    CLI::App* from = sceneCmd->add_subcommand(
+        "from", "Print the scene built for a model file (OBJ, PLY, STL, glTF, GLB) as JSON");
+    auto model = std::make_shared<std::string>();
+    auto recipe = std::make_shared<bool>(false);
+    from->add_option("MODEL", *model, "Model file")->required();
+    from->add_flag("--recipe", *recipe,
+                   "Write \"camera\": {\"frame\": \"all\"} and \"lights\": \"rig\" instead of "
+                   "the computed camera and lights");
+    out.emplace_back(sceneCmd, [model, recipe] { return sceneFrom(*model, *recipe); });
     return out;
 }
 

@@ -4,6 +4,8 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(OpenImageIO REQUIRED)
+# PLY, STL and glTF models (src/model_loader.cpp); Debian's libassimp-dev.
+find_package(assimp REQUIRED)
 find_package(CLI11 QUIET)  # header-only; Debian ships no config for 2.1
 
 # OIIO 2.4's exported target lists /usr/include/opencv4, which Debian does not

@@ -30,4 +30,4 @@ target_include_directories(shadediff_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR}
 target_link_libraries(shadediff_core
     PUBLIC glm::glm
     PRIVATE shadediff::warnings nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
-            OpenImageIO::OpenImageIO)
+            assimp::assimp OpenImageIO::OpenImageIO)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,8 +21,10 @@
 #include <valijson/validator.hpp>
 
 #include "src/files.h"
+#include "src/framing.h"
 #include "src/json_locations.h"
 #include "src/memory.h"
+#include "src/model_loader.h"
 #include "src/obj_loader.h"
 #include "src/primitives.h"
 
@@ -139,6 +142,13 @@ std::string describeSchemaError(const std::string& d, const std::string& pointer
                                 const json* value) {
     std::smatch m;
     std::string got = value ? describeJson(*value) : "";
+    // Keys that take one of two forms (a "oneOf" in the schema): valijson
+    // reports the first form's failure, which reads as if only it existed.
+    static const std::pair<const char*, const char*> forms[] = {
+        {"/lights", "\"rig\" or an array of lights"},
+        {"/camera/frame", "\"all\" or a non-empty array of object names"}};
+    for (const auto& [at, expected] : forms)
+        if (pointer == at) return std::string("expected ") + expected + ", got " + got;
     static const std::regex bound(
         "Expected number (greater|less) than( or equal to)? (-?[0-9.e+]+)");
     if (std::regex_search(d, m, bound)) {
@@ -198,17 +208,23 @@ struct Node {
     const json& j;
     std::string pointer;
     const JsonLocations& where;
+    // Set when the JSON is the scene built for a bare model file (loadScene
+    // of a model): messages then name that file, without line or JSON path.
+    const std::string* modelFile = nullptr;
 
     bool has(const char* key) const { return j.is_object() && j.contains(key); }
     Node operator[](const char* key) const {
-        return {j.at(key), jsonPointerAppend(pointer, key), where};
+        return {j.at(key), jsonPointerAppend(pointer, key), where, modelFile};
     }
     Node operator[](std::size_t i) const {
-        return {j.at(i), jsonPointerAppend(pointer, std::to_string(i)), where};
+        return {j.at(i), jsonPointerAppend(pointer, std::to_string(i)), where, modelFile};
     }
-    SourceLocation loc() const { return where.value(pointer); }
+    SourceLocation loc() const {
+        return modelFile ? SourceLocation{*modelFile, 0, 0} : where.value(pointer);
+    }
     // Errors name the JSON path, then what is wrong.
     [[noreturn]] void fail(const std::string& message) const {
+        if (modelFile) throwBadInput(loc(), message);
         throwBadInput(loc(), (pointer.empty() ? "the top level" : pointer) + ": " + message);
     }
 
@@ -247,10 +263,23 @@ bool parallel(glm::vec3 a, glm::vec3 b) {
     return glm::length(glm::cross(a, b)) <= 1e-6f * glm::length(a) * glm::length(b);
 }
 
+// The camera as the file gives it; with "frame", position, target, near and
+// far are left for frameScene to compute once the objects are built.
 Camera readCamera(const Node& n) {
     Camera c;
     if (!n.has("camera")) return c;
     Node cam = n["camera"];
+    if (cam.has("frame")) {
+        for (const char* key : {"position", "target", "near", "far"})
+            if (cam.has(key))
+                cam[key].fail(std::string("\"") + key +
+                              "\" cannot be given with \"frame\", which computes position, "
+                              "target, near and far");
+        c.up = cam.vec3("up", c.up);
+        if (glm::length(c.up) == 0.0f) cam["up"].fail("up is zero");
+        c.fovYDeg = cam.number("fov_y_deg", c.fovYDeg);
+        return c;
+    }
     c.position = cam.vec3("position", c.position);
     c.target = cam.vec3("target", c.target);
     c.up = cam.vec3("up", c.up);
@@ -511,11 +540,15 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess,
         case ObjectType::Mesh: {
             o.file = resolveRelative(scene.file, n.string("file", ""));
             if (!fileExists(o.file)) n["file"].fail("cannot read mesh " + o.file);
-            if (o.file ==
-                resolveRelative(scene.file, std::filesystem::path(scene.file).filename().string()))
+            if (!n.modelFile &&
+                o.file == resolveRelative(scene.file,
+                                          std::filesystem::path(scene.file).filename().string()))
                 n["file"].fail("the mesh file is this scene file itself");
-            ObjMesh obj = loadObj(o.file, [&](std::size_t triangles) {
-                checkTriangleBudget(n["file"], triangles, budget, kBytesPerObjTriangle);
+            if (!modelFormatOf(o.file))
+                n["file"].fail("mesh " + o.file + " is not a model file (" + kModelExtensions +
+                               ")");
+            Model obj = loadModel(o.file, [&](std::size_t elements) {
+                checkTriangleBudget(n["file"], elements, budget, kBytesPerObjTriangle);
             });
             for (std::string& w : obj.warnings) scene.warnings.push_back(std::move(w));
             if (obj.mesh.triangles.empty())
@@ -591,6 +624,118 @@ void loadTextures(Scene& scene) {
                                  "\" is textured: it samples the texel at (0, 0)"));
                 break;
             }
+    }
+}
+
+// `"camera": {"frame": "all" | [names]}` and `"lights": "rig"`
+// (docs/scene-format.md, "Framing and the light rig"), once the objects are
+// built: the camera framed to the bounding sphere of the named objects (all,
+// for "all"), the rig scaled to the same sphere (every object's when the
+// camera is not framed) and placed relative to the camera.
+void frameScene(Scene& scene, const Node& root) {
+    const bool frame = root.has("camera") && root["camera"].has("frame");
+    const bool rig = root.has("lights") && root["lights"].j.is_string();
+    if (!frame && !rig) return;
+    std::vector<const Mesh*> meshes;
+    if (frame && root["camera"]["frame"].j.is_array()) {
+        const Node names = root["camera"]["frame"];
+        for (std::size_t i = 0; i < names.j.size(); ++i) {
+            const std::string name = names.j[i].get<std::string>();
+            std::vector<std::string> known;
+            bool found = false;
+            for (const Object& o : scene.objects) {
+                if (o.name == name) {
+                    meshes.push_back(&o.mesh);
+                    found = true;
+                }
+                known.push_back(o.name);
+            }
+            if (!found)
+                names[i].fail("unknown object \"" + name + "\"" +
+                              (known.empty() ? std::string(" (the scene has none)")
+                                             : " (objects: " + quoteList(known) + ")"));
+        }
+    } else {
+        for (const Object& o : scene.objects) meshes.push_back(&o.mesh);
+    }
+    const BoundingSphere sphere = boundingSphere(meshes);
+    if (frame)
+        scene.camera = frameCamera(sphere, scene.camera.up, scene.camera.fovYDeg,
+                                   float(scene.image.width) / float(scene.image.height));
+    if (rig) scene.lights = lightRig(sphere, scene.camera);
+}
+
+// ---- writing scenes back (modelSceneText) -------------------------------------
+
+using ordered_json = nlohmann::ordered_json;
+
+// The shortest decimal that reads back as the same float (the loader reads
+// a double and converts it), else the float's exact double value.
+ordered_json number(float v) {
+    char buf[32];
+    const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    if (ec == std::errc()) {
+        const double shortest = std::strtod(std::string(buf, end).c_str(), nullptr);
+        if (float(shortest) == v) return shortest;
+    }
+    return double(v);
+}
+
+ordered_json vec(glm::vec3 v) { return {number(v.x), number(v.y), number(v.z)}; }
+
+ordered_json cameraJson(const Camera& c) {
+    return {{"position", vec(c.position)},    {"target", vec(c.target)}, {"up", vec(c.up)},
+            {"fov_y_deg", number(c.fovYDeg)}, {"near", number(c.near)},  {"far", number(c.far)}};
+}
+
+ordered_json lightJson(const Light& l) {
+    ordered_json j;
+    j["type"] = l.type == LightType::Point         ? "point"
+                : l.type == LightType::Directional ? "directional"
+                                                   : "spot";
+    if (l.type != LightType::Directional) j["position"] = vec(l.position);
+    if (l.type != LightType::Point) j["direction"] = vec(l.direction);
+    j["diffuse"] = vec(l.diffuse);
+    j["specular"] = vec(l.specular);
+    if (l.type != LightType::Directional && l.attenuation != glm::vec3(0.0f, 0.0f, 1.0f))
+        j["attenuation"] = vec(l.attenuation);
+    if (l.type == LightType::Spot) {
+        j["cutoff_deg"] = number(l.cutoffDeg);
+        if (l.falloff == SpotFalloff::Smoothstep) j["inner_deg"] = number(l.innerDeg);
+        if (l.falloff == SpotFalloff::Exponent) j["exponent"] = number(l.exponent);
+    }
+    return j;
+}
+
+// `j` indented by two spaces a level, as dump(2) does, except that arrays of
+// numbers and strings stay on one line ("position": [0, 1, 2]).
+void writeJson(const ordered_json& j, int indent, std::string& out) {
+    const std::string pad(std::size_t(indent) + 2, ' ');
+    if (j.is_object() && !j.empty()) {
+        out += "{\n";
+        std::size_t i = 0;
+        for (const auto& [key, value] : j.items()) {
+            out += pad + ordered_json(key).dump() + ": ";
+            writeJson(value, indent + 2, out);
+            out += ++i < j.size() ? ",\n" : "\n";
+        }
+        out += std::string(std::size_t(indent), ' ') + "}";
+    } else if (j.is_array() && std::any_of(j.begin(), j.end(), [](const ordered_json& e) {
+                   return e.is_structured();
+               })) {
+        out += "[\n";
+        for (std::size_t i = 0; i < j.size(); ++i) {
+            out += pad;
+            writeJson(j[i], indent + 2, out);
+            out += i + 1 < j.size() ? ",\n" : "\n";
+        }
+        out += std::string(std::size_t(indent), ' ') + "]";
+    } else if (j.is_array()) {
+        out += "[";
+        for (std::size_t i = 0; i < j.size(); ++i) out += (i ? ", " : "") + j[i].dump();
+        out += "]";
+    } else {
+        out += j.dump();
     }
 }
 
@@ -671,12 +816,12 @@ LoadOptions withEnvironmentLimits(LoadOptions base) {
     return base;
 }
 
-Scene loadScene(const std::string& path, const LoadOptions& options) {
-    return loadSceneFromText(path, readFile(path), options);
-}
+namespace {
 
-Scene loadSceneFromText(const std::string& path, const std::string& text,
-                        const LoadOptions& options) {
+// The JSON scene `text`; `modelFile` is set when it is the scene built for
+// that bare model file (Node::modelFile).
+Scene loadSceneJson(const std::string& path, const std::string& text, const LoadOptions& options,
+                    const std::string* modelFile) {
     if (!(options.tessellation > 0.0) || !std::isfinite(options.tessellation))
         throw Error(ExitCode::Usage, "the tessellation factor must be a positive number, got " +
                                          std::to_string(options.tessellation));
@@ -712,7 +857,7 @@ Scene loadSceneFromText(const std::string& path, const std::string& text,
             throwSchemaError(results, doc, where);
     }
 
-    Node root{doc, "", where};
+    Node root{doc, "", where, modelFile};
     Scene scene;
     scene.file = path;
     scene.name = root.string(
@@ -744,7 +889,7 @@ Scene loadSceneFromText(const std::string& path, const std::string& text,
                              " bytes a pixel, either renderer), " + memoryLimitText(budget));
     scene.camera = readCamera(root);
     scene.ambient = root.vec3("ambient", scene.ambient);
-    if (root.has("lights")) {
+    if (root.has("lights") && root["lights"].j.is_array()) {
         Node lights = root["lights"];
         for (std::size_t i = 0; i < lights.j.size(); ++i)
             scene.lights.push_back(readLight(lights[i]));
@@ -757,7 +902,7 @@ Scene loadSceneFromText(const std::string& path, const std::string& text,
     if (root.has("materials")) {
         Node materials = root["materials"];
         for (const auto& [name, value] : materials.j.items()) {
-            Node m{value, jsonPointerAppend(materials.pointer, name), where};
+            Node m{value, jsonPointerAppend(materials.pointer, name), where, modelFile};
             Material mat = readMaterial(name, m, path);
             if (name == "default")
                 scene.materials[0] = std::move(mat);
@@ -790,8 +935,53 @@ Scene loadSceneFromText(const std::string& path, const std::string& text,
         scene.objects.push_back(readObject(scene, objects[i], i, options.tessellation, budget));
     if (scene.objects.empty())
         scene.warnings.push_back(formatDiagnostic(objects.loc(), "the scene has no objects"));
+    frameScene(scene, root);
     loadTextures(scene);
     return scene;
+}
+
+}  // namespace
+
+Scene loadScene(const std::string& path, const LoadOptions& options) {
+    if (modelFormatOf(path)) {
+        const std::string name = std::filesystem::path(path).filename().string();
+        return loadSceneJson(path, modelSceneText(path, name), options, &path);
+    }
+    return loadSceneFromText(path, readFile(path), options);
+}
+
+Scene loadSceneFromText(const std::string& path, const std::string& text,
+                        const LoadOptions& options) {
+    return loadSceneJson(path, text, options, nullptr);
+}
+
+std::string modelSceneText(const std::string& modelPath, const std::string& file,
+                           const Scene* resolved) {
+    const std::string name =
+        std::filesystem::path(isBuiltinPath(modelPath) ? modelPath.substr(8) : modelPath)
+            .stem()
+            .string();
+    const std::optional<ModelFormat> format = modelFormatOf(modelPath);
+    ordered_json doc;
+    doc["version"] = 1;
+    doc["name"] = name;
+    doc["description"] = std::filesystem::path(file).filename().string() + " (" +
+                         (format ? toString(*format) : "model") +
+                         "): a three-quarter view framed to its bounds, the default light rig";
+    const ImageSettings image;
+    doc["image"] = {{"width", image.width}, {"height", image.height}};
+    if (resolved) {
+        doc["camera"] = cameraJson(resolved->camera);
+        doc["lights"] = ordered_json::array();
+        for (const Light& l : resolved->lights) doc["lights"].push_back(lightJson(l));
+    } else {
+        doc["camera"] = {{"frame", "all"}};
+        doc["lights"] = "rig";
+    }
+    doc["objects"] = ordered_json::array({{{"type", "mesh"}, {"name", name}, {"file", file}}});
+    std::string text;
+    writeJson(doc, 0, text);
+    return text + "\n";
 }
 
 }  // namespace shadediff

@@ -61,13 +61,26 @@ LoadOptions withEnvironmentLimits(LoadOptions base = {});
 
 // `path`: a disk path or a "builtin:" path (files.h). Throws Error(BadInput)
 // with file, line and column of the first problem; warnings go to
-// Scene::warnings.
+// Scene::warnings. A model file (an extension modelFormatOf knows: .obj,
+// .ply, .stl, .gltf, .glb) loads as the scene modelSceneText(path, its file
+// name) describes, with Scene::file the model; its errors name the model.
 Scene loadScene(const std::string& path, const LoadOptions& options = {});
 
 // The same from text already in memory; `path` names it in messages and
 // anchors relative paths.
 Scene loadSceneFromText(const std::string& path, const std::string& text,
                         const LoadOptions& options = {});
+
+// The scene file (JSON) shadediff builds for a bare model at `modelPath`
+// (docs/scene-format.md, "Model files as scenes"): the model as its one mesh
+// object (named after the file's stem) with its own materials, the default
+// image, `"camera": {"frame": "all"}` and `"lights": "rig"`. `file` is the
+// model's path as the scene names it (relative to where the text will be
+// read, or absolute). With `resolved` (that scene, loaded), the camera and
+// the lights are written as numbers instead, which load back to the same
+// floats: shadediff scene from MODEL.
+std::string modelSceneText(const std::string& modelPath, const std::string& file,
+                           const Scene* resolved = nullptr);
 
 // `count` scaled by the tessellation knob: round(count * factor), at least `minimum`.
 int scaledTessellation(int count, double factor, int minimum);
