@@ -51,9 +51,10 @@ Camera frameCamera(const BoundingSphere& sphere, glm::vec3 up, float fovYDeg, fl
 // eye, r: the camera's right, u: its up):
 // - key: a point light 45 degrees to the left of the eye and 35 degrees up,
 //   Id = Is = 7 R^2 with the default inverse-square attenuation, so that
-//   where it reaches the model (about 3R) Id a is about 0.75: the default
-//   material's (kd 0.8, ks 0.5) diffuse peaks near 0.6 and its Blinn-Phong
-//   highlight, on the visible side of the model, near 0.95, below white;
+//   where it reaches the model (about 3R) Id a is about 0.75. On a sphere
+//   with the default material (kd 0.8, ks 0.5, ns 32) its Blinn-Phong
+//   highlight, on the visible side, adds 0.35 and the brightest pixel is
+//   0.86, below white, at any scale (tests/framing_test.cpp);
 // - fill: a directional light from 60 degrees to the right, 10 degrees below
 //   the eye's height, Id = 0.25, Is = 0 (no second highlight);
 // - rim: a spot light behind the model and 45 degrees up, aimed at c, cutoff
