@@ -19,6 +19,13 @@ add_executable(scaling_bench scaling_bench.cpp)
 target_link_libraries(scaling_bench PRIVATE shadediff::core shadediff::raster shadediff::raytrace
                       shadediff::report shadediff::warnings)
 
-foreach(bench raytrace_bench raster_bench compare_bench scaling_bench)
+# Model loading: loadModel against tinyobjloader alone (linked directly).
+add_executable(model_bench model_bench.cpp)
+target_link_libraries(model_bench PRIVATE shadediff::core tinyobjloader::tinyobjloader
+                      shadediff::warnings)
+target_compile_definitions(model_bench PRIVATE
+    SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
+
+foreach(bench raytrace_bench raster_bench compare_bench scaling_bench model_bench)
     shadediff_export_folder(${bench} bench)
 endforeach()

@@ -7,9 +7,10 @@
 # - Every other build with tests: fuzz_NAME_replay, the same code with
 #   replay_main.cpp, and a ctest test fuzz.NAME that feeds it the seeds and
 #   the regressions (with gcc, and under ASan + UBSan in build-asan).
-set(fuzz_targets scene obj image)
+set(fuzz_targets scene obj model image)
 set(fuzz_scene_libraries shadediff::core)
 set(fuzz_obj_libraries shadediff::core)
+set(fuzz_model_libraries shadediff::core)
 set(fuzz_image_libraries shadediff::compare)
 
 foreach(name ${fuzz_targets})

@@ -12,7 +12,6 @@
 
 #include <assimp/MemoryIOWrapper.h>
 #include <assimp/material.h>
-#include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <assimp/IOSystem.hpp>
 #include <assimp/Importer.hpp>
@@ -172,15 +171,20 @@ private:
         triangles.reserve(m.mNumFaces);
         for (unsigned f = 0; f < m.mNumFaces; ++f) {
             const aiFace& face = m.mFaces[f];
-            if (face.mNumIndices != 3) {
+            if (face.mNumIndices < 3 || !face.mIndices) {
                 ++skippedFaces_;
                 continue;
             }
-            glm::uvec3 t(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
-            for (int k = 0; k < 3; ++k)
-                if (t[k] >= n) internal("a face index out of range");
-            if (mirrored) std::swap(t[1], t[2]);
-            triangles.push_back(t);
+            for (unsigned k = 0; k < face.mNumIndices; ++k)
+                if (face.mIndices[k] >= n) internal("a face index out of range");
+            // Polygons (PLY) as fans from their first corner: exact for the
+            // convex ones exporters write. Not assimp's Triangulate step: it
+            // aborts on an assertion for faces without indices (fuzz_model).
+            for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
+                glm::uvec3 t(face.mIndices[0], face.mIndices[k], face.mIndices[k + 1]);
+                if (mirrored) std::swap(t[1], t[2]);
+                triangles.push_back(t);
+            }
         }
 
         // Weld equal positions, then sum area-weighted face normals per weld.
@@ -346,9 +350,7 @@ Model loadWithAssimp(const std::string& path, ModelFormat format,
     importer.SetIOHandler(new ScannedFiles(scan.files));  // the importer owns it
     const aiScene* scene = nullptr;
     try {
-        scene = importer.ReadFile(path, 0);
-        // Triangulated after the scan passed: assimp's ear clipping on checked indices.
-        if (scene) scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
+        scene = importer.ReadFile(path, 0);  // no post-processing: MeshBuilder does it
     } catch (const std::exception& e) {
         throwBadInput(SourceLocation{path, 0, 0}, std::string("assimp: ") + e.what());
     }

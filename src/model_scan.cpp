@@ -110,9 +110,21 @@ void scanBinaryStl(const std::string& path, const std::string& bytes, ModelScan&
     out.vertices = 3 * std::size_t(facets);
 }
 
+template <typename T>
+void appendLittle(std::string& out, T v) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof b);  // x86 and ARM: little-endian already
+    out.append(b, sizeof b);
+}
+
 // ASCII STL: "solid NAME", then facets of "facet normal nx ny nz", "outer
 // loop", three "vertex x y z" lines, "endloop", "endfacet"; "endsolid NAME".
-void scanAsciiStl(const std::string& path, const std::string& bytes, ModelScan& out) {
+// Returns the same facets as binary STL: assimp's ASCII parser leaks its
+// mesh when it throws (found by fuzz_model: a facet without "normal"), so it
+// is given the binary form, which the scan has already checked.
+std::string scanAsciiStl(const std::string& path, const std::string& bytes, ModelScan& out) {
+    static_assert(sizeof(float) == 4);
+    std::string records;
     int line = 0;
     std::size_t facets = 0;
     int verticesInFacet = -1;  // -1: outside a facet
@@ -161,6 +173,7 @@ void scanAsciiStl(const std::string& path, const std::string& bytes, ModelScan& 
             verticesInFacet = 0;
             facetLine = line;
             ++facets;
+            for (int k = 0; k < 3; ++k) appendLittle(records, 0.0f);  // the normal: not used
             double n[3];
             if (tokens.size() > 1 && tokens[1] == "normal") reals(2, "the facet normal", n);
         } else if (keyword == "vertex") {
@@ -169,12 +182,19 @@ void scanAsciiStl(const std::string& path, const std::string& bytes, ModelScan& 
             if (!reals(1, "a vertex", v))
                 fail("facet " + std::to_string(facets - 1) + ": vertex position " +
                      scan::formatVector(v[0], v[1], v[2]) + " is not finite");
+            for (double x : v)
+                if (!std::isfinite(float(x)))
+                    fail("facet " + std::to_string(facets - 1) + ": vertex position " +
+                         scan::formatVector(v[0], v[1], v[2]) + " is beyond float range");
+            if (verticesInFacet < 3)
+                for (double x : v) appendLittle(records, float(x));
             ++verticesInFacet;
         } else if (keyword == "endfacet") {
             if (verticesInFacet != 3)
                 fail("facet " + std::to_string(facets - 1) + " has " +
                      std::to_string(std::max(verticesInFacet, 0)) +
                      " vertices (STL facets are triangles)");
+            appendLittle(records, std::uint16_t(0));
             verticesInFacet = -1;
         }
         // solid, outer loop, endloop, endsolid: nothing to check.
@@ -185,6 +205,11 @@ void scanAsciiStl(const std::string& path, const std::string& bytes, ModelScan& 
     }
     out.triangles = facets;
     out.vertices = 3 * facets;
+    if (facets > 0xFFFFFFFFu) fail("more than 2^32 facets");
+    std::string binary = "shadediff: from ASCII STL";
+    binary.resize(80, ' ');
+    appendLittle(binary, std::uint32_t(facets));
+    return binary + records;
 }
 
 }  // namespace
@@ -198,7 +223,7 @@ ModelScan scanStl(const std::string& path, std::string bytes) {
         std::size_t start = 0;
         while (start < bytes.size() && (isSpace(bytes[start]) || bytes[start] == '\n')) ++start;
         if (bytes.compare(start, 5, "solid") == 0) {
-            scanAsciiStl(path, bytes, out);
+            bytes = scanAsciiStl(path, bytes, out);
         } else if (bytes.size() >= 84) {
             const std::uint64_t facets = littleEndian32(bytes.data() + 80);
             throwBadInput(SourceLocation{path, 0, 0},

@@ -329,14 +329,18 @@ void walkBody(const std::string& path, const Header& h, Reader& r, ModelScan& ou
             if (isVertex) {
                 const double x = scalars[position[0]], y = scalars[position[1]],
                              z = scalars[position[2]];
-                if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-                    throwBadInput(
-                        SourceLocation{path, r.line(), 0},
-                        which + ": position " + scan::formatVector(x, y, z) + " is not finite");
+                // assimp stores floats: a double beyond float range is infinite.
+                const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+                if (!std::isfinite(float(x)) || !std::isfinite(float(y)) ||
+                    !std::isfinite(float(z)))
+                    throwBadInput(SourceLocation{path, r.line(), 0},
+                                  which + ": position " + scan::formatVector(x, y, z) +
+                                      (finite ? " is beyond float range" : " is not finite"));
                 if (normal[0] >= 0 && normal[1] >= 0 && normal[2] >= 0) {
                     const double nx = scalars[normal[0]], ny = scalars[normal[1]],
                                  nz = scalars[normal[2]];
-                    if (!std::isfinite(nx) || !std::isfinite(ny) || !std::isfinite(nz))
+                    if (!std::isfinite(float(nx)) || !std::isfinite(float(ny)) ||
+                        !std::isfinite(float(nz)))
                         throwBadInput(SourceLocation{path, r.line(), 0},
                                       which + ": normal " + scan::formatVector(nx, ny, nz) +
                                           " is not finite");
