@@ -49,6 +49,24 @@ std::size_t sizeOf(Type t) {
     return 1;
 }
 
+// The largest value of an integer type (list lengths).
+double maxOf(Type t) {
+    switch (t) {
+        case Type::Int8:
+            return 127.0;
+        case Type::UInt8:
+            return 255.0;
+        case Type::Int16:
+            return 32767.0;
+        case Type::UInt16:
+            return 65535.0;
+        case Type::Int32:
+            return 2147483647.0;
+        default:
+            return 4294967295.0;
+    }
+}
+
 struct Property {
     std::string name;
     bool list = false;
@@ -303,10 +321,13 @@ void walkBody(const std::string& path, const Header& h, Reader& r, ModelScan& ou
                 }
                 double length = 0.0;
                 if (!r.read(p.count, length)) truncated();
-                if (!(length >= 0.0) || length != std::floor(length))
+                // ASCII reads any number: the length must also fit its type
+                // (binary lengths do by construction).
+                if (!(length >= 0.0) || length != std::floor(length) || length > maxOf(p.count))
                     throwBadInput(SourceLocation{path, r.line(), 0},
                                   which + ": list \"" + p.name + "\" has length " +
-                                      scan::formatNumber(length) + " (a count >= 0 expected)");
+                                      scan::formatNumber(length) + " (a count from 0 to " +
+                                      scan::formatNumber(maxOf(p.count)) + " expected)");
                 const bool indices =
                     isFace && (p.name == "vertex_indices" || p.name == "vertex_index");
                 const std::uint64_t n = std::uint64_t(length);

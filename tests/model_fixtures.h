@@ -184,6 +184,7 @@ struct GltfOptions {
                            R"("roughnessFactor": 0.5}})";  // empty: no material
     std::vector<int> indices;  // replaces the box's 36 indices when not empty
     float poison = 0.0f;       // added to corner 3's x (NaN makes a bad file)
+    std::string extra;         // more top-level members, each followed by ", "
 };
 
 // The box's buffer: 36 uint16 indices (padded to 4), 8 float positions,
@@ -225,6 +226,7 @@ inline std::string gltfJson(const Box& box, const GltfOptions& o, const std::str
     s += R"("meshes": [{"name": "box", "primitives": [{"attributes": )" + attributes +
          R"(, "indices": 0)" + (o.material.empty() ? "" : R"(, "material": 0)") + "}]}], ";
     if (!o.material.empty()) s += R"("materials": [)" + o.material + "], ";
+    s += o.extra;
     s += R"("buffers": [{"byteLength": )" + std::to_string(bufferLength) +
          (uri.empty() ? "" : R"(, "uri": ")" + uri + "\"") + "}], ";
     s += R"("bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": )" +

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "src/error.h"
+#include "src/frame.h"
 #include "src/scene_loader.h"
 #include "tests/model_fixtures.h"
 #include "tests/shell.h"
@@ -155,6 +156,33 @@ TEST(ModelLoader, GltfMaterialsComeWithTheFile) {
     for (std::uint32_t m : plain.mesh.materials) EXPECT_EQ(m, kNoMaterial);
     // PLY and STL bring none.
     EXPECT_TRUE(loadModel(dir.write("b.stl", fixtures::stlBinary())).materials.empty());
+}
+
+// A base colour texture in a file beside the model becomes map_kd; one
+// that is missing is a warning, and the material is used without it.
+TEST(ModelLoader, GltfTexturesFromFilesBesideTheModel) {
+    TempDir dir;
+    const std::uint8_t texel[4] = {255, 0, 0, 255};
+    writeImage8(dir.path("red.png"), 1, 1, 4, texel);
+    GltfOptions o;
+    o.material = R"({"name": "red", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0},)"
+                 R"( "metallicFactor": 0}})";
+    o.extra = R"("images": [{"uri": "red.png"}], "textures": [{"source": 0}], )";
+    const std::string path = dir.write("textured.gltf", fixtures::gltfEmbedded(Box{}, o));
+    const Model model = loadModel(path);
+    ASSERT_EQ(model.materials.size(), 1u);
+    EXPECT_EQ(model.materials[0].mapKd, dir.path("red.png"));
+    const Scene scene = loadScene(path);
+    ASSERT_EQ(scene.textures.size(), 1u);
+    EXPECT_EQ(scene.materials[1].texture, 0);
+
+    o.extra = R"("images": [{"uri": "gone.png"}], "textures": [{"source": 0}], )";
+    const Model missing = loadModel(dir.write("missing.gltf", fixtures::gltfEmbedded(Box{}, o)));
+    EXPECT_TRUE(missing.materials[0].mapKd.empty());
+    ASSERT_EQ(missing.warnings.size(), 1u);
+    EXPECT_NE(missing.warnings[0].find("cannot read texture " + dir.path("gone.png")),
+              std::string::npos)
+        << missing.warnings[0];
 }
 
 TEST(ModelLoader, GltfNodesPlaceAndInstanceTheMesh) {
