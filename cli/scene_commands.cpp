@@ -1,8 +1,13 @@
 #include "cli/scene_commands.h"
 
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "src/files.h"
 #include "src/scene_loader.h"
@@ -16,6 +21,30 @@ std::string fmt(glm::vec3 v) {
     return buf;
 }
 
+// The terminal's width on stdout, or 100 columns when it is not a terminal.
+int outputColumns() {
+    winsize w{};
+    if (isatty(STDOUT_FILENO) && ioctl(STDOUT_FILENO, TIOCGWINSZ, &w) == 0 && w.ws_col >= 40)
+        return w.ws_col;
+    return 100;
+}
+
+// `text` broken at spaces into lines of at most `columns`, every line after
+// the first indented by `indent` (a word longer than a line stands alone).
+std::string wrap(const std::string& text, std::size_t indent, std::size_t columns) {
+    std::string out, line;
+    std::istringstream words(text);
+    const std::size_t room = columns > indent + 20 ? columns - indent : 20;
+    for (std::string word; words >> word;) {
+        if (!line.empty() && line.size() + 1 + word.size() > room) {
+            out += line + "\n" + std::string(indent, ' ');
+            line.clear();
+        }
+        line += (line.empty() ? "" : " ") + word;
+    }
+    return out + line;
+}
+
 int listScenes() {
     std::size_t width = 0;
     std::vector<std::pair<std::string, std::string>> rows;
@@ -24,8 +53,10 @@ int listScenes() {
         rows.emplace_back(s.name, scene.description);
         width = std::max(width, s.name.size());
     }
+    const std::size_t columns = std::size_t(outputColumns());
     for (const auto& [name, description] : rows)
-        std::printf("%-*s  %s\n", int(width), name.c_str(), description.c_str());
+        std::printf("%-*s  %s\n", int(width), name.c_str(),
+                    wrap(description, width + 2, columns).c_str());
     return 0;
 }
 

@@ -1,5 +1,6 @@
 #include "cli/stability_command.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -20,6 +21,10 @@ struct StabilityArgs {
     raster::Backend backend = raster::Backend::OSMesa;
 };
 
+// Relative error below which float output cannot differ visibly: a quarter
+// of an 8-bit step (1/255) at full intensity.
+constexpr double kFloatEnough = 1e-3;
+
 bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 int stability(const StabilityArgs& a) {
@@ -38,8 +43,11 @@ int stability(const StabilityArgs& a) {
         glslNote = e.what();  // the C++ columns still stand; the table says why GLSL is missing
     }
     nlohmann::json rows = nlohmann::json::array();
-    std::printf("%-36s %12s %12s %8s  %s\n", "case", "float/double", "GLSL/double", "NaN/Inf",
-                "documented behaviour");
+    int width = 4;
+    for (const shading::ModelCase& c : cases) width = std::max(width, int(c.name.size()));
+    std::printf("%-*s %12s %12s %8s  %s\n", width, "case", "float/double", "GLSL/double",
+                "NaN/Inf", "documented behaviour");
+    std::string floatLimit;
     int findings = 0;
     for (std::size_t i = 0; i < cases.size(); ++i) {
         const shading::ModelCase& c = cases[i];
@@ -57,8 +65,11 @@ int stability(const StabilityArgs& a) {
         char fcol[32], gcol[32];
         std::snprintf(fcol, sizeof fcol, "%.3g", ef);
         std::snprintf(gcol, sizeof gcol, haveGlsl ? "%.3g%s" : "n/a", eg, finding ? " *" : "");
-        std::printf("%-36s %12s %12s %8s  %s\n", c.name.c_str(), fcol, gcol,
+        std::printf("%-*s %12s %12s %8s  %s\n", width, c.name.c_str(), fcol, gcol,
                     nonFinite ? "YES" : "no", c.behaviour.c_str());
+        // The specular exponent rows say where float stops being enough.
+        if (c.name.rfind("ns = ", 0) == 0 && ef > kFloatEnough && floatLimit.empty())
+            floatLimit = c.name + " (float/double " + fcol + ")";
         rows.push_back({{"case", c.name},
                         {"behaviour", c.behaviour},
                         {"double", {d.x, d.y, d.z}},
@@ -71,6 +82,14 @@ int stability(const StabilityArgs& a) {
                         {"glsl_beyond_float_rounding", finding}});
     }
     std::printf("\nerrors: max over RGB of |x - double| / max(|double|, 1e-6)\n");
+    std::printf("float is enough while its error stays under %g (a quarter of an 8-bit step at "
+                "full intensity): %s\n",
+                kFloatEnough,
+                floatLimit.empty()
+                    ? "in every specular-exponent case above"
+                    : ("it is not from " + floatLimit +
+                       " on: distrust a rasterizer's highlights at such exponents")
+                          .c_str());
     if (findings)
         std::printf(
             "* %d case(s) where the GLSL implementation differs from double by more than "

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "tests/shell.h"
 
@@ -24,8 +25,18 @@ TEST(Cli, ScenesListsEveryBuiltinSceneWithItsDescription) {
     for (const char* name :
          {"sphere-point", "gouraud-highlight", "spot-plane", "teapot", "cornell-box"})
         EXPECT_NE(r.out.find(name), std::string::npos) << name;
-    EXPECT_NE(r.out.find("Gouraud shading evaluates the model only at the four corners"),
-              std::string::npos);
+    // Not a terminal: lines wrapped to 100 columns, continuation lines
+    // indented; joined again, the descriptions read whole.
+    std::istringstream lines(r.out);
+    std::string joined;
+    for (std::string line; std::getline(lines, line);) {
+        EXPECT_LE(line.size(), 100u) << line;
+        const std::size_t text = line.find_first_not_of(' ');
+        joined += (text > 0 ? " " + line.substr(text) : "\n" + line);
+    }
+    EXPECT_NE(joined.find("Gouraud shading evaluates the model only at the four corners"),
+              std::string::npos)
+        << joined;
 }
 
 TEST(Cli, CheckPrintsTheSummary) {
@@ -178,6 +189,22 @@ TEST(CliStability, PrintsTheTableAndWritesJson) {
                             "spot inner = outer", "zero-length N", "porcelain / light 2"})
         EXPECT_NE(r.out.find(row), std::string::npos) << row;
     EXPECT_EQ(r.out.find(" YES "), std::string::npos) << "a NaN or Inf in the table\n" << r.out;
+    // Long case names ("porcelain / light 2: grazing, N.L = 1e-8") keep the
+    // columns aligned: every row's float column ends where the header's does.
+    std::istringstream lines(r.out);
+    std::string line, header;
+    std::getline(lines, header);
+    const std::size_t end = header.find("float/double") + std::string("float/double").size();
+    int rows = 0;
+    while (std::getline(lines, line) && !line.empty()) {
+        ++rows;
+        ASSERT_GT(line.size(), end) << line;
+        EXPECT_NE(line[end - 1], ' ') << line;
+        EXPECT_EQ(line[end], ' ') << line;
+    }
+    EXPECT_GT(rows, 30);
+    // The line that says where float stops being enough (ns = 1e6: 2.2e-2).
+    EXPECT_NE(r.out.find("it is not from ns = 1e+06"), std::string::npos) << r.out;
     EXPECT_TRUE(std::filesystem::exists(json));
     std::filesystem::remove(json);
 }

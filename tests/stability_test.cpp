@@ -41,6 +41,34 @@ TEST(Stability, EveryCaseIsFiniteAndBehavesAsDocumented) {
     }
 }
 
+// Each specular-exponent row's words describe that row: where the lobe is
+// 0.5 by construction the double result is ks Is 0.5 (ks 0.4, Is 1,
+// directional light, no diffuse, no ambient); where the lobe is too wide to
+// fall to 0.5 above the horizon it stays above it.
+TEST(Stability, SpecularExponentRowsSayWhatTheyShow) {
+    int rows = 0;
+    for (const ModelCase& c : extremeCases()) {
+        if (c.name.rfind("ns = ", 0) != 0) continue;
+        if (c.material.ns == 0) {
+            // S = 1: ka Ia (0.2 x 0.05) + kd Id N.L (0.6 cos 40 deg) + ks Is (0.4).
+            const double expected = 0.2 * 0.05 + 0.6 * std::cos(40 * M_PI / 180) + 0.4;
+            EXPECT_NEAR(evaluateDouble(c).x, expected, 1e-12) << c.behaviour;
+            continue;
+        }
+        if (c.material.ns >= 1e16) continue;
+        ++rows;
+        const double v = evaluateDouble(c).x;
+        if (c.behaviour.find("0.5 by construction") != std::string::npos)
+            EXPECT_NEAR(v, 0.4 * 0.5, 1e-9) << c.name;
+        else if (c.behaviour.find("never falls to 0.5") != std::string::npos)
+            EXPECT_GT(v, 0.4 * 0.5) << c.name;
+        else
+            ADD_FAILURE() << c.name << ": " << c.behaviour;
+        EXPECT_EQ(c.behaviour.find("ns < 0.3"), std::string::npos) << c.name;
+    }
+    EXPECT_EQ(rows, 5);  // 1e-6, 1, 128, 1e4, 1e6
+}
+
 TEST(Stability, GlslAgreesInBehaviourAndStaysFinite) {
     const std::vector<ModelCase> cases = extremeCases();
     std::vector<glm::vec3> glsl;

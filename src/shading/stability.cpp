@@ -79,15 +79,21 @@ std::vector<ModelCase> extremeCases() {
     };
     // The specular exponent. Light 40 deg off N, viewer placed so that the
     // Blinn lobe N.H^ns is 0.5 in double: theta_h = acos(0.5^(1/ns)).
-    add(directionalAt(40), "ns = 0", "S = 1 wherever N.L > 0 (0^0 taken as 1)", E::Positive, 1e-6);
+    {
+        // (This case once kept the default ns = 32 under its name "ns = 0".)
+        ModelCase c = directionalAt(40);
+        c.material.ns = 0.0;
+        add(c, "ns = 0", "S = 1 wherever N.L > 0 (0^0 taken as 1)", E::Positive, 1e-6);
+    }
     for (double ns : {1e-6, 1.0, 128.0, 1e4, 1e6, 1e30}) {
         ModelCase c;
         c.material.ns = ns;
         c.material.kd = glm::dvec3(0.0);
         c.ambient = glm::dvec3(0.0);
-        // (Clamped to 1.2 rad so that L stays above the horizon: for ns < ~0.3
-        // a lobe of 0.5 needs more than a right angle; there S is close to 1.)
-        const double halfAngle = std::min(std::acos(std::pow(0.5, 1.0 / ns)), 1.2);
+        // (Clamped to 1.2 rad so that L stays above the horizon: for ns below
+        // about 0.68 a lobe of 0.5 needs L beyond it; there S stays above 0.5.)
+        const double lobeAngle = std::acos(std::pow(0.5, 1.0 / ns));
+        const double halfAngle = std::min(lobeAngle, 1.2);
         // L and V symmetric about the half vector, which is tilted by halfAngle.
         const double lAngle = halfAngle + 0.3, vAngle = halfAngle - 0.3;
         c.light.type = SD_LIGHT_DIRECTIONAL;
@@ -100,12 +106,13 @@ std::vector<ModelCase> extremeCases() {
         // (bound: 8x that). Past ns ~ 1e16 even double rounds 0.5^(1/ns) to 1:
         // the lobe is narrower than any precision resolves, H = N here, S = 1.
         const double bound = std::max(1e-5, ns < 1e16 ? ns * 6e-8 * 8.0 : 0.0);
-        add(c, name,
-            ns >= 1e16
-                ? "a lobe narrower than double resolves: S = 1 exactly on the mirror "
-                  "direction, finite"
-                : "Blinn lobe 0.5 by construction (ns < 0.3: as near as the geometry allows)",
-            E::Positive, bound);
+        const char* behaviour =
+            ns >= 1e16        ? "a lobe narrower than double resolves: S = 1 exactly on the mirror "
+                                "direction, finite"
+            : lobeAngle > 1.2 ? "a lobe this wide never falls to 0.5 above the horizon: S > 0.5"
+            : ns > 1e3        ? "Blinn lobe 0.5 by construction; float's error grows as ns x 6e-8"
+                              : "Blinn lobe 0.5 by construction";
+        add(c, name, behaviour, E::Positive, bound);
     }
     // N.L at and around 0 (ambient 0, so the light term alone is seen).
     for (auto [cosine, name, expect] :
