@@ -104,7 +104,8 @@ int checkScene(const std::string& arg) {
         const Object& o = s.objects[i];
         std::printf("  [%zu] %-8s %-16s %8zu triangles %7zu vertices", i, toString(o.type),
                     o.name.c_str(), o.mesh.triangles.size(), o.mesh.positions.size());
-        if (o.sphere) std::printf(", analytic r %g", o.sphere->radius);
+        if (o.exact && o.exact->kind == ExactKind::Sphere)
+            std::printf(", analytic r %g", o.exact->radius);
         if (!o.file.empty()) std::printf(", %s", o.file.c_str());
         std::printf("\n");
     }

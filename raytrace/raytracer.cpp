@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <string>
 
@@ -17,6 +18,7 @@
 
 #include <glm/gtc/constants.hpp>
 
+#include "raytrace/exact_geometry.h"
 #include "src/camera.h"
 #include "src/error.h"
 #include "src/shading/model.h"
@@ -41,7 +43,10 @@ void setFlushToZero() {
 // Owns the Embree device and scene; turns Embree errors into Error.
 class EmbreeScene {
 public:
-    EmbreeScene(const Scene& scene, bool exactSpheres, int threads) {
+    // `exact`: objects with a curved exact surface (sphere, cylinder, torus,
+    // teapot) enter as that surface (user geometry); all others, and every
+    // object otherwise, as their triangles.
+    EmbreeScene(const Scene& scene, bool exact, int threads) {
         std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
         device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
         if (!device_)
@@ -54,10 +59,17 @@ public:
         // amortises the SAH build (low is meant for per-frame rebuilds).
         rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
         rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
+        shapes_.resize(scene.objects.size());
         for (std::size_t id = 0; id < scene.objects.size(); ++id) {
             const Object& o = scene.objects[id];
-            RTCGeometry g =
-                exactSpheres && o.sphere ? sphereGeometry(*o.sphere) : meshGeometry(o.mesh);
+            RTCGeometry g = nullptr;
+            if (exact && o.exact && o.exact->kind != ExactKind::Faces) {
+                shapes_[id] = std::make_unique<ExactShape>(*o.exact);
+                g = newExactGeometry(device_, *shapes_[id]);
+                if (!g) check("creating an exact surface");
+            } else {
+                g = meshGeometry(o.mesh);
+            }
             if (!g) continue;
             rtcCommitGeometry(g);
             rtcAttachGeometryByID(scene_, g, unsigned(id));
@@ -74,6 +86,11 @@ public:
     EmbreeScene& operator=(const EmbreeScene&) = delete;
 
     RTCScene handle() const { return scene_; }
+
+    // Whether geometry `geomID` is an exact surface (its hits come as ExactRecords).
+    bool isExact(unsigned geomID) const {
+        return geomID < shapes_.size() && shapes_[geomID] != nullptr;
+    }
 
     void check(const char* what) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -129,21 +146,9 @@ private:
         return g;
     }
 
-    RTCGeometry sphereGeometry(const AnalyticSphere& s) {
-        RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-            g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
-        if (!v) {
-            rtcReleaseGeometry(g);
-            check("allocating a sphere");
-            return nullptr;
-        }
-        v[0] = s.center.x, v[1] = s.center.y, v[2] = s.center.z, v[3] = s.radius;
-        return g;
-    }
-
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
+    std::vector<std::unique_ptr<ExactShape>> shapes_;  // by object id; null: triangles
     std::mutex mutex_;
     std::string error_;
 };
@@ -307,23 +312,32 @@ public:
             rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
             rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
         }
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        rtcIntersect16(valid, embree_.handle(), &context, &rh);
+        ExactContext context;
+        context.embree.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        rtcIntersect16(valid, embree_.handle(), &context.embree, &rh);
         for (int i = 0; i < count; ++i) {
-            out[i] = shade(rays[i], {rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
-                                     rh.ray.tfar[i]});
+            out[i] =
+                shade(rays[i], {rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
+                                rh.ray.tfar[i], exactHit(context, unsigned(i), rh.hit.geomID[i])});
             if (out[i].hit && out[i].alpha < 1.0f) composite(rays[i], rh.ray.tfar[i], out[i]);
         }
     }
 
+    // Samples whose teapot hit fell back to a chord (exact_surface.h, ExactHit::converged).
+    std::size_t fallbacks() const { return fallbacks_.load(); }
+
 private:
     struct Hit {
         unsigned geomID, primID;
-        float u, v;  // Embree's barycentrics
-        float t;     // world units along the ray
+        float u, v;             // Embree's barycentrics (triangles)
+        float t;                // world units along the ray
+        const ExactHit* exact;  // an exact surface's hit in double, or null (triangles)
     };
+
+    static const ExactHit* exactHit(const ExactContext& context, unsigned ray, unsigned geomID) {
+        const ExactRecord& r = context.records[ray];
+        return geomID != RTC_INVALID_GEOMETRY_ID && r.geomID == geomID ? &r.hit : nullptr;
+    }
 
     // A first hit on a surface with d < 1: every further hit along the ray,
     // composited front to back ("over": colour += T d c, T *= 1 - d), then
@@ -351,11 +365,10 @@ private:
             rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
             rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
             if (!(rh.ray.tnear < rh.ray.tfar)) break;
-            RTCIntersectContext context;
-            rtcInitIntersectContext(&context);
-            rtcIntersect1(embree_.handle(), &context, &rh);
-            const Sample next =
-                shade(ray, {rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar});
+            ExactContext context;
+            rtcIntersect1(embree_.handle(), &context.embree, &rh);
+            const Sample next = shade(ray, {rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+                                            rh.ray.tfar, exactHit(context, 0, rh.hit.geomID)});
             c += transmitted * next.alpha * next.colour;
             transmitted *= 1.0f - next.alpha;
             if (!next.hit) {
@@ -379,30 +392,31 @@ private:
         s.objectId = hit.geomID;
         s.primitiveId = hit.primID;
         const Object& object = scene_.objects[hit.geomID];
-        const glm::vec3 P = object.sphere && settings_.shading == Shading::Exact
-                                ? shadeSphere(object, ray, hit, s)
-                                : shadeTriangle(object, ray, hit, s);
+        glm::vec3 P;
+        if (embree_.isExact(hit.geomID)) {
+            if (!hit.exact)
+                throw Error(ExitCode::RenderFailure,
+                            "raytrace: an exact surface's hit came without its record");
+            P = shadeExact(object, ray, *hit.exact, s);
+        } else {
+            P = shadeTriangle(object, ray, hit, s);
+        }
         s.depth = camera_.viewDepth(P);
         return s;
     }
 
     // Each shades the hit into `s` and returns the world-space hit point.
-    // The exact surface of an analytic sphere: the point on the ray, the radial normal.
-    glm::vec3 shadeSphere(const Object& o, const Ray& ray, const Hit& hit, Sample& s) const {
-        glm::vec3 P = ray.origin + hit.t * ray.direction;
-        glm::vec3 radial = safeNormalize(P - o.sphere->center, -ray.direction);
-        bool back = glm::dot(radial, ray.direction) > 0.0f;
-        glm::vec3 N = facingNormal(radial, back, settings_.twoSided);
-        s.primitiveId = 0;
+    // An exact surface: the hit point, normal and (u, v) refined in double
+    // (exact_surface.h), shaded there; back-facing by the true normal.
+    glm::vec3 shadeExact(const Object& o, const Ray& ray, const ExactHit& hit, Sample& s) const {
+        if (!hit.converged) ++fallbacks_;
+        const bool back = glm::dot(hit.normal, glm::dvec3(ray.direction)) > 0.0;
+        const glm::vec3 N = facingNormal(glm::vec3(hit.normal), back, settings_.twoSided);
+        const glm::vec3 P(hit.position);
+        s.primitiveId = hit.primitive;
         s.normal = N;
-        // makeSphere's texture coordinates of the object-space direction.
-        const glm::vec3 d =
-            safeNormalize(o.sphere->objectFromWorld * (P - o.sphere->center), glm::vec3(0, 1, 0));
-        float u = std::atan2(d.x, d.z) / glm::two_pi<float>();
-        if (u < 0.0f) u += 1.0f;
-        const float v = 1.0f - std::acos(std::clamp(d.y, -1.0f, 1.0f)) / glm::pi<float>();
         const std::uint32_t material = o.mesh.materials.empty() ? 0 : o.mesh.materials[0];
-        s.colour = shader_.shade(P, N, material, {u, v});
+        s.colour = shader_.shade(P, N, material, glm::vec2(hit.uv));
         s.alpha = shader_.opacity(material);
         return P;
     }
@@ -496,6 +510,7 @@ private:
     const CameraModel& camera_;
     const EmbreeScene& embree_;
     const Shader& shader_;
+    mutable std::atomic<std::size_t> fallbacks_{0};
 };
 
 }  // namespace
@@ -579,6 +594,7 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
     if (timings) {
         timings->renderSeconds = secondsSince(start);
         timings->rays = std::size_t(width) * height * (pattern.size() + (centreInPattern ? 0 : 1));
+        timings->exactFallbacks = tracer.fallbacks();
     }
     return frame;
 }

@@ -29,11 +29,22 @@ struct Timings {
     double sceneBuildSeconds = 0.0;  // Embree device + BVH build + per-vertex/face colours
     double renderSeconds = 0.0;      // casting and shading every pixel
     std::size_t rays = 0;            // primary rays cast
+    // exact: samples on a teapot patch where Newton's iteration did not
+    // converge (grazing rays at silhouettes), shaded at its iterate nearest
+    // the ray instead (within 1e-7 of the patch piece's size).
+    std::size_t exactFallbacks = 0;
 };
 
 // Renders `scene` into a frame of linear RGBA with every AOV. Alpha is 1
 // (misses show the scene's background; coverage is in the object id). AOVs (depth, normal, ids) are
 // those of the ray through the pixel centre. Throws Error(RenderFailure) when Embree fails.
+//
+// Shading::Exact renders each object's exact surface (Object::exact; meshes,
+// planes and cubes as their triangles, which are exact), the hit refined in
+// double, shaded with the true normal and the true (u, v). Primitive ids:
+// the triangle index on triangles; on an exact surface sphere and torus 0,
+// cylinder 0 (side), 1 (cap at object-space +Y), 2 (cap at -Y), teapot the
+// patch index 0..31 (makeTeapot's order).
 Frame render(const Scene& scene, const Options& options, Timings* timings = nullptr);
 
 }  // namespace shadediff::raytrace

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -45,6 +46,13 @@ std::size_t torusTriangles(int segments, int rings);
 // 2 * 32 * t^2 = 64 t^2 triangles, t >= 1.
 Mesh makeTeapot(int tessellation);
 std::size_t teapotTriangles(int tessellation);
+
+// The 32 patches makeTeapot tessellates, in its order, object space, each
+// parameterised as makeTeapot's texture coordinates: dP/du x dP/dv points out
+// of the teapot. On a collapsed edge (the lid's top and the bottom's centre,
+// where a whole edge of control points is one point) the normal is the limit
+// of dP/du x dP/dv from inside the patch.
+std::vector<BezierPatch> teapotPatches();
 
 // Applies worldFromObject to positions and the inverse transpose to normals
 // (renormalised). A transform that mirrors (negative determinant) also flips

@@ -53,6 +53,34 @@ glm::mat4 worldFromObject(const Transform& t) {
     return glm::scale(m, t.scale);
 }
 
+glm::dmat4 worldFromObjectDouble(const Transform& t) {
+    glm::dmat4 m = glm::translate(glm::dmat4(1.0), glm::dvec3(t.translate));
+    m = glm::rotate(m, glm::radians(double(t.rotateDeg.z)), glm::dvec3(0, 0, 1));
+    m = glm::rotate(m, glm::radians(double(t.rotateDeg.y)), glm::dvec3(0, 1, 0));
+    m = glm::rotate(m, glm::radians(double(t.rotateDeg.x)), glm::dvec3(1, 0, 0));
+    return glm::scale(m, glm::dvec3(t.scale));
+}
+
+const char* exactReferenceName(const Object& object) {
+    if (!object.exact) return "the mesh itself";
+    const ExactSurface& e = *object.exact;
+    switch (e.kind) {
+        case ExactKind::Faces:
+            return "its flat faces";
+        case ExactKind::Sphere: {
+            const glm::vec3 s = glm::abs(object.transform.scale);
+            return s.x == s.y && s.y == s.z ? "analytic sphere" : "analytic ellipsoid";
+        }
+        case ExactKind::Cylinder:
+            return e.caps ? "quadric cylinder with flat caps" : "open quadric cylinder";
+        case ExactKind::Torus:
+            return "quartic torus";
+        case ExactKind::Teapot:
+            return "Newell's 32 Bezier patches";
+    }
+    return "?";
+}
+
 std::size_t Scene::triangleCount() const {
     std::size_t n = 0;
     for (const Object& o : objects) n += o.mesh.triangles.size();
@@ -69,6 +97,12 @@ struct Fnv1a {
     }
     // Each value hashed field by field: no struct padding enters.
     void f(float v) { bytes(&v, sizeof v); }
+    void d(double v) { bytes(&v, sizeof v); }
+    void d(const glm::dvec3& a) { d(a.x), d(a.y), d(a.z); }
+    void d(const glm::dmat4& m) {
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) d(m[c][r]);
+    }
     void i(std::int64_t v) { bytes(&v, sizeof v); }
     void v(const glm::vec2& a) { f(a.x), f(a.y); }
     void v(const glm::vec3& a) { f(a.x), f(a.y), f(a.z); }
@@ -113,10 +147,15 @@ std::uint64_t fingerprint(const Scene& scene) {
         h.i(int(o.type));
         h.array(o.mesh.positions), h.array(o.mesh.normals), h.array(o.mesh.texcoords);
         h.array(o.mesh.triangles), h.array(o.mesh.materials);
-        h.i(o.sphere.has_value());
-        if (o.sphere) {
-            h.v(o.sphere->center), h.f(o.sphere->radius);
-            for (int c = 0; c < 3; ++c) h.v(o.sphere->objectFromWorld[c]);
+        h.i(o.exact.has_value());
+        if (o.exact) {
+            const ExactSurface& e = *o.exact;
+            h.i(int(e.kind)), h.d(e.center), h.d(e.radius), h.d(e.height), h.i(e.caps);
+            h.d(e.majorRadius), h.d(e.minorRadius);
+            h.i(std::int64_t(e.patches.size()));
+            for (const BezierPatch& p : e.patches)
+                for (const glm::dvec3& q : p) h.d(q);
+            h.d(e.worldFromObject), h.d(e.objectFromWorld);
         }
     }
     const RenderSettings& r = scene.render;

@@ -3,6 +3,7 @@
 // both renderers. Nothing here knows about Embree or OpenGL.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -87,13 +88,36 @@ struct Mesh {
     std::vector<std::uint32_t> materials;  // per triangle: index into Scene::materials
 };
 
-// A sphere kept analytic for the `exact` shading mode.
-struct AnalyticSphere {
-    glm::vec3 center{0.0f};  // world space
-    float radius = 1.0f;     // world units, > 0
-    // Rotation (and mirror) from world to object space: the texture
-    // coordinates of a point P are makeSphere's at objectFromWorld * (P - center).
-    glm::mat3 objectFromWorld{1.0f};
+// The true surface behind a procedural object's tessellation, which the ray
+// tracer's `exact` shading mode renders (DESIGN.md, "The exact surface, per
+// primitive"). Every shape is given in object space, in the frame the
+// primitive's mesh is built in (primitives.h) before its transform.
+enum class ExactKind {
+    Faces,     // plane, cube: flat faces, which the tessellation already is exactly
+    Sphere,    // |p - center| = radius
+    Cylinder,  // x^2 + z^2 = radius^2 for |y| <= height / 2; caps: the discs y = +-height / 2
+    Torus,     // (sqrt(x^2 + z^2) - majorRadius)^2 + y^2 = minorRadius^2 (around Y)
+    Teapot,    // Newell's 32 bicubic Bezier patches
+};
+
+// A bicubic Bezier patch: control point [4 a + b] weighs B_a(u) B_b(v), with
+// the cubic Bernstein polynomials B_k(t) = C(3, k) t^k (1 - t)^(3 - k) and
+// (u, v) in [0, 1]^2. Object space.
+using BezierPatch = std::array<glm::dvec3, 16>;
+
+struct ExactSurface {
+    ExactKind kind = ExactKind::Faces;
+    glm::dvec3 center{0.0};     // sphere: object space
+    double radius = 1.0;        // sphere, cylinder: object units, > 0
+    double height = 1.0;        // cylinder: object units along Y, centred on the origin, > 0
+    bool caps = true;           // cylinder: closed by its two discs
+    double majorRadius = 1.0;   // torus: the ring about the Y axis, object units, > 0
+    double minorRadius = 0.25;  // torus: the tube, object units, in (0, majorRadius]
+    // Teapot: makeTeapot's patches in its order and orientation (dP/du x dP/dv
+    // points out of the teapot; (u, v) are the mesh's texture coordinates).
+    std::vector<BezierPatch> patches;
+    glm::dmat4 worldFromObject{1.0};  // the object's transform (T R S), in double
+    glm::dmat4 objectFromWorld{1.0};  // its inverse
 };
 
 // worldFromObject = T * R * S: scale first, then rotate (X, then Y, then Z,
@@ -104,16 +128,26 @@ struct Transform {
     glm::vec3 scale{1.0f};      // per axis, each != 0
 };
 glm::mat4 worldFromObject(const Transform& t);
+glm::dmat4 worldFromObjectDouble(const Transform& t);  // the same in double precision
 
 struct Object {
     std::string name;  // from the scene, or "<type>#<index>"
     ObjectType type = ObjectType::Mesh;
     Transform transform;
-    Mesh mesh;                             // already in world space
-    std::optional<AnalyticSphere> sphere;  // set for spheres whose transform keeps them spheres
-    std::string file;                      // mesh: the OBJ file it came from (resolved)
-    SourceLocation where;                  // where it was defined in the scene file
+    Mesh mesh;  // already in world space
+    // The surface `exact` shading renders; unset for meshes (OBJ), whose
+    // triangles are all there is.
+    std::optional<ExactSurface> exact;
+    std::string file;      // mesh: the OBJ file it came from (resolved)
+    SourceLocation where;  // where it was defined in the scene file
 };
+
+// What `exact` mode renders an object against, in a few words for reports:
+// "analytic sphere" (or "analytic ellipsoid" under a non-uniform scale),
+// "quadric cylinder with flat caps" (or "open quadric cylinder"), "quartic
+// torus", "Newell's 32 Bezier patches", "its flat faces" (plane, cube), "the
+// mesh itself" (OBJ meshes: there exact equals phong).
+const char* exactReferenceName(const Object& object);
 
 enum class Reflection { Phong, BlinnPhong };
 enum class Shading { Flat, Gouraud, Phong, Exact };
@@ -176,7 +210,7 @@ struct Scene {
 
 // A 64-bit FNV-1a hash of everything that decides a rendered image: image,
 // camera, ambient, lights, materials (texture paths by name), every object's
-// world-space mesh and analytic sphere, and the render settings. Names,
+// world-space mesh and exact surface, and the render settings. Names,
 // descriptions, file paths and warnings do not enter. Equal scenes hash
 // equal across runs and machines of the same endianness (a cache key, not a
 // security hash).

@@ -446,6 +446,7 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess,
             int s = scaled(n.integer("subdivisions", 1), 1);
             checkTriangleBudget(n, planeTriangles(s), budget);
             o.mesh = makePlane(size, s);
+            o.exact = ExactSurface{};  // flat faces: the tessellation is exact
             break;
         }
         case ObjectType::Cube: {
@@ -455,6 +456,7 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess,
                 size = n.j["size"].is_number() ? glm::vec3(n.j["size"].get<float>())
                                                : n.vec3("size", size);
             o.mesh = makeCube(size);
+            o.exact = ExactSurface{};  // flat faces: the tessellation is exact
             break;
         }
         case ObjectType::Sphere: {
@@ -465,29 +467,25 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess,
             checkTriangleBudget(n, sphereTriangles(segments, rings), budget);
             o.mesh = makeSphere(radius, segments, rings);
             for (glm::vec3& p : o.mesh.positions) p += centre;
-            // Kept analytic when worldFromObject is a similarity (uniform |scale|).
-            glm::vec3 s = glm::abs(o.transform.scale);
-            if (s.x == s.y && s.y == s.z) {
-                const glm::mat4 world = worldFromObject(o.transform);
-                glm::vec3 c = glm::vec3(world * glm::vec4(centre, 1.0f));
-                // The linear part is R * S with |S| uniform: its inverse, scaled
-                // back to unit length, is the rotation (with any mirror) to object space.
-                const glm::mat3 objectFromWorld = glm::inverse(glm::mat3(world)) * s.x;
-                o.sphere = AnalyticSphere{c, radius * s.x, objectFromWorld};
-            } else {
-                scene.warnings.push_back(formatDiagnostic(
-                    n.loc(), "sphere \"" + o.name +
-                                 "\" has a non-uniform scale: exact mode shades its "
-                                 "tessellation, not an analytic ellipsoid"));
-            }
+            // Under any transform, a non-uniform scale included (an ellipsoid),
+            // the exact surface is the sphere in object space.
+            o.exact = ExactSurface{};
+            o.exact->kind = ExactKind::Sphere;
+            o.exact->center = glm::dvec3(centre);
+            o.exact->radius = radius;
             break;
         }
         case ObjectType::Cylinder: {
             int segments = scaled(n.integer("segments", 32), 3);
             bool caps = n.boolean("caps", true);
             checkTriangleBudget(n, cylinderTriangles(segments, caps), budget);
-            o.mesh =
-                makeCylinder(n.number("radius", 0.5f), n.number("height", 1.0f), segments, caps);
+            const float radius = n.number("radius", 0.5f), height = n.number("height", 1.0f);
+            o.mesh = makeCylinder(radius, height, segments, caps);
+            o.exact = ExactSurface{};
+            o.exact->kind = ExactKind::Cylinder;
+            o.exact->radius = radius;
+            o.exact->height = height;
+            o.exact->caps = caps;
             break;
         }
         case ObjectType::Torus: {
@@ -500,12 +498,19 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess,
                                        "): the torus would intersect itself");
             checkTriangleBudget(n, torusTriangles(segments, rings), budget);
             o.mesh = makeTorus(major, minor, segments, rings);
+            o.exact = ExactSurface{};
+            o.exact->kind = ExactKind::Torus;
+            o.exact->majorRadius = major;
+            o.exact->minorRadius = minor;
             break;
         }
         case ObjectType::Teapot: {
             int t = scaled(n.integer("tessellation", 8), 1);
             checkTriangleBudget(n, teapotTriangles(t), budget);
             o.mesh = makeTeapot(t);
+            o.exact = ExactSurface{};
+            o.exact->kind = ExactKind::Teapot;
+            o.exact->patches = teapotPatches();
             break;
         }
         case ObjectType::Mesh: {
@@ -539,6 +544,10 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess,
     }
     if (o.type != ObjectType::Mesh) o.mesh.materials.assign(o.mesh.triangles.size(), material);
     transformMesh(o.mesh, worldFromObject(o.transform));
+    if (o.exact) {
+        o.exact->worldFromObject = worldFromObjectDouble(o.transform);
+        o.exact->objectFromWorld = glm::inverse(o.exact->worldFromObject);
+    }
     return o;
 }
 

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -333,6 +334,17 @@ std::size_t teapotTriangles(int tessellation) {
     checkTessellation(tessellation);
     const auto t = static_cast<std::size_t>(tessellation);
     return kNets.size() * 2 * t * t;
+}
+
+std::vector<BezierPatch> teapotPatches() {
+    std::vector<BezierPatch> out(kNets.size());
+    for (std::size_t k = 0; k < kNets.size(); ++k)
+        for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b) {
+                const Vec3d& q = kNets[k][a][b];
+                out[k][std::size_t(4 * a + b)] = glm::dvec3(q.x, q.y, q.z);
+            }
+    return out;
 }
 
 // Layout: patch after patch (in the data's order), each (t+1)^2 vertices of its own (no welding

@@ -49,9 +49,11 @@ TEST(SceneLoader, EveryDefault) {
     const Object& o = s.objects[0];
     EXPECT_EQ(o.name, "sphere#0");
     EXPECT_EQ(o.mesh.triangles.size(), sphereTriangles(32, 16));
-    ASSERT_TRUE(o.sphere.has_value());
-    EXPECT_EQ(o.sphere->center, glm::vec3(0.0f));
-    EXPECT_FLOAT_EQ(o.sphere->radius, 1.0f);
+    ASSERT_TRUE(o.exact.has_value());
+    EXPECT_EQ(o.exact->kind, ExactKind::Sphere);
+    EXPECT_EQ(o.exact->center, glm::dvec3(0.0));
+    EXPECT_EQ(o.exact->radius, 1.0);
+    EXPECT_STREQ(exactReferenceName(o), "analytic sphere");
     EXPECT_EQ(o.mesh.materials, std::vector<std::uint32_t>(o.mesh.triangles.size(), 0u));
 }
 
@@ -150,19 +152,82 @@ TEST(SceneLoader, TransformsApplyScaleRotateTranslate) {
     Scene s = load(R"({"objects": [{"type": "sphere", "radius": 1, "center": [1, 0, 0],
         "transform": {"translate": [0, 0, 5], "rotate_deg": [0, 90, 0], "scale": 2}}]})");
     const Object& o = s.objects[0];
-    ASSERT_TRUE(o.sphere.has_value());
+    ASSERT_TRUE(o.exact.has_value());
     // centre (1,0,0) scaled to (2,0,0), rotated 90 deg about Y to (0,0,-2), moved to (0,0,3).
-    EXPECT_NEAR(o.sphere->center.x, 0.0f, 1e-5f);
-    EXPECT_NEAR(o.sphere->center.z, 3.0f, 1e-5f);
-    EXPECT_FLOAT_EQ(o.sphere->radius, 2.0f);
+    const glm::dvec3 centre = o.exact->worldFromObject * glm::dvec4(o.exact->center, 1.0);
+    EXPECT_NEAR(centre.x, 0.0, 1e-12);
+    EXPECT_NEAR(centre.y, 0.0, 1e-12);
+    EXPECT_NEAR(centre.z, 3.0, 1e-12);
+    EXPECT_EQ(o.exact->radius, 1.0);  // object space: the scale is in the transform
     for (std::size_t i = 0; i < o.mesh.positions.size(); ++i) {
-        EXPECT_NEAR(glm::length(o.mesh.positions[i] - o.sphere->center), 2.0f, 1e-5f);
+        EXPECT_NEAR(glm::length(glm::dvec3(o.mesh.positions[i]) - centre), 2.0, 1e-5);
         EXPECT_NEAR(glm::length(o.mesh.normals[i]), 1.0f, 1e-5f);
     }
-    Scene e = load(R"({"objects": [{"type": "sphere", "transform": {"scale": [1, 2, 1]}}]})");
-    EXPECT_FALSE(e.objects[0].sphere.has_value());
-    ASSERT_EQ(e.warnings.size(), 1u);
-    EXPECT_NE(e.warnings[0].find("non-uniform scale"), std::string::npos);
+    // A non-uniform scale keeps the exact surface: an ellipsoid, the sphere in
+    // object space. Every vertex of its tessellation lies on it.
+    Scene e = load(R"({"objects": [{"type": "sphere", "center": [0.5, 0, 0],
+        "transform": {"scale": [1, 2, 3], "rotate_deg": [10, 20, 30]}}]})");
+    ASSERT_TRUE(e.objects[0].exact.has_value());
+    EXPECT_TRUE(e.warnings.empty());
+    const ExactSurface& x = *e.objects[0].exact;
+    EXPECT_STREQ(exactReferenceName(e.objects[0]), "analytic ellipsoid");
+    const glm::dmat4 identity = x.worldFromObject * x.objectFromWorld;
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) EXPECT_NEAR(identity[c][r], c == r ? 1.0 : 0.0, 1e-15);
+    for (const glm::vec3& p : e.objects[0].mesh.positions) {
+        const glm::dvec3 q = x.objectFromWorld * glm::dvec4(glm::dvec3(p), 1.0);
+        EXPECT_NEAR(glm::length(q - x.center), 1.0, 1e-6);
+    }
+}
+
+TEST(SceneLoader, EveryPrimitiveNamesItsExactSurface) {
+    const std::string mesh = std::string(SHADEDIFF_SOURCE_DIR) + "/scenes/models/cornell-box.obj";
+    Scene s = load(R"({"objects": [
+        {"type": "plane"}, {"type": "cube"}, {"type": "sphere"},
+        {"type": "cylinder", "radius": 0.75, "height": 3},
+        {"type": "cylinder", "caps": false}, {"type": "torus", "major_radius": 2,
+         "minor_radius": 0.5}, {"type": "teapot"}, {"type": "mesh", "file": ")" +
+                   mesh + R"("}]})");
+    ASSERT_EQ(s.objects.size(), 8u);
+    const char* names[] = {"its flat faces",
+                           "its flat faces",
+                           "analytic sphere",
+                           "quadric cylinder with flat caps",
+                           "open quadric cylinder",
+                           "quartic torus",
+                           "Newell's 32 Bezier patches",
+                           "the mesh itself"};
+    for (std::size_t i = 0; i < s.objects.size(); ++i)
+        EXPECT_STREQ(exactReferenceName(s.objects[i]), names[i]) << i;
+    EXPECT_EQ(s.objects[0].exact->kind, ExactKind::Faces);
+    EXPECT_EQ(s.objects[3].exact->kind, ExactKind::Cylinder);
+    EXPECT_EQ(s.objects[3].exact->radius, 0.75);
+    EXPECT_EQ(s.objects[3].exact->height, 3.0);
+    EXPECT_TRUE(s.objects[3].exact->caps);
+    EXPECT_FALSE(s.objects[4].exact->caps);
+    EXPECT_EQ(s.objects[5].exact->majorRadius, 2.0);
+    EXPECT_EQ(s.objects[5].exact->minorRadius, 0.5);
+    ASSERT_EQ(s.objects[6].exact->patches.size(), 32u);
+    EXPECT_FALSE(s.objects[7].exact.has_value());
+    // Every corner of every teapot patch is a vertex of its tessellation
+    // (tessellation 8: patch k's vertex (i, j) at u = i/8, v = j/8).
+    const Mesh& m = s.objects[6].mesh;
+    for (std::size_t k = 0; k < 32; ++k) {
+        const BezierPatch& p = s.objects[6].exact->patches[k];
+        const std::size_t base = k * 81;
+        EXPECT_NEAR(glm::length(glm::dvec3(m.positions[base]) - p[0]), 0.0, 1e-6) << k;
+        EXPECT_NEAR(glm::length(glm::dvec3(m.positions[base + 80]) - p[15]), 0.0, 1e-6) << k;
+    }
+    // The fingerprint covers the exact surface: the same mesh, another surface.
+    Scene t = s;
+    t.objects[5].exact->minorRadius = 0.5000001;
+    EXPECT_NE(fingerprint(s), fingerprint(t));
+    t = s;
+    t.objects[6].exact->patches[3][5].x += 1e-9;
+    EXPECT_NE(fingerprint(s), fingerprint(t));
+    t = s;
+    t.objects[2].exact->objectFromWorld[3][0] = 1e-9;
+    EXPECT_NE(fingerprint(s), fingerprint(t));
 }
 
 TEST(SceneLoader, BuiltinScenesAllValid) {
