@@ -2,11 +2,13 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include "cli/progress.h"
 #include "pipeline/run.h"
 #include "report/run_report.h"
+#include "src/error.h"
 
 namespace shadediff::cli {
 namespace {
@@ -14,33 +16,80 @@ namespace {
 struct RunArgs {
     std::string scene = "teapot";
     std::string size;
+    std::vector<std::string> failReference;  // "T" or "MODE=T"
     pipeline::RunOptions options;
 };
+
+// --fail-reference T (every mode) or MODE=T, repeatable.
+std::vector<std::pair<Shading, double>> parseFailReference(const std::vector<std::string>& args,
+                                                           const std::vector<Shading>& modes) {
+    std::vector<std::pair<Shading, double>> out;
+    for (const std::string& a : args) {
+        const std::size_t eq = a.find('=');
+        const std::string value = eq == std::string::npos ? a : a.substr(eq + 1);
+        std::size_t used = 0;
+        double t = -1;
+        try {
+            t = std::stod(value, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used != value.size() || !(t >= 0))
+            throw Error(ExitCode::Usage,
+                        "--fail-reference: expected T or MODE=T with T >= 0, got \"" + a + "\"");
+        if (eq == std::string::npos) {
+            for (Shading m : modes) out.emplace_back(m, t);
+            continue;
+        }
+        const auto mode = parseEnum(a.substr(0, eq), kShadings);
+        if (!mode || *mode == Shading::Exact)
+            throw Error(ExitCode::Usage, "--fail-reference: \"" + a.substr(0, eq) +
+                                             "\" is not one of flat, gouraud, phong");
+        out.emplace_back(*mode, t);
+    }
+    return out;
+}
+
+void printSummary(const pipeline::RunResult& r) {
+    using report::formatNumber;
+    std::printf("%-8s %14s %14s %14s %14s %12s %8s %8s\n", "mode", "interior max", "% int. > " ,
+                "RMSE all px", "max all px", "int. max vs", "gate", "draw ms");
+    std::printf("%-8s %14s %14s %14s %14s %12s %8s %8s\n", "", "(shading)",
+                formatNumber(r.threshold).c_str(), "(pixel)", "(pixel)", "twin", "", "");
+    for (const pipeline::ModeRun& e : r.modes) {
+        const compare::CompareResult& s = e.vsReference.result;
+        const compare::CompareResult& p = e.vsPixelReference.result;
+        const compare::SetStats& in = s.regions[int(compare::Region::Interior)];
+        const double pct = in.pixels ? 100.0 * double(in.overFail) / double(in.pixels) : 0.0;
+        std::printf("%-8s %14s %14s %14s %14s %12s %8s %8s\n", toString(e.mode),
+                    formatNumber(in.maxError).c_str(), formatNumber(pct).c_str(),
+                    formatNumber(p.rmsError).c_str(), formatNumber(p.max.value).c_str(),
+                    formatNumber(e.twinInteriorMax).c_str(),
+                    e.twinFails || e.referenceFails ? "FAIL" : "pass",
+                    formatNumber(1e3 * e.rasterTimings.drawSeconds).c_str());
+    }
+    std::printf("shading error: against the exact reference at %s; pixel error: against %d "
+                "samples per pixel; interior: away from edges and silhouettes\n",
+                r.referencePositions.c_str(), r.pixelReferenceSpp);
+}
 
 int runJob(const RunArgs& a) {
     Scene scene = loadSceneArgument(a.scene);
     pipeline::RunOptions options = a.options;
     if (!a.size.empty()) parseSize(a.size, options.width, options.height);
+    options.failReference = parseFailReference(a.failReference, options.modes);
     ProgressBar bar("run " + scene.name);
     options.progress = [&bar](double f) { bar.update(f); };
     const pipeline::RunResult r = pipeline::run(scene, options);
     report::writeRunReport(r, options.dir, commandLine());
     bar.update(1.0);
-
-    using report::formatNumber;
-    std::printf("%-8s %10s %10s %10s %10s %12s %10s\n", "mode", "RMSE", "p99", "max",
-                ("% > " + formatNumber(r.threshold)).c_str(), "max vs twin", "draw ms");
-    for (const pipeline::ModeRun& e : r.modes) {
-        const compare::CompareResult& c = e.vsReference.result;
-        std::printf("%-8s %10s %10s %10s %10s %12s %10s\n", toString(e.mode),
-                    formatNumber(c.rmsError).c_str(),
-                    formatNumber(c.pixelErrorPercentiles.p99).c_str(),
-                    formatNumber(c.max.value).c_str(), formatNumber(c.overFail.percent).c_str(),
-                    formatNumber(e.vsTwin.result.max.value).c_str(),
-                    formatNumber(1e3 * e.rasterTimings.drawSeconds).c_str());
-    }
+    printSummary(r);
     namespace fs = std::filesystem;
     std::printf("report: %s\n", fs::absolute(fs::path(options.dir) / "report.html").c_str());
+    if (r.failed) {
+        std::fprintf(stderr, "shadediff: run: the gate failed (see the gate column)\n");
+        return int(ExitCode::Fail);
+    }
     return 0;
 }
 
@@ -65,6 +114,25 @@ std::vector<Command> registerRunCommands(CLI::App& app) {
         ->default_str("osmesa");
     cmd->add_option("--threads", o.threads, "Ray tracer threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
+    std::map<std::string, Shading> modes;
+    for (Shading m : {Shading::Flat, Shading::Gouraud, Shading::Phong}) modes[toString(m)] = m;
+    cmd->add_option("--modes", o.modes, "Raster modes to run (default: flat,gouraud,phong)")
+        ->delimiter(',')
+        ->transform(CLI::CheckedTransformer(modes));
+    cmd->add_option("--msaa", o.msaa, "Rasterizer samples per pixel (default: the scene's)")
+        ->check(CLI::IsMember({1, 2, 4, 8, 16}));
+    cmd->add_option("--spp", o.referenceSpp,
+                    "Samples per pixel of the supersampled reference (pixel error)")
+        ->check(CLI::Range(1, 1024))
+        ->default_str("16");
+    cmd->add_option("--fail-twin", o.failTwin,
+                    "Exit 2 when a mode's interior max error against its ray-traced twin exceeds "
+                    "T (default 1e-3: 7x the largest measured on llvmpipe)")
+        ->check(CLI::NonNegativeNumber)
+        ->default_str("0.001");
+    cmd->add_option("--fail-reference", a->failReference,
+                    "T or MODE=T (repeatable): exit 2 when a mode's interior max shading error "
+                    "against the exact reference exceeds T");
     return {{cmd, [a] { return runJob(*a); }}};
 }
 

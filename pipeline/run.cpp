@@ -1,10 +1,16 @@
 #include "pipeline/run.h"
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
 #include "compare/images.h"
+
+#include "src/camera.h"
 #include "src/error.h"
+#include "src/files.h"
 #include "src/frame.h"
 
 namespace shadediff::pipeline {
@@ -46,7 +52,44 @@ RunComparison compareAndWrite(const Frame& ref, const Frame& test,
 
 }  // namespace
 
-int runProgressSteps(const RunOptions& options) { return 2 + 4 * int(options.modes.size()); }
+int runProgressSteps(const RunOptions& options) { return 3 + 5 * int(options.modes.size()); }
+
+std::string fingerprintText(std::uint64_t f) {
+    char b[17];
+    std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(f));
+    return b;
+}
+
+namespace {
+
+// The plots of a sweep into `dir` when its sweep.json names this scene's
+// fingerprint: a sweep of another scene (or of this one before it changed)
+// is not shown.
+void findSweep(const std::string& dir, std::uint64_t fingerprint, RunResult& r) {
+    const fs::path json = fs::path(dir) / "sweep.json";
+    std::error_code ec;
+    if (!fs::is_regular_file(json, ec)) return;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(readFile(json.string()));
+        if (j.at("scene").value("fingerprint", "") != fingerprintText(fingerprint)) return;
+    } catch (const std::exception&) {
+        return;  // not a sweep's JSON: nothing to show
+    }
+    if (fs::exists(fs::path(dir) / "sweep.svg")) r.sweepPlot = "sweep.svg";
+    if (fs::exists(fs::path(dir) / "sweep-convergence.svg"))
+        r.convergencePlot = "sweep-convergence.svg";
+}
+
+std::string positionsName(const std::vector<glm::vec2>& positions) {
+    if (positions.size() == 1 && positions[0] == glm::vec2(0.5f)) return "pixel centres";
+    return "the GL's " + std::to_string(positions.size()) + " MSAA positions";
+}
+
+double interiorMax(const compare::CompareResult& c) {
+    return c.hasIds ? c.regions[int(compare::Region::Interior)].maxError : c.max.value;
+}
+
+}  // namespace
 
 RunResult run(const Scene& scene, const RunOptions& options) {
     const std::string& dir = options.dir;
@@ -71,60 +114,93 @@ RunResult run(const Scene& scene, const RunOptions& options) {
     r.lights = scene.lights.size();
     r.reflection = scene.render.reflection;
     r.threshold = options.threshold;
+    r.fingerprint = fingerprint(scene);
+    r.failTwin = options.failTwin;
+    for (const Object& o : scene.objects) r.exactSurfaces.emplace_back(o.name, exactReferenceName(o));
 
     compare::CompareOptions copt = compareOptionsFor(scene, options.threshold, options.threads);
+    RenderJob base;
+    base.render = scene.render;
+    if (options.msaa > 0) base.render.msaa = options.msaa;
+    base.width = r.width;
+    base.height = r.height;
+    base.threads = options.threads;
+    base.backend = options.backend;
 
-    // The reference: ray traced, exact.
-    RenderJob ref;
+    // The raster modes first: their sample positions are the reference's.
+    std::vector<RenderOutput> rasters;
+    for (Shading mode : options.modes) {
+        RenderJob rj = base;
+        rj.renderer = Renderer::Raster;
+        rj.render.shading = mode;
+        rasters.push_back(renderFrame(scene, rj));
+        ModeRun e;
+        e.mode = mode;
+        e.rasterTimings = rasters.back().timings.raster;
+        e.raster = writeImages(rasters.back().frame, dir, "raster-" + std::string(toString(mode)));
+        r.modes.push_back(std::move(e));
+        advance();
+    }
+
+    // The references: exact, at those positions (shading error), and
+    // supersampled (pixel error).
+    RenderJob ref = base;
     ref.renderer = Renderer::Raytrace;
-    ref.render = scene.render;
     ref.render.shading = Shading::Exact;
-    ref.width = r.width;
-    ref.height = r.height;
-    ref.threads = options.threads;
+    ref.samplePositions = rasters.empty() ? samplePattern(1) : rasters[0].samplePositions;
     Clock::time_point t = Clock::now();
     const Frame reference = renderFrame(scene, ref).frame;
     r.referenceSeconds = since(t);
-    r.referenceSpp = std::max(1, ref.render.spp);
+    r.referenceSpp = int(ref.samplePositions.size());
+    r.referencePositions = positionsName(ref.samplePositions);
     r.reference = writeImages(reference, dir, "reference");
     advance();
+    RenderJob pixel = ref;
+    pixel.samplePositions.clear();
+    pixel.render.spp = options.referenceSpp;
+    t = Clock::now();
+    const Frame pixelReference = renderFrame(scene, pixel).frame;
+    r.pixelReferenceSeconds = since(t);
+    r.pixelReferenceSpp = options.referenceSpp;
+    r.pixelReference = writeImages(pixelReference, dir, "reference-supersampled");
+    advance();
 
-    for (Shading mode : options.modes) {
-        const std::string m = toString(mode);
-        ModeRun e;
-        e.mode = mode;
-        RenderJob rj = ref;
-        rj.renderer = Renderer::Raster;
-        rj.render.shading = mode;
-        rj.backend = options.backend;
-        RenderOutput raster = renderFrame(scene, rj);
-        e.rasterTimings = raster.timings.raster;
-        e.raster = writeImages(raster.frame, dir, "raster-" + m);
-        advance();
-
+    for (std::size_t i = 0; i < r.modes.size(); ++i) {
+        ModeRun& e = r.modes[i];
+        const std::string m = toString(e.mode);
+        const Frame& raster = rasters[i].frame;
+        if (rasters[i].samplePositions != ref.samplePositions)
+            throw Error(ExitCode::RenderFailure,
+                        "run: the GL sampled " + m + " at other positions than the first mode");
         // The twin: the ray tracer in the same mode, at the GL's own sample positions.
         RenderJob tj = ref;
-        tj.render.shading = mode;
-        tj.samplePositions = raster.samplePositions;
+        tj.render.shading = e.mode;
         t = Clock::now();
         const Frame twin = renderFrame(scene, tj).frame;
         e.twinSeconds = since(t);
         e.twin = writeImages(twin, dir, "twin-" + m);
         advance();
 
-        copt.referenceLabel = r.reference.exr;
         copt.testLabel = e.raster.exr;
-        e.vsReference = compareAndWrite(reference, raster.frame, copt, dir, m + "-vs-reference");
+        copt.referenceLabel = r.reference.exr;
+        e.vsReference = compareAndWrite(reference, raster, copt, dir, m + "-vs-reference");
+        advance();
+        copt.referenceLabel = r.pixelReference.exr;
+        e.vsPixelReference =
+            compareAndWrite(pixelReference, raster, copt, dir, m + "-vs-supersampled");
         advance();
         copt.referenceLabel = e.twin.exr;
-        e.vsTwin = compareAndWrite(twin, raster.frame, copt, dir, m + "-vs-twin");
+        e.vsTwin = compareAndWrite(twin, raster, copt, dir, m + "-vs-twin");
         advance();
-        r.modes.push_back(std::move(e));
+
+        e.twinInteriorMax = interiorMax(e.vsTwin.result);
+        e.referenceInteriorMax = interiorMax(e.vsReference.result);
+        e.twinFails = e.twinInteriorMax > options.failTwin;
+        for (const auto& [mode, bound] : options.failReference)
+            if (mode == e.mode && e.referenceInteriorMax > bound) e.referenceFails = true;
+        r.failed = r.failed || e.twinFails || e.referenceFails;
     }
-    // A sweep run into the same folder (shadediff sweep SCENE -o DIR): its plots join the report.
-    if (fs::exists(fs::path(dir) / "sweep.svg")) r.sweepPlot = "sweep.svg";
-    if (fs::exists(fs::path(dir) / "sweep-convergence.svg"))
-        r.convergencePlot = "sweep-convergence.svg";
+    findSweep(dir, r.fingerprint, r);
     return r;
 }
 

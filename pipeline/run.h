@@ -5,6 +5,7 @@
 // report.html.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -16,6 +17,16 @@
 
 namespace shadediff::pipeline {
 
+// The default of RunOptions::failTwin: the largest interior error allowed
+// between a raster mode and its ray-traced twin (the same shading at the
+// same sample positions), linear units. Measured on llvmpipe over every
+// built-in scene and mode at one sample per pixel (tests/pipeline_test.cpp):
+// at most 5.5e-5 (float rounding in two evaluation orders, on the brightest
+// pixels); 1e-3 is that with 18x room, and a quarter of an 8-bit step.
+// With MSAA the interior can differ more (README, "The rasterizer": the
+// GL's per-sample shading).
+inline constexpr double kDefaultFailTwin = 1e-3;
+
 struct RunOptions {
     std::string dir = "out/run";  // output folder, created if missing
     int width = 0, height = 0;    // pixels; 0 = the scene's image size
@@ -23,6 +34,14 @@ struct RunOptions {
     int threads = 0;              // ray tracer and compare threads; 0 = all cores
     raster::Backend backend = raster::Backend::OSMesa;
     std::vector<Shading> modes = {Shading::Flat, Shading::Gouraud, Shading::Phong};
+    int msaa = 0;           // rasterizer samples per pixel; 0 = the scene's
+    int referenceSpp = 16;  // samples per pixel of the supersampled (pixel-error) reference
+    // The gate (RunResult::failed): a mode fails when its interior error
+    // against its twin exceeds failTwin, or, where failReference names the
+    // mode, when its interior shading error against the exact reference
+    // exceeds that (both: max over the interior, linear units).
+    double failTwin = kDefaultFailTwin;
+    std::vector<std::pair<Shading, double>> failReference;
     // Called with the finished fraction in [0, 1]: after the reference,
     // each render and each comparison, and the report (the caller's last step).
     std::function<void(double)> progress;
@@ -46,8 +65,16 @@ struct ModeRun {
     RunImage raster, twin;
     raster::Timings rasterTimings;
     double twinSeconds = 0;
-    RunComparison vsReference;  // the raster image against the exact reference
-    RunComparison vsTwin;       // the raster image against its ray-traced twin
+    // Shading error: the raster image against the exact reference at its own
+    // sample positions (coverage and sampling cancel).
+    RunComparison vsReference;
+    // Pixel error: against the supersampled exact reference (adds aliasing).
+    RunComparison vsPixelReference;
+    RunComparison vsTwin;  // the raster image against its ray-traced twin
+    // The gate for this mode: the interior maxima against the twin and the
+    // reference, and whether either is over its bound.
+    double twinInteriorMax = 0, referenceInteriorMax = 0;
+    bool twinFails = false, referenceFails = false;
 };
 
 struct RunResult {
@@ -57,12 +84,27 @@ struct RunResult {
     std::size_t triangles = 0, lights = 0;
     Reflection reflection = Reflection::BlinnPhong;
     double threshold = 0.01;
-    // The reference: ray traced, exact shading.
+    // The reference: ray traced, exact shading, at the rasterizer's sample
+    // positions (`referencePositions`: "pixel centres" or "the GL's 4 MSAA
+    // positions"), so that it gives the shading error...
     RunImage reference;
     double referenceSeconds = 0;
-    int referenceSpp = 1;
+    int referenceSpp = 1;  // its samples per pixel (the rasterizer's)
+    std::string referencePositions;
+    // ... and supersampled (stratified, box filter), for the pixel error.
+    RunImage pixelReference;
+    double pixelReferenceSeconds = 0;
+    int pixelReferenceSpp = 16;
+    // Each object's exact surface in the reference, as exactReferenceName
+    // says it: (object name, "analytic sphere", "the mesh itself", ...).
+    std::vector<std::pair<std::string, std::string>> exactSurfaces;
+    std::uint64_t fingerprint = 0;  // of the scene as run
+    // The gate, as RunOptions says: true when any mode fails it.
+    double failTwin = kDefaultFailTwin;
+    bool failed = false;
     std::vector<ModeRun> modes;
-    // Plots of a sweep run into the same folder, or empty.
+    // Plots of a sweep of the same scene (same fingerprint) run into the
+    // same folder, or empty.
     std::string sweepPlot, convergencePlot;
 };
 
@@ -72,7 +114,10 @@ struct RunResult {
 RunResult run(const Scene& scene, const RunOptions& options);
 
 // The number of progress steps run() reports (the report is the last one,
-// the caller's): 1 + 4 per mode + 1.
+// the caller's): 2 references + 5 per mode + 1.
 int runProgressSteps(const RunOptions& options);
+
+// A scene fingerprint as run.json and sweep.json write it (16 hex digits).
+std::string fingerprintText(std::uint64_t fingerprint);
 
 }  // namespace shadediff::pipeline

@@ -415,6 +415,7 @@ SweepResult sweep(const Scene& base, const SweepOptions& o) {
     SweepResult r;
     r.sceneName = base.name;
     r.sceneFile = base.file;
+    r.fingerprint = fingerprint(base);
     r.repeat = o.repeat;
     r.threshold = o.threshold;
     r.referenceSpp = o.referenceSpp;

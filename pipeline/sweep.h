@@ -11,6 +11,7 @@
 // but the cached references (report/sweep_report.h writes the outputs).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -134,6 +135,7 @@ struct SweepTarget {
 
 struct SweepResult {
     std::string sceneName, sceneFile;
+    std::uint64_t fingerprint = 0;  // of the scene as loaded (tessellation 1)
     std::vector<SweepConfig> configs;
     std::vector<SweepMeasured> measured;  // per config
     std::vector<SweepReference> references;

@@ -97,7 +97,7 @@ data comparisonView(const RunComparison& rc) {
     return d;
 }
 
-json modeJson(const ModeRun& e) {
+json modeJson(const RunResult& r, const ModeRun& e) {
     const raster::Timings& rt = e.rasterTimings;
     json entry;
     entry["mode"] = toString(e.mode);
@@ -110,8 +110,25 @@ json modeJson(const ModeRun& e) {
                        {"renderer", rt.renderer}};
     entry["twin"] = {{"image", e.twin.png}, {"exr", e.twin.exr}, {"seconds", e.twinSeconds}};
     entry["vs_reference"] = json(compare::toJson(e.vsReference.result, e.vsReference.files));
+    entry["vs_supersampled"] =
+        json(compare::toJson(e.vsPixelReference.result, e.vsPixelReference.files));
     entry["vs_twin"] = json(compare::toJson(e.vsTwin.result, e.vsTwin.files));
-    entry["explanation"] = explanation(e.mode, e.vsReference.result);
+    const std::vector<Claim> claims = explanation(r, e);
+    entry["explanation"] = explanationText(claims);
+    entry["claims"] = json::array();
+    for (const Claim& c : claims) {
+        json figures = json::array();
+        for (const ClaimFigure& f : c.figures)
+            figures.push_back({{"value", f.value},
+                               {"from", f.numerator},
+                               {"per", f.denominator.empty() ? json(nullptr) : json(f.denominator)},
+                               {"stated", formatNumber(f.value)}});
+        entry["claims"].push_back({{"sentence", c.text}, {"figures", figures}});
+    }
+    entry["gate"] = {{"twin_interior_max", e.twinInteriorMax},
+                     {"twin_fails", e.twinFails},
+                     {"reference_interior_max", e.referenceInteriorMax},
+                     {"reference_fails", e.referenceFails}};
     return entry;
 }
 
@@ -125,14 +142,24 @@ json runJson(const RunResult& r, const std::string& commandLine) {
                     {"height", r.height},
                     {"triangles", r.triangles},
                     {"lights", r.lights},
-                    {"reflection", toString(r.reflection)}};
+                    {"reflection", toString(r.reflection)},
+                    {"fingerprint", pipeline::fingerprintText(r.fingerprint)}};
     run["threshold"] = r.threshold;
     run["command"] = commandLine;
     run["reference"] = {{"image", r.reference.png},
                         {"exr", r.reference.exr},
                         {"seconds", r.referenceSeconds},
-                        {"spp", r.referenceSpp}};
-    for (const ModeRun& e : r.modes) run["modes"].push_back(modeJson(e));
+                        {"spp", r.referenceSpp},
+                        {"positions", r.referencePositions}};
+    for (const ModeRun& e : r.modes) run["modes"].push_back(modeJson(r, e));
+    run["pixel_reference"] = {{"image", r.pixelReference.png},
+                              {"exr", r.pixelReference.exr},
+                              {"seconds", r.pixelReferenceSeconds},
+                              {"spp", r.pixelReferenceSpp}};
+    run["exact_surfaces"] = json::array();
+    for (const auto& [object, surface] : r.exactSurfaces)
+        run["exact_surfaces"].push_back({{"object", object}, {"surface", surface}});
+    run["gate"] = {{"fail_twin", r.failTwin}, {"failed", r.failed}};
     if (!r.sweepPlot.empty()) run["sweep"] = r.sweepPlot;
     if (!r.convergencePlot.empty()) run["sweep_convergence"] = r.convergencePlot;
     return run;
@@ -154,7 +181,24 @@ data pageView(const RunResult& r, const std::string& commandLine) {
     refView.set("image", r.reference.png);
     refView.set("seconds", num(r.referenceSeconds));
     refView.set("spp", num(r.referenceSpp));
+    refView.set("positions", r.referencePositions);
     view.set("reference", refView);
+    data pixelView;
+    pixelView.set("spp", num(r.pixelReferenceSpp));
+    pixelView.set("seconds", num(r.pixelReferenceSeconds));
+    view.set("pixelReference", pixelView);
+    data surfaces = data::type::list;
+    for (std::size_t i = 0; i < r.exactSurfaces.size(); ++i) {
+        data item;
+        item.set("object", r.exactSurfaces[i].first);
+        item.set("surface", r.exactSurfaces[i].second);
+        item.set("last", i + 1 == r.exactSurfaces.size());
+        surfaces.push_back(item);
+    }
+    view.set("exactSurfaces", surfaces);
+    view.set("failTwin", num(r.failTwin));
+    view.set("gate", r.failed ? "fail" : "pass");
+    view.set("failReferenceText", false);
     view.set("threshold", num(r.threshold));
     view.set("command", commandLine);
     data displaySize;
@@ -167,7 +211,7 @@ data pageView(const RunResult& r, const std::string& commandLine) {
     for (const ModeRun& e : r.modes) {
         data mv;
         mv.set("mode", toString(e.mode));
-        mv.set("explanation", explanation(e.mode, e.vsReference.result));
+        mv.set("explanation", explanationText(explanation(r, e)));
         data rv;
         rv.set("image", e.raster.png);
         rv.set("exr", e.raster.exr);
@@ -179,6 +223,7 @@ data pageView(const RunResult& r, const std::string& commandLine) {
         mv.set("twin", tv);
         mv.set("reference", refView);
         mv.set("vsReference", comparisonView(e.vsReference));
+        mv.set("vsPixelReference", comparisonView(e.vsPixelReference));
         mv.set("vsTwin", comparisonView(e.vsTwin));
         modes.push_back(mv);
     }
@@ -216,47 +261,96 @@ std::string formatNumber(double v) {
     return b;
 }
 
-std::string explanation(Shading mode, const compare::CompareResult& c) {
+std::vector<Claim> explanation(const pipeline::RunResult& run, const pipeline::ModeRun& e) {
     using compare::Cause;
-    const double pixels = double(c.pixels);
-    auto pct = [&](Cause k) { return formatNumber(100.0 * count(c, k) / pixels); };
-    const std::string tail =
-        " Of all pixels, " + pct(Cause::Interpolation) +
-        "% differ from the reference in the interior (shading) and " + pct(Cause::Geometry) +
-        "% on edges and silhouettes (geometry); the largest "
-        "error is " +
-        formatNumber(c.max.value) + "." +
-        (count(c, Cause::Transparency) > 0
-             ? " " + pct(Cause::Transparency) +
-                   "% lie under a transparent surface: the rasterizer "
-                   "blends objects sorted back to front, the reference "
-                   "composites every surface along the ray in depth order."
-             : std::string());
-    switch (mode) {
+    using compare::Region;
+    const compare::CompareResult& c = e.vsReference.result;
+    const compare::CompareResult& p = e.vsPixelReference.result;
+    const std::string T = formatNumber(run.threshold);
+    std::vector<Claim> out;
+    auto percent = [](double a, double b) { return b > 0 ? 100.0 * a / b : 0.0; };
+    auto add = [&](std::string text, std::vector<ClaimFigure> figures) {
+        out.push_back({std::move(text), std::move(figures)});
+    };
+    switch (e.mode) {
         case Shading::Flat:
-            return "Flat: the model runs once per triangle, at its centroid with the face "
-                   "normal, so every facet has one colour. Smooth surfaces break into facets, "
-                   "edges between them look like Mach bands, and a highlight either fills a whole "
-                   "triangle or is missed." +
-                   tail;
+            add("Flat: the model runs once per triangle, at its centroid with the face normal, so "
+                "every facet has one colour; a highlight either fills a whole triangle or is "
+                "missed.",
+                {});
+            break;
         case Shading::Gouraud:
-            return "Gouraud: the model runs at the vertices and the colours are interpolated "
-                   "across each triangle. A highlight smaller than a triangle falls between the "
-                   "vertices and is lost or smeared into a star shape; a spot cone's edge wanders "
-                   "with the tessellation." +
-                   tail;
+            add("Gouraud: the model runs at the vertices and the colours are interpolated across "
+                "each triangle; a highlight smaller than a triangle falls between the vertices.",
+                {});
+            break;
         default:
-            return "Phong: the model runs at every pixel with the interpolated, renormalised "
-                   "normal, so what remains against the exact reference is the tessellation: "
-                   "silhouettes cut by straight edges and normals that only approximate the true "
-                   "surface." +
-                   tail;
+            add("Phong: the model runs at every pixel with the interpolated, renormalised normal of "
+                "the tessellation; the exact reference shades the true surface.",
+                {});
+            break;
     }
+    if (c.hasIds) {
+        const compare::SetStats& in = c.regions[int(Region::Interior)];
+        const double pct = percent(double(in.overFail), double(in.pixels));
+        const std::vector<ClaimFigure> figures = {
+            {"/vs_reference/masks/interior/over_fail", "/vs_reference/masks/interior/pixels",
+             pct},
+            {"/vs_reference/masks/interior/max/value", "", in.maxError}};
+        if (in.pixels == 0)
+            add("No pixel lies in the interior of an object at this size.", {});
+        else if (in.overFail > 0)
+            add("In the interior of objects " + formatNumber(pct) +
+                    "% of the pixels differ from the exact reference by more than " + T +
+                    " (shading error, at the same sample positions; the largest by " +
+                    formatNumber(in.maxError) + ").",
+                figures);
+        else
+            add("In the interior of objects no pixel differs from the exact reference by more "
+                "than " +
+                    T + " (shading error; the largest difference is " +
+                    formatNumber(in.maxError) + ").",
+                figures);
+    }
+    const double geometry = percent(count(c, Cause::Geometry), double(c.pixels));
+    add(formatNumber(geometry) +
+            "% of all pixels differ on edges and silhouettes (attributed to geometry).",
+        {{"/vs_reference/attribution/geometry", "/vs_reference/pixels", geometry}});
+    if (count(c, Cause::Transparency) > 0) {
+        const double t = percent(count(c, Cause::Transparency), double(c.pixels));
+        add(formatNumber(t) +
+                "% lie under a transparent surface: the rasterizer blends objects sorted back to "
+                "front, the reference composites every surface along the ray in depth order.",
+            {{"/vs_reference/attribution/transparency", "/vs_reference/pixels", t}});
+    }
+    add("Against the supersampled reference (" + std::to_string(run.pixelReferenceSpp) +
+            " samples per pixel) the RMSE over all pixels is " + formatNumber(p.rmsError) +
+            " (pixel error, aliasing included), against " + formatNumber(c.rmsError) +
+            " at the same sample positions.",
+        {{"/vs_supersampled/error/rms", "", p.rmsError},
+         {"/vs_reference/error/rms", "", c.rmsError}});
+    if (e.mode == Shading::Phong) {
+        std::string same;
+        for (const auto& [object, surface] : run.exactSurfaces)
+            if (surface == "the mesh itself") same += (same.empty() ? "" : ", ") + object;
+        if (!same.empty())
+            add("The reference of " + same +
+                    " is the mesh itself (a mesh has no truer surface), so Phong shading equals "
+                    "the reference there.",
+                {});
+    }
+    return out;
+}
+
+std::string explanationText(const std::vector<Claim>& claims) {
+    std::string text;
+    for (const Claim& c : claims) text += (text.empty() ? "" : " ") + c.text;
+    return text;
 }
 
 void writeRunReport(const RunResult& r, const std::string& dir, const std::string& commandLine) {
     for (const ModeRun& e : r.modes)
-        for (const RunComparison* c : {&e.vsReference, &e.vsTwin})
+        for (const RunComparison* c : {&e.vsReference, &e.vsPixelReference, &e.vsTwin})
             compare::writeJson(c->result, c->files, dir + "/" + c->stem + ".json");
     writeFileAtomically(dir + "/run.json", runJson(r, commandLine).dump(2) + "\n");
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "compare/compare.h"
 #include "pipeline/run.h"
@@ -17,9 +18,26 @@ inline constexpr const char* kRunSchema = "shadediff-run/1";
 // (whole numbers print whole, measurements with 4 significant digits).
 std::string formatNumber(double v);
 
-// What a mode's picture shows against the reference, in words, with the
-// figures of `vsReference` that show it.
-std::string explanation(Shading mode, const compare::CompareResult& vsReference);
+// One figure a sentence states: `value` is the number in the text
+// (formatNumber), read from run.json's mode entry at the JSON pointer
+// `numerator`, as 100 * numerator / denominator where `denominator` names a
+// second pointer (a percentage), else as it is.
+struct ClaimFigure {
+    std::string numerator, denominator;
+    double value = 0;
+};
+// A sentence of a mode's paragraph and the figures it states (none for a
+// sentence that only says what the mode does).
+struct Claim {
+    std::string text;
+    std::vector<ClaimFigure> figures;
+};
+
+// What a mode's picture shows, sentence by sentence, every number from the
+// result; run.json keeps the claims beside the text, so a test can check
+// each against the figures.
+std::vector<Claim> explanation(const pipeline::RunResult& run, const pipeline::ModeRun& mode);
+std::string explanationText(const std::vector<Claim>& claims);
 
 // Writes each comparison's JSON, run.json and report.html into `dir`.
 // `commandLine` is recorded in run.json and shown in the report.

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/run.h"
 #include "report/plot.h"
 #include "src/files.h"
 
@@ -68,7 +69,9 @@ json sweepJson(const SweepResult& r, const std::string& commandLine) {
     json out;
     out["schema"] = kSweepSchema;
     out["command"] = commandLine;
-    out["scene"] = {{"name", r.sceneName}, {"file", r.sceneFile}};
+    out["scene"] = {{"name", r.sceneName},
+                    {"file", r.sceneFile},
+                    {"fingerprint", pipeline::fingerprintText(r.fingerprint)}};
     out["threshold"] = r.threshold;
     out["repeat"] = r.repeat;
     out["errors"] = {

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/shell.h"
 
 namespace {
@@ -207,6 +209,41 @@ TEST(CliStability, PrintsTheTableAndWritesJson) {
     EXPECT_NE(r.out.find("it is not from ns = 1e+06"), std::string::npos) << r.out;
     EXPECT_TRUE(std::filesystem::exists(json));
     std::filesystem::remove(json);
+}
+
+}  // namespace
+
+namespace {
+
+// run as a CI gate: a twin bound of 0 fails on float noise (exit 2, the gate
+// column says FAIL), the default passes; bad --fail-reference is a usage
+// error; the full command line is recorded.
+TEST(CliRun, TheGateFailsOverItsBoundAndRecordsTheCommandLine) {
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("shadediff_cli_gate_" + std::to_string(getpid()));
+    std::filesystem::remove_all(dir);
+    const std::string base =
+        "run gouraud-highlight --size 48x48 --spp 4 --modes phong -o " + dir.string();
+    CliRun pass = run(base);
+    if (pass.code == 5 && pass.out.find("cannot create") != std::string::npos)
+        GTEST_SKIP() << pass.out;
+    EXPECT_EQ(pass.code, 0) << pass.out;
+    EXPECT_NE(pass.out.find(" pass "), std::string::npos) << pass.out;
+    const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir / "run.json"));
+    EXPECT_NE(j["command"].get<std::string>().find("--size 48x48 --spp 4 --modes phong"),
+              std::string::npos)
+        << j["command"];
+    EXPECT_EQ(j["modes"].size(), 1u);
+    EXPECT_EQ(j["pixel_reference"]["spp"], 4);
+    CliRun fail = run(base + " --fail-twin 0");
+    EXPECT_EQ(fail.code, 2) << fail.out;
+    EXPECT_NE(fail.out.find(" FAIL "), std::string::npos) << fail.out;
+    CliRun ref = run(base + " --fail-reference phong=0");
+    EXPECT_EQ(ref.code, 2) << ref.out;
+    CliRun bad = run(base + " --fail-reference toon=1", true);
+    EXPECT_EQ(bad.code, 64) << bad.out;
+    EXPECT_NE(bad.out.find("\"toon\" is not one of flat, gouraud, phong"), std::string::npos);
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace

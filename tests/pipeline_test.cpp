@@ -10,6 +10,7 @@
 #include "pipeline/render.h"
 #include "pipeline/run.h"
 #include "src/error.h"
+#include "src/files.h"
 #include "src/scene_loader.h"
 
 namespace shadediff::pipeline {
@@ -95,6 +96,54 @@ TEST(Pipeline, RunReturnsEveryModeAndItsProgressEndsAtExactlyOne) {
     ASSERT_EQ(int(progress.size()), runProgressSteps(o) - 1);
     for (std::size_t i = 1; i < progress.size(); ++i) EXPECT_GT(progress[i], progress[i - 1]);
     EXPECT_DOUBLE_EQ(progress.back() + 1.0 / runProgressSteps(o), 1.0);
+    // Shading error against the exact render at the same positions, pixel
+    // error against the supersampled one, both named.
+    EXPECT_EQ(r.referencePositions, "pixel centres");
+    EXPECT_EQ(r.referenceSpp, 1);
+    EXPECT_EQ(r.pixelReferenceSpp, 16);
+    EXPECT_EQ(r.modes[1].vsPixelReference.stem, "phong-vs-supersampled");
+    EXPECT_GT(r.modes[1].vsPixelReference.result.rmsError, 0.0);
+    // The gate: the twins agree to float noise, far under the default bound.
+    EXPECT_FALSE(r.failed);
+    EXPECT_LT(r.modes[1].twinInteriorMax, kDefaultFailTwin / 10);
+
+    // A sweep of another scene in the folder is not shown; one of this scene is.
+    writeFileAtomically((dir / "sweep.json").string(),
+                        R"({"scene": {"fingerprint": "0000000000000000"}})");
+    writeFileAtomically((dir / "sweep.svg").string(), "<svg/>");
+    o.modes = {Shading::Phong};
+    o.progress = nullptr;
+    const Scene scene = loadScene("builtin:gouraud-highlight.json");
+    EXPECT_EQ(run(scene, o).sweepPlot, "");
+    writeFileAtomically(
+        (dir / "sweep.json").string(),
+        R"({"scene": {"fingerprint": ")" + fingerprintText(fingerprint(scene)) + R"("}})");
+    EXPECT_EQ(run(scene, o).sweepPlot, "sweep.svg");
+    fs::remove_all(dir);
+}
+
+// Interior twin agreement over every built-in scene and mode at one sample
+// per pixel, the measurement behind kDefaultFailTwin (measured 2026-12-15 on
+// llvmpipe at 120x90: at most 5.5e-5, cornell-box phong).
+TEST(Pipeline, EveryBuiltinSceneAgreesWithItsTwinsUnderTheDefaultGate) {
+    const fs::path dir = fs::temp_directory_path() / ("shadediff_gate_" + std::to_string(getpid()));
+    RunOptions o;
+    o.dir = dir.string();
+    o.width = 64;
+    o.height = 48;
+    o.referenceSpp = 1;
+    for (const BuiltinScene& b : builtinScenes()) {
+        RunResult r;
+        try {
+            r = run(loadScene(b.path), o);
+        } catch (const Error& e) {
+            if (std::string(e.what()).find("cannot create") == std::string::npos) throw;
+            GTEST_SKIP() << e.what();
+        }
+        for (const ModeRun& m : r.modes)
+            EXPECT_LE(m.twinInteriorMax, kDefaultFailTwin / 5) << b.name << " " << toString(m.mode);
+        EXPECT_FALSE(r.failed) << b.name;
+    }
     fs::remove_all(dir);
 }
 

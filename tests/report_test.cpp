@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "report/run_report.h"
 #include "tests/shell.h"
 
 namespace {
@@ -83,6 +84,35 @@ TEST_F(Report, GouraudMissesTheHighlightThatPhongFinds) {
     EXPECT_LT(interior[2], 1e-3);
     EXPECT_GT(interior[1], 0.1);
     EXPECT_GT(interior[1], 100.0 * interior[2]);
+}
+
+// Every sentence of every mode's paragraph states only numbers that run.json
+// holds: each figure a claim names is read back at its JSON pointer (as a
+// percentage where it names a denominator), equals the value the claim
+// stores, and stands in the sentence as the report formats it.
+TEST_F(Report, EverySentenceStatesTheFiguresOfRunJson) {
+    const nlohmann::json run = nlohmann::json::parse(std::ifstream(dir_ / "run.json"));
+    int figures = 0;
+    for (const nlohmann::json& mode : run["modes"]) {
+        std::string joined;
+        for (const nlohmann::json& claim : mode["claims"]) {
+            const std::string sentence = claim["sentence"];
+            joined += (joined.empty() ? "" : " ") + sentence;
+            for (const nlohmann::json& f : claim["figures"]) {
+                double value = mode.at(nlohmann::json::json_pointer(f["from"])).get<double>();
+                if (!f["per"].is_null())
+                    value = 100.0 * value /
+                            mode.at(nlohmann::json::json_pointer(f["per"])).get<double>();
+                EXPECT_DOUBLE_EQ(value, f["value"].get<double>()) << sentence;
+                EXPECT_EQ(f["stated"], shadediff::report::formatNumber(value));
+                EXPECT_NE(sentence.find(f["stated"].get<std::string>()), std::string::npos)
+                    << sentence << " does not state " << f["stated"];
+                ++figures;
+            }
+        }
+        EXPECT_EQ(joined, mode["explanation"]);  // the paragraph is its claims, nothing else
+    }
+    EXPECT_GE(figures, 3 * 4);  // interior, its max, edges, both RMSEs for each mode
 }
 
 TEST_F(Report, EveryNumberInTheReportComesFromRunJson) {

@@ -190,18 +190,21 @@ TEST_F(Teaching, TessellationSeriesErrorFallsWithSegments) {
         EXPECT_LT(rms["phong"][i], rms["gouraud"][i] / 1.25) << spheres[i];
 }
 
-// flat-cylinder: one colour per facet. A cylinder has no analytic form, so
-// the reference is Phong shading on the same 12 facets: Phong's error is
-// float noise and flat's is all faceting.
+// flat-cylinder: one colour per facet. The reference is the exact cylinder
+// (the quadric side): flat's error is all faceting, Phong's on the same 12
+// facets is the small error of their interpolated normals.
 TEST_F(Teaching, FlatCylinderHasOneColourPerFacet) {
     RUN_OR_SKIP(r, "flat-cylinder", "96x96");
     const double flat = vsReference(r, "flat")["masks"]["interior"]["mean"];
     const double gouraud = vsReference(r, "gouraud")["masks"]["interior"]["mean"];
     const double phong = vsReference(r, "phong")["masks"]["interior"]["mean"];
-    // Measured interior mean error: flat 0.052, gouraud 0.022, phong 3.6e-8.
+    // Measured interior mean error (2026-12-15, exact cylinder): flat 0.052,
+    // gouraud 0.022, phong 2.1e-3 (before the exact cylinder phong was its
+    // own reference, 3.6e-8).
     EXPECT_GT(flat, 0.03);
     EXPECT_GT(flat, 1.5 * gouraud);
-    EXPECT_LT(phong, 1e-5);
+    EXPECT_GT(phong, 5e-4);  // not compared with itself any more
+    EXPECT_LT(phong, flat / 10);
     // Within each triangle the flat raster is one colour (measured range 0),
     // while the reference varies by up to 0.49 in luminance inside a triangle.
     auto widestRangeInATriangle = [](const Frame& f) {
