@@ -35,7 +35,7 @@ int render(const RenderArgs& a) {
                            : a.shading == "phong"   ? Shading::Phong
                                                     : Shading::Exact;
     if (!a.reflection.empty())
-        settings.reflection = a.reflection == "phong" ? Reflection::Phong : Reflection::BlinnPhong;
+        settings.reflection = parseReflection(a.reflection).value_or(settings.reflection);
     if (!a.interpolation.empty())
         settings.interpolation =
             a.interpolation == "screen" ? Interpolation::Screen : Interpolation::Perspective;
@@ -98,7 +98,9 @@ std::vector<Command> registerRenderCommands(CLI::App& app) {
     cmd->add_option("--shading", a->shading, "Shading mode (default: the scene's)")
         ->check(CLI::IsMember({"flat", "gouraud", "phong", "exact"}));
     cmd->add_option("--reflection", a->reflection, "Reflection model (default: the scene's)")
-        ->check(CLI::IsMember({"phong", "blinn-phong"}));
+        ->check(CLI::IsMember({toString(Reflection::Phong), toString(Reflection::BlinnPhong),
+                               toString(Reflection::CookTorrance),
+                               toString(Reflection::OrenNayar)}));
     cmd->add_option("--interpolation", a->interpolation,
                     "Gouraud colour interpolation (default: the scene's)")
         ->check(CLI::IsMember({"perspective", "screen"}));

@@ -135,9 +135,8 @@ Shading shadingValue(const std::string& v) {
 }
 
 Reflection reflectionValue(const std::string& v) {
-    if (v == "phong") return Reflection::Phong;
-    if (v == "blinn-phong") return Reflection::BlinnPhong;
-    usage("--vary reflection: \"" + v + "\" is not one of phong, blinn-phong");
+    if (std::optional<Reflection> r = parseReflection(v)) return *r;
+    usage("--vary reflection: \"" + v + "\" is not one of " + reflectionNames());
 }
 
 // --vary KEY=V1,V2,... -> KEY -> values (still text, validated).

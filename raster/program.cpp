@@ -85,8 +85,7 @@ std::string lightSource(const Scene& scene, const RenderSettings& settings) {
       << "ShadingLights sdSceneLights() {\n    ShadingLights s;\n"
       << "    s.ambient = vec3(" << shading::glslFloat(scene.ambient.x) << ", "
       << shading::glslFloat(scene.ambient.y) << ", " << shading::glslFloat(scene.ambient.z)
-      << ");\n    s.reflection = "
-      << (settings.reflection == Reflection::Phong ? "SD_REFLECTION_PHONG" : "SD_REFLECTION_BLINN")
+      << ");\n    s.reflection = " << shading::reflectionMacro(settings.reflection)
       << ";\n    s.count = " << scene.lights.size() << ";\n    return s;\n}\n";
     return s.str();
 }
@@ -96,8 +95,11 @@ std::string lightSource(const Scene& scene, const RenderSettings& settings) {
 // Shader::shade (ambient first, then each light in scene order).
 std::string commonSource(const Scene& scene, const RenderSettings& settings, bool shadeHere) {
     std::ostringstream s;
-    s << shading::glslPrelude() << shading::modelSource() << "\n// ---- generated for scene \""
-      << scene.name << "\"\n"
+    // Only the reflection model in use is compiled: model.glsl leaves out the
+    // others' code where SD_REFLECTION_IN_USE is defined.
+    s << shading::glslPrelude() << "#define SD_REFLECTION_IN_USE "
+      << shading::reflectionMacro(settings.reflection) << "\n"
+      << shading::modelSource() << "\n// ---- generated for scene \"" << scene.name << "\"\n"
       << "const bool SD_TWO_SIDED = " << (settings.twoSided ? "true" : "false") << ";\n"
       << lightSource(scene, settings);
     if (!shadeHere) return s.str();

@@ -1,8 +1,10 @@
 // The GLSL program of one render, generated for its scene and mode: the
-// shared model (src/shading/model.glsl) verbatim, then only what the scene
-// needs — its lights unrolled in scene order (each light calls its own
-// type's function: no program branches on light type), light count, reflection
-// model, two-sidedness and shading mode as compile-time constants.
+// shared model (src/shading/model.glsl) verbatim, with SD_REFLECTION_IN_USE
+// defined ahead of it so that only the reflection model in use is compiled,
+// then only what the scene needs — its lights unrolled in scene order (each
+// light calls its own type's function: no program branches on light type),
+// light count, reflection model, two-sidedness and shading mode as
+// compile-time constants.
 #pragma once
 
 #include <string>

@@ -24,7 +24,31 @@ const char* toString(ObjectType type) {
     return "?";
 }
 
-const char* toString(Reflection r) { return r == Reflection::Phong ? "phong" : "blinn-phong"; }
+const char* toString(Reflection r) {
+    switch (r) {
+        case Reflection::Phong:
+            return "phong";
+        case Reflection::BlinnPhong:
+            return "blinn-phong";
+        case Reflection::CookTorrance:
+            return "cook-torrance";
+        case Reflection::OrenNayar:
+            return "oren-nayar";
+    }
+    return "?";
+}
+
+std::optional<Reflection> parseReflection(const std::string& name) {
+    for (Reflection r : kReflections)
+        if (name == toString(r)) return r;
+    return std::nullopt;
+}
+
+std::string reflectionNames() {
+    std::string s;
+    for (Reflection r : kReflections) s += (s.empty() ? "" : ", ") + std::string(toString(r));
+    return s;
+}
 
 const char* toString(Shading s) {
     switch (s) {
@@ -100,7 +124,8 @@ std::uint64_t fingerprint(const Scene& scene) {
     }
     h.i(std::int64_t(scene.materials.size()));
     for (const Material& m : scene.materials) {
-        h.v(m.ka), h.v(m.kd), h.v(m.ks), h.f(m.ns), h.f(m.d), h.i(m.illum), h.s(m.mapKd);
+        h.v(m.ka), h.v(m.kd), h.v(m.ks), h.f(m.ns), h.f(m.d), h.i(m.illum), h.s(m.mapKd),
+            h.f(m.roughness);
         h.i(m.texture);
     }
     h.i(std::int64_t(scene.textures.size()));

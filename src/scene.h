@@ -62,12 +62,15 @@ struct Light {
 // The lecture's material, as MTL defines it.
 struct Material {
     std::string name;
-    glm::vec3 ka{0.8f};    // ambient reflectance, linear RGB, >= 0 (scene default: = kd)
-    glm::vec3 kd{0.8f};    // diffuse reflectance, linear RGB, >= 0
-    glm::vec3 ks{0.5f};    // specular reflectance, linear RGB, >= 0
-    float ns = 32.0f;      // specular exponent, >= 0
-    float d = 1.0f;        // opacity in [0, 1] (MTL "d"; 1 = opaque)
-    int illum = 2;         // MTL illumination model: 0 kd only, 1 ambient + diffuse, 2 all
+    glm::vec3 ka{0.8f};  // ambient reflectance, linear RGB, >= 0 (scene default: = kd)
+    glm::vec3 kd{0.8f};  // diffuse reflectance, linear RGB, >= 0
+    glm::vec3 ks{0.5f};  // specular reflectance, linear RGB, >= 0
+    float ns = 32.0f;    // specular exponent, >= 0
+    float d = 1.0f;      // opacity in [0, 1] (MTL "d"; 1 = opaque)
+    int illum = 2;       // MTL illumination model: 0 kd only, 1 ambient + diffuse, 2 all
+    // Roughness in (0, 1] (MTL "Pr"): Cook-Torrance's Beckmann r, Oren-Nayar's
+    // sigma in radians; (Blinn-)Phong do not use it.
+    float roughness = 0.3f;
     std::string mapKd;     // diffuse texture path (resolved, may be "builtin:..."), or empty
     int texture = -1;      // index into Scene::textures of mapKd, or -1 (untextured)
     SourceLocation where;  // where it was defined (scene file or MTL file)
@@ -114,12 +117,21 @@ struct Object {
     SourceLocation where;                  // where it was defined in the scene file
 };
 
-enum class Reflection { Phong, BlinnPhong };
+// The reflection models of DESIGN.md ("The shading model"), by their
+// scene-file and CLI names: "phong", "blinn-phong", "cook-torrance",
+// "oren-nayar" (toString and parseReflection).
+enum class Reflection { Phong, BlinnPhong, CookTorrance, OrenNayar };
+inline constexpr Reflection kReflections[] = {Reflection::Phong, Reflection::BlinnPhong,
+                                              Reflection::CookTorrance, Reflection::OrenNayar};
 enum class Shading { Flat, Gouraud, Phong, Exact };
 // Gouraud colour interpolation: perspective-correct (default) or in screen
 // space (GL `noperspective`, the historic variant).
 enum class Interpolation { Perspective, Screen };
 const char* toString(Reflection r);
+// The model called `name` (toString's names), or nullopt.
+std::optional<Reflection> parseReflection(const std::string& name);
+// toString's names of kReflections, comma-separated ("phong, blinn-phong, ...").
+std::string reflectionNames();
 const char* toString(Shading s);
 const char* toString(Interpolation i);
 

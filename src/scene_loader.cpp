@@ -325,6 +325,7 @@ Material readMaterial(const std::string& name, const Node& n, const std::string&
     m.ns = n.number("ns", m.ns);
     m.d = n.number("d", m.d);
     m.illum = n.integer("illum", m.illum);
+    m.roughness = n.number("roughness", m.roughness);
     if (n.has("map_kd")) {
         m.mapKd = resolveRelative(sceneFile, n.string("map_kd", ""));
         if (!fileExists(m.mapKd)) n["map_kd"].fail("cannot read texture " + m.mapKd);
@@ -556,9 +557,8 @@ RenderSettings readRender(const Node& root) {
     RenderSettings r;
     if (!root.has("render")) return r;
     Node n = root["render"];
-    r.reflection =
-        enumValue(n, "reflection", r.reflection,
-                  {{"phong", Reflection::Phong}, {"blinn-phong", Reflection::BlinnPhong}});
+    if (n.has("reflection"))  // the schema admits only parseReflection's names
+        r.reflection = parseReflection(n.string("reflection", "")).value_or(r.reflection);
     r.shading = enumValue(n, "shading", r.shading,
                           {{"flat", Shading::Flat},
                            {"gouraud", Shading::Gouraud},

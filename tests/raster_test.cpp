@@ -42,17 +42,20 @@ using testing_support::Agreement;
 
 class RasterMatchesRaytrace : public testing::TestWithParam<std::tuple<std::string, Shading>> {};
 
-TEST_P(RasterMatchesRaytrace, InteriorPixelsAgreeToFloatNoise) {
-    const auto& [name, mode] = GetParam();
+// Raster MODE against its ray-traced twin under `reflection`, within the
+// bounds below (shared by every scene and reflection model).
+void expectTwinsAgree(const std::string& name, Shading mode, Reflection reflection) {
     Scene scene = loadScene("builtin:" + name + ".json");
+    scene.render.reflection = reflection;
     RASTER_OR_SKIP(raster, scene, rasterOptions(scene, mode));
     Frame ref = raytraced(scene, mode);
     Agreement a = agree(raster, ref);
-    RecordProperty("max_diff", std::to_string(a.maxDiff));
-    RecordProperty("p999_diff", std::to_string(a.p999));
-    std::printf("%s %s: %zu interior pixels, max %.3g, p99.9 %.3g, depth %.3g rel, normal %.3g\n",
-                name.c_str(), toString(mode), a.compared, a.maxDiff, a.p999, a.maxDepthRel,
-                a.maxNormal);
+    testing::Test::RecordProperty("max_diff", std::to_string(a.maxDiff));
+    testing::Test::RecordProperty("p999_diff", std::to_string(a.p999));
+    std::printf(
+        "%s %s %s: %zu interior pixels, max %.3g, p99.9 %.3g, depth %.3g rel, normal %.3g\n",
+        name.c_str(), toString(mode), toString(reflection), a.compared, a.maxDiff, a.p999,
+        a.maxDepthRel, a.maxNormal);
     EXPECT_GT(a.compared, std::size_t(raster.pixelCount() / 10));
     EXPECT_EQ(a.coverageMismatch, 0u);
     // Bounds: measured on llvmpipe (LLVM 15, 256-bit), 2026-12-13, the worst
@@ -62,10 +65,19 @@ TEST_P(RasterMatchesRaytrace, InteriorPixelsAgreeToFloatNoise) {
     // operations in interpolation (barycentrics from Embree vs the GL's plane
     // equations) and llvmpipe's pow/exp2 approximations, a few ulps of values
     // near 1. The bounds leave ~5x room for other CPUs' vector widths.
+    // A textured scene adds the texture's gradient times the difference in
+    // interpolated (u, v) (~1e-6, see tests/materials_test.cpp): earth, flat,
+    // at 384x288 measured max 6.8e-4 on one globe pixel, the same under all
+    // four reflection models (its own Blinn-Phong included), p99.9 5.1e-6.
     EXPECT_LE(a.p999, 3e-5);
-    EXPECT_LE(a.maxDiff, 1e-4);
+    EXPECT_LE(a.maxDiff, scene.textures.empty() ? 1e-4 : 1e-3);
     EXPECT_LE(a.maxDepthRel, 5e-6);
     EXPECT_LE(a.maxNormal, 5e-5);
+}
+
+TEST_P(RasterMatchesRaytrace, InteriorPixelsAgreeToFloatNoise) {
+    const auto& [name, mode] = GetParam();
+    expectTwinsAgree(name, mode, loadScene("builtin:" + name + ".json").render.reflection);
 }
 
 INSTANTIATE_TEST_SUITE_P(BuiltinScenes, RasterMatchesRaytrace,
@@ -79,6 +91,37 @@ INSTANTIATE_TEST_SUITE_P(BuiltinScenes, RasterMatchesRaytrace,
                              std::replace(n.begin(), n.end(), '-', '_');
                              return n;
                          });
+
+// Cook-Torrance and Oren-Nayar on every built-in scene, each raster mode
+// against its twin, within the same bounds as the scenes' own models above.
+// Measured on llvmpipe (Mesa 22.3, LLVM 15) at the scenes' own sizes, worst
+// over the 84 untextured renders: max 1.5e-5 (cornell-box, phong,
+// oren-nayar), p99.9 6.2e-6, depth 7.9e-7 relative, normal 6.0e-6.
+class NewReflectionModelsMatchTheirTwins
+    : public testing::TestWithParam<std::tuple<std::string, Reflection, Shading>> {};
+
+TEST_P(NewReflectionModelsMatchTheirTwins, InteriorPixelsAgreeToFloatNoise) {
+    const auto& [name, reflection, mode] = GetParam();
+    expectTwinsAgree(name, mode, reflection);
+}
+
+std::vector<std::string> builtinSceneNames() {
+    std::vector<std::string> names;
+    for (const BuiltinScene& s : builtinScenes()) names.push_back(s.name);
+    return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BuiltinScenes, NewReflectionModelsMatchTheirTwins,
+    testing::Combine(testing::ValuesIn(builtinSceneNames()),
+                     testing::Values(Reflection::CookTorrance, Reflection::OrenNayar),
+                     testing::Values(Shading::Flat, Shading::Gouraud, Shading::Phong)),
+    [](const testing::TestParamInfo<std::tuple<std::string, Reflection, Shading>>& info) {
+        std::string n = std::get<0>(info.param) + "_" + toString(std::get<1>(info.param)) + "_" +
+                        toString(std::get<2>(info.param));
+        std::replace(n.begin(), n.end(), '-', '_');
+        return n;
+    });
 
 TEST(Raster, MsaaMatchesTheRayTracerAtTheSameSamplePositions) {
     Scene scene = loadScene("builtin:sphere-point.json");

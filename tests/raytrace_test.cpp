@@ -84,6 +84,28 @@ TEST(Raytrace, HeadOnPlaneUnderPointLightIsTheClosedForm) {
     }
 }
 
+TEST(Raytrace, HeadOnPlaneUnderCookTorranceAndOrenNayarIsTheClosedForm) {
+    // The scene file's reflection and the material's default roughness 0.3
+    // reach the model: at the centre N = L = V, d = 2.
+    //   cook-torrance: D = 1 / (pi r^2), F = ks, G = 1: I (kd + ks / (4 pi r^2)) / h^2
+    //   oren-nayar:    A = 1 - 0.5 r^2 / (r^2 + 0.33), specular Blinn-Phong's 1:
+    //                  I (kd A + ks) / h^2
+    const double r2 = 0.3 * 0.3, A = 1 - 0.5 * r2 / (r2 + 0.33);
+    const dvec3 kd(0.5, 0.4, 0.3);
+    for (auto [reflection, expected] :
+         {std::pair("cook-torrance", 0.02 + 3.0 * (kd + 0.25 / (4 * M_PI * r2)) / 4.0),
+          std::pair("oren-nayar", 0.02 + 3.0 * (kd * A + 0.25) / 4.0)}) {
+        SCOPED_TRACE(reflection);
+        Scene s = headOnPlane(reflection);
+        for (Shading mode : {Shading::Phong, Shading::Exact}) {
+            Frame f = renderScene(s, mode);
+            expectRelative(f.at(2, 2), expected, 1e-5);
+            for (auto [x, y] : {std::pair(0, 0), std::pair(4, 1), std::pair(1, 3)})
+                expectRelative(f.at(x, y), oracle(s, hitOnGround(s, x, y), dvec3(0, 1, 0)), 1e-5);
+        }
+    }
+}
+
 TEST(Raytrace, FlatShadesEachTriangleOnceAtItsCentroid) {
     Scene s = headOnPlane("blinn-phong");
     Frame f = renderScene(s, Shading::Flat);

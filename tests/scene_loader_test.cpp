@@ -45,6 +45,7 @@ TEST(SceneLoader, EveryDefault) {
     EXPECT_FLOAT_EQ(m.ns, 32.0f);
     EXPECT_FLOAT_EQ(m.d, 1.0f);
     EXPECT_EQ(m.illum, 2);
+    EXPECT_FLOAT_EQ(m.roughness, 0.3f);
     ASSERT_EQ(s.objects.size(), 1u);
     const Object& o = s.objects[0];
     EXPECT_EQ(o.name, "sphere#0");
@@ -144,6 +145,27 @@ TEST(SceneLoader, LightsAndMaterials) {
     EXPECT_EQ(s.materials[1].ka, s.materials[1].kd);  // ka defaults to kd
     EXPECT_EQ(s.materials[1].illum, 1);
     EXPECT_EQ(s.objects[0].mesh.materials[0], 1u);
+}
+
+TEST(SceneLoader, ReflectionModelsAndRoughness) {
+    for (Reflection r : kReflections) {
+        const std::string name = toString(r);
+        Scene s =
+            load(R"({"render": {"reflection": ")" + name +
+                 R"("}, "materials": {"rough": {"roughness": 1}, "smooth": {"roughness": 0.01}},
+                          "objects": [{"type": "cube", "material": "rough"}]})");
+        EXPECT_EQ(s.render.reflection, r) << name;
+        EXPECT_EQ(parseReflection(name), r);
+        ASSERT_EQ(s.materials.size(), 3u);
+        EXPECT_FLOAT_EQ(s.materials[1].roughness, 1.0f);
+        EXPECT_FLOAT_EQ(s.materials[2].roughness, 0.01f);
+    }
+    EXPECT_EQ(parseReflection("cook_torrance"), std::nullopt);
+    EXPECT_EQ(reflectionNames(), "phong, blinn-phong, cook-torrance, oren-nayar");
+    // Roughness decides the image: it enters the scene's fingerprint.
+    Scene a = load(R"({"materials": {"m": {"roughness": 0.2}}, "objects": [{"type": "cube"}]})");
+    Scene b = load(R"({"materials": {"m": {"roughness": 0.4}}, "objects": [{"type": "cube"}]})");
+    EXPECT_NE(fingerprint(a), fingerprint(b));
 }
 
 TEST(SceneLoader, TransformsApplyScaleRotateTranslate) {
@@ -302,6 +324,16 @@ const BadScene kBadScenes[] = {
      "/lights/0/type: \"area\" is not one of \"point\", \"directional\", \"spot\""},
     {"NegativeNs", "{\"materials\": {\"m\": {\n\"ns\": -1}}, \"objects\": []}", 2,
      "/materials/m/ns: must be >= 0, got -1"},
+    {"ZeroRoughness", "{\"materials\": {\"m\": {\n\"roughness\": 0}}, \"objects\": []}", 2,
+     "/materials/m/roughness: must be > 0, got 0"},
+    {"RoughnessAboveOne", "{\"materials\": {\"m\": {\n\"roughness\": 1.5}}, \"objects\": []}", 2,
+     "/materials/m/roughness: must be <= 1, got 1.5"},
+    {"RoughnessNotANumber",
+     "{\"materials\": {\"m\": {\n\"roughness\": \"high\"}}, \"objects\": []}", 2,
+     "/materials/m/roughness: has the wrong type: a string \"high\""},
+    {"BadReflection", "{\"render\": {\n\"reflection\": \"ward\"}, \"objects\": []}", 2,
+     "/render/reflection: \"ward\" is not one of \"phong\", \"blinn-phong\", \"cook-torrance\", "
+     "\"oren-nayar\""},
     {"OpacityAboveOne", "{\"materials\": {\"m\": {\n\"d\": 1.5}}, \"objects\": []}", 2,
      "/materials/m/d: must be <= 1, got 1.5"},
     {"NegativeReflectance", "{\"materials\": {\"m\": {\n\"kd\": [0.5, -0.1, 0]}}, \"objects\": []}",

@@ -102,7 +102,7 @@ TEST(ShadingModel, BlinnHalfVectorUndefinedWhenLEqualsMinusV) {
     f64::ShadingMaterial m = material(0.5, 1.0, 8);
     EXPECT_NEAR(shadeBoth(D(0), N, V, m, l, SD_REFLECTION_BLINN), 0.5 / std::sqrt(2.0), 1e-15);
     EXPECT_NEAR(shadeBoth(D(0), N, V, m, l, SD_REFLECTION_PHONG), 0.5 / std::sqrt(2.0), 1e-15);
-    EXPECT_EQ(f64::specularLobe(N, -V, V, 8.0, SD_REFLECTION_BLINN), 0.0);
+    EXPECT_EQ(f64::blinnLobe(N, -V, V, 8.0), 0.0);
 }
 
 TEST(ShadingModel, LightOnTheShadedPoint) {

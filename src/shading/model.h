@@ -16,7 +16,9 @@ namespace shadediff::shading {
 // GLSL built-ins the model uses, taken from GLM by using-declarations so that
 // unqualified calls inside model.glsl find them before the C library's.
 #define SHADEDIFF_SHADING_BUILTINS \
+    using glm::cross;              \
     using glm::dot;                \
+    using glm::exp;                \
     using glm::floor;              \
     using glm::length;             \
     using glm::max;                \
@@ -93,11 +95,38 @@ ShadingMaterial toShadingMaterial(const Material& m) {
     s.ks = Vec3(m.ks);
     s.ns = Real(m.ns);
     s.illum = m.illum;
+    s.roughness = Real(m.roughness);
     return s;
 }
 
 inline int reflectionId(Reflection r) {
-    return r == Reflection::Phong ? SD_REFLECTION_PHONG : SD_REFLECTION_BLINN;
+    switch (r) {
+        case Reflection::Phong:
+            return SD_REFLECTION_PHONG;
+        case Reflection::BlinnPhong:
+            return SD_REFLECTION_BLINN;
+        case Reflection::CookTorrance:
+            return SD_REFLECTION_COOK_TORRANCE;
+        case Reflection::OrenNayar:
+            return SD_REFLECTION_OREN_NAYAR;
+    }
+    return SD_REFLECTION_BLINN;
+}
+
+// The model's name for it in GLSL ("SD_REFLECTION_COOK_TORRANCE"), what a
+// raster program defines SD_REFLECTION_IN_USE to.
+inline const char* reflectionMacro(Reflection r) {
+    switch (r) {
+        case Reflection::Phong:
+            return "SD_REFLECTION_PHONG";
+        case Reflection::BlinnPhong:
+            return "SD_REFLECTION_BLINN";
+        case Reflection::CookTorrance:
+            return "SD_REFLECTION_COOK_TORRANCE";
+        case Reflection::OrenNayar:
+            return "SD_REFLECTION_OREN_NAYAR";
+    }
+    return "SD_REFLECTION_BLINN";
 }
 
 // A scene's lights as the model sums them: converted once, kept alive by

@@ -20,6 +20,132 @@ ModelCase directionalAt(double deg) {
     return c;
 }
 
+// The unit vector whose cosine with N = +Z is exactly `cosine`, at azimuth
+// `azimuthDeg` about N (0: towards +X).
+glm::dvec3 fromCosine(double cosine, double azimuthDeg) {
+    const double s = std::sqrt(std::max(0.0, 1.0 - cosine * cosine));
+    const double a = azimuthDeg * M_PI / 180.0;
+    return {s * std::cos(a), s * std::sin(a), cosine};
+}
+
+// A case of reflection model `reflection` with a directional light from L
+// (unit, towards the light) and the viewer along V, no ambient light.
+ModelCase reflectionCase(int reflection, glm::dvec3 L, glm::dvec3 V) {
+    ModelCase c;
+    c.reflection = reflection;
+    c.light.type = SD_LIGHT_DIRECTIONAL;
+    c.light.direction = -L;
+    c.V = V;
+    c.ambient = glm::dvec3(0.0);
+    return c;
+}
+
+// Cook-Torrance and Oren-Nayar at their extremes (DESIGN.md, "The shading
+// model"): roughness at both ends, N.V -> 0, VH -> 0, grazing L and V, theta
+// = 90 deg, L = V, L = N. `add` is extremeCases()'s. N is +Z throughout, so
+// every N.X is the rounded input's own z: the cosines 1e-8 below are exact
+// to float's relative precision. (For an N off the axes a dot product of
+// unit vectors carries an absolute error of ~6e-8, and a cosine of 1e-8 has
+// no precision-independent value.)
+//
+// The float-vs-double bounds: each result is a chain of a few dozen float
+// operations on values near 1 (~6e-8 each) with no cancellation that the
+// model does not avoid by construction (sines from cross products, NL tan b
+// as sin b (NL / cos b), G / (4 NV) with NV cancelling): measured 2e-8 ..
+// 6e-7 on every case below; the bound 1e-5 leaves 20x, as the cases above.
+// The one case with an amplified error says why.
+template <typename Add>
+void addReflectionCases(Add&& add) {
+    const int ct = SD_REFLECTION_COOK_TORRANCE, on = SD_REFLECTION_OREN_NAYAR;
+    const glm::dvec3 N(0, 0, 1);
+    const double deg = M_PI / 180.0;
+    // Cook-Torrance's specular alone (kd 0): ks 0.4, Is 1.
+    auto specular = [&](glm::dvec3 L, glm::dvec3 V, double roughness) {
+        ModelCase c = reflectionCase(ct, L, V);
+        c.material.kd = glm::dvec3(0.0);
+        c.material.roughness = roughness;
+        return c;
+    };
+    // Oren-Nayar's diffuse alone (ks 0): kd 0.6, Id 1.
+    auto diffuse = [&](glm::dvec3 L, glm::dvec3 V, double roughness) {
+        ModelCase c = reflectionCase(on, L, V);
+        c.material.ks = glm::dvec3(0.0);
+        c.material.roughness = roughness;
+        return c;
+    };
+    // Roughness near 0, shaded as SD_MIN_ROUGHNESS = 1e-3. Head-on (N = L =
+    // V): D = 1 / (pi r^2), F = ks, G = 1: 0.4 / (4 pi 1e-6) = 3.2e4.
+    add(specular(N, N, 1e-6), "cook-torrance r = 1e-6, head-on",
+        "r below 1e-3 shaded as 1e-3: the spike's peak D = 1/(pi r^2) = 3.2e5, finite", E::Positive,
+        1e-5);
+    // One degree off the spike (H 1 deg from N): tan^2 / r^2 = 305 > 80.
+    add(specular(N, fromCosine(std::cos(2.0 * deg), 0.0), 1e-6),
+        "cook-torrance r = 1e-6, 1 deg off", "D = exp(-305) / ...: below exp(-80), taken as 0",
+        E::Zero, 1e-6);
+    {
+        // Half the narrowest lobe's peak: exp(-tan^2 t / r^2) = 1/2 at tan t =
+        // r sqrt(ln 2) = 8.3e-4, t the angle of H from N; L and V symmetric
+        // about H, 30 deg apart. Float places H to ~6e-8 (a rounded unit
+        // vector), so sin t = |N x H| is good to 6e-8 / 8.3e-4 = 7e-5 and D,
+        // exp(-sin^2 / (r^2 NH^2)), to |x| 2 (7e-5) = 1e-4 (x = -ln 2).
+        // Measured 2.3e-7 (H in the XZ plane rounds kindly); bound 2e-4.
+        const double r = 1e-3, t = std::atan(r * std::sqrt(std::log(2.0)));
+        const double l = t + 15.0 * deg, v = t - 15.0 * deg;
+        add(specular(glm::dvec3(std::sin(l), 0, std::cos(l)),
+                     glm::dvec3(std::sin(v), 0, std::cos(v)), r),
+            "cook-torrance r = 1e-3, half peak",
+            "the narrowest lobe, resolved: D = 1/(2 pi r^2 NH^4)", E::Positive, 2e-4);
+    }
+    add(specular(fromCosine(std::cos(40.0 * deg), 0.0), N, 1.0), "cook-torrance r = 1",
+        "the broadest lobe: finite, smooth", E::Positive, 1e-5);
+    // N.V -> 0 with L at 45 deg: G = 2 NH NV / VH cancels the 1/(4 NV).
+    for (auto [nv, name, expect] : {std::tuple(1e-8, "cook-torrance N.V = 1e-8", E::Positive),
+                                    std::tuple(0.0, "cook-torrance N.V = 0", E::Zero),
+                                    std::tuple(-1e-8, "cook-torrance N.V = -1e-8", E::Zero)}) {
+        add(specular(fromCosine(std::sqrt(0.5), 180.0), fromCosine(nv, 0.0), 0.3), name,
+            expect == E::Zero ? "no specular where N.V <= 0"
+                              : "G / (4 NV) tends to NH / (2 VH): finite as NV -> 0",
+            expect, 1e-5);
+    }
+    // VH -> 0: L and V both 1e-8 above the horizon, mirrored: H = N, VH =
+    // 1e-8, G = 1, D = 1 / (pi r^2): D F / (4 NV) = 8.8e7.
+    add(specular(fromCosine(1e-8, 180.0), fromCosine(1e-8, 0.0), 0.3), "cook-torrance VH = 1e-8",
+        "G = 1, F -> 1, 1/(4 NV): the grazing mirror peak (8.8e7), large and finite", E::Positive,
+        1e-5);
+    // Grazing L (N.L = 1e-8), viewer along N: kd Id NL = 6e-9 and G = 2 NH NL
+    // / VH ~ 3e-8 (below relativeError's 1e-6 floor: compared absolutely).
+    add(reflectionCase(ct, fromCosine(1e-8, 0.0), N), "cook-torrance N.L = 1e-8",
+        "diffuse and specular vanish with N.L", E::Positive, 1e-5);
+    // Grazing L and V at the same azimuth: L = V = H, NH = 1e-8.
+    add(specular(fromCosine(1e-8, 0.0), fromCosine(1e-8, 0.0), 0.3), "cook-torrance L = V grazing",
+        "NH = 1e-8: D below exp(-80), taken as 0", E::Zero, 1e-6);
+    add(specular(fromCosine(std::cos(20.0 * deg), 0.0), fromCosine(std::cos(20.0 * deg), 0.0), 0.3),
+        "cook-torrance L = V (20 deg)", "H = L = V: VH = 1, F = ks, G = 1", E::Positive, 1e-5);
+    add(specular(N, fromCosine(0.5, 0.0), 0.3), "cook-torrance L = N (V 60 deg)",
+        "NL = 1: H 30 deg off N, G = min(1, 2 NH NV / VH)", E::Positive, 1e-5);
+
+    // Oren-Nayar. theta = 90 deg: L and V at the same azimuth, both 1e-8
+    // above the horizon: cos dphi = 1, sin a = sin b = 1, NL tan b -> 1, so
+    // the term tends to kd Id B (B = 0.225 at sigma = 0.3: 0.135), not to 0.
+    add(diffuse(fromCosine(1e-8, 0.0), fromCosine(1e-8, 0.0), 0.3), "oren-nayar theta = 90 deg",
+        "NL tan b -> sin b: the retro-reflective rim tends to kd Id B, finite", E::Positive, 1e-5);
+    add(diffuse(fromCosine(1e-8, 0.0), N, 0.3), "oren-nayar N.L = 1e-8",
+        "V along N: b = 0, A times Lambert, vanishing", E::Positive, 1e-5);
+    add(diffuse(fromCosine(0.0, 0.0), N, 0.3), "oren-nayar N.L = 0", "no light where N.L <= 0",
+        E::Zero, 1e-6);
+    add(diffuse(fromCosine(std::sqrt(0.5), 0.0), fromCosine(1e-8, 180.0), 0.3),
+        "oren-nayar V grazing, opposite", "cos dphi < 0: A times Lambert", E::Positive, 1e-5);
+    add(diffuse(fromCosine(std::sqrt(0.5), 0.0), fromCosine(-1e-8, 0.0), 0.3),
+        "oren-nayar N.V = -1e-8", "thr just past 90 deg: finite", E::Positive, 1e-5);
+    add(diffuse(fromCosine(std::sqrt(0.5), 30.0), fromCosine(std::sqrt(0.5), 30.0), 1.0),
+        "oren-nayar L = V (45 deg), r = 1", "cos dphi = 1, a = b: NL (A + B sin a tan a)",
+        E::Positive, 1e-5);
+    add(diffuse(N, fromCosine(0.5, 0.0), 1.0), "oren-nayar L = N, r = 1",
+        "thi = 0: b = 0, A times Lambert", E::Positive, 1e-5);
+    add(diffuse(fromCosine(0.5, 0.0), fromCosine(0.5, 0.0), 1e-6), "oren-nayar r = 1e-6",
+        "sigma -> 0: Lambert (A = 1, B = 0)", E::Positive, 1e-5);
+}
+
 }  // namespace
 
 f64::ShadingMaterial ModelCase::defaultCaseMaterial() {
@@ -29,6 +155,7 @@ f64::ShadingMaterial ModelCase::defaultCaseMaterial() {
     m.ks = glm::dvec3(0.4);
     m.ns = 32.0;
     m.illum = 2;
+    m.roughness = 0.3;
     return m;
 }
 
@@ -191,6 +318,7 @@ std::vector<ModelCase> extremeCases() {
         n.N = glm::dvec3(0.0, 0.0, 1e-39);
         add(n, "denormal-length N", "below 1e-20: treated as zero-length", E::Positive, 1e-5);
     }
+    addReflectionCases(add);
     return out;
 }
 

@@ -23,7 +23,7 @@ struct ModelCase {
     glm::dvec3 P{0.0}, N{0, 0, 1}, V{0, 0, 1};  // world space; V unit
     glm::dvec3 ambient{0.05};                   // Ia
     int reflection = SD_REFLECTION_BLINN;       // SD_REFLECTION_*
-    // ka 0.2, kd 0.6, ks 0.4, ns 32, illum 2.
+    // ka 0.2, kd 0.6, ks 0.4, ns 32, illum 2, roughness 0.3.
     f64::ShadingMaterial material = defaultCaseMaterial();
     // A point light at (0, 0, 1), Id = Is = 1, inverse-square falloff; its
     // spot fields (direction (0, 0, -1), hard cone of 60 deg) unused.
@@ -38,7 +38,9 @@ struct ModelCase {
 };
 
 // The named extremes of issue 7: ns, N.L, L = -V, light distance, intensity,
-// attenuation, spot cutoff/inner, denormals, unnormalised/zero normals.
+// attenuation, spot cutoff/inner, denormals, unnormalised/zero normals; and
+// of issue 15: Cook-Torrance and Oren-Nayar at roughness near 0 and 1, N.V
+// -> 0, VH -> 0, grazing L and V, theta = 90 deg, L = V, L = N.
 std::vector<ModelCase> extremeCases();
 
 // For a scene: each (material, light) pair facing the light at distance 1,
