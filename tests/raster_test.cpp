@@ -67,8 +67,9 @@ void expectTwinsAgree(const std::string& name, Shading mode, Reflection reflecti
     // near 1. The bounds leave ~5x room for other CPUs' vector widths.
     // A textured scene adds the texture's gradient times the difference in
     // interpolated (u, v) (~1e-6, see tests/materials_test.cpp): earth, flat,
-    // at 384x288 measured max 6.8e-4 on one globe pixel, the same under all
-    // four reflection models (its own Blinn-Phong included), p99.9 5.1e-6.
+    // at 384x288 measured max 6.8e-4 on one globe pixel under phong,
+    // blinn-phong (its own) and cook-torrance, 7.7e-4 under oren-nayar;
+    // p99.9 5.1e-6.
     EXPECT_LE(a.p999, 3e-5);
     EXPECT_LE(a.maxDiff, scene.textures.empty() ? 1e-4 : 1e-3);
     EXPECT_LE(a.maxDepthRel, 5e-6);
@@ -96,7 +97,8 @@ INSTANTIATE_TEST_SUITE_P(BuiltinScenes, RasterMatchesRaytrace,
 // against its twin, within the same bounds as the scenes' own models above.
 // Measured on llvmpipe (Mesa 22.3, LLVM 15) at the scenes' own sizes, worst
 // over the 84 untextured renders: max 1.5e-5 (cornell-box, phong,
-// oren-nayar), p99.9 6.2e-6, depth 7.9e-7 relative, normal 6.0e-6.
+// cook-torrance), p99.9 6.2e-6, depth 7.9e-7 relative, normal 6.0e-6;
+// earth (textured): see the bound above.
 class NewReflectionModelsMatchTheirTwins
     : public testing::TestWithParam<std::tuple<std::string, Reflection, Shading>> {};
 

@@ -376,3 +376,126 @@ TEST_F(Teaching, EarthIsTexturedHalfTransparentAndAttributedToTransparency) {
 }
 
 }  // namespace
+
+namespace {
+
+// Over the pixels of object `id` whose 3x3 neighbourhood is that object in
+// both frames (no silhouette, no coverage difference): the largest
+// max-over-RGB |a - ref|, and the reference's peak luminance there.
+struct InteriorError {
+    std::size_t pixels = 0;
+    double maxError = 0, rms = 0, peak = 0;
+};
+InteriorError interiorError(const Frame& a, const Frame& ref, std::uint32_t id) {
+    InteriorError e;
+    double sum = 0;
+    for (int y = 1; y + 1 < ref.height; ++y)
+        for (int x = 1; x + 1 < ref.width; ++x) {
+            bool inside = true;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const std::size_t j = ref.index(x + dx, y + dy);
+                    inside = inside && ref.objectId[j] == id && a.objectId[j] == id;
+                }
+            if (!inside) continue;
+            const glm::vec4 r = ref.at(x, y);
+            const double d = pixelError(a.at(x, y), r);
+            ++e.pixels;
+            sum += d * d;
+            e.maxError = std::max(e.maxError, d);
+            e.peak = std::max(e.peak, luminance(r));
+        }
+    if (e.pixels) e.rms = std::sqrt(sum / double(e.pixels));
+    return e;
+}
+
+// reflection-models, under its own Cook-Torrance: two spheres of the same
+// 32 x 16 tessellation under the same two directional lights, roughness 0.1
+// (sharp) and 0.7 (broad). Beckmann's lobe at r = 0.1 is ~5 deg wide, less
+// than one 11.25-deg facet: the vertices sample it badly, and Gouraud's
+// interpolated highlight is a star of the wrong height. At r = 0.7 the lobe
+// spans several facets and a linear blend of vertex colours follows it.
+// Per-pixel (Phong) shading gets both right, so the error is Gouraud's.
+TEST_F(Teaching, ReflectionModelsGouraudHurtsASharpCookTorranceLobeMore) {
+    RUN_OR_SKIP(r, "reflection-models", "288x112");
+    const Frame ref = frame("reflection-models", "reference");
+    const Frame gouraud = frame("reflection-models", "raster-gouraud");
+    const Frame phong = frame("reflection-models", "raster-phong");
+    const std::uint32_t sharp = 0, broad = 2;  // objects 0 and 2 of the scene
+    const InteriorError gs = interiorError(gouraud, ref, sharp);
+    const InteriorError gb = interiorError(gouraud, ref, broad);
+    const InteriorError ps = interiorError(phong, ref, sharp);
+    const InteriorError pb = interiorError(phong, ref, broad);
+    std::printf(
+        "gouraud: sharp max %.4g rms %.4g peak %.4g, broad max %.4g rms %.4g peak %.4g\n"
+        "phong:   sharp max %.4g, broad max %.4g\n",
+        gs.maxError, gs.rms, gs.peak, gb.maxError, gb.rms, gb.peak, ps.maxError, pb.maxError);
+    ASSERT_GT(gs.pixels, 1000u);
+    ASSERT_GT(gb.pixels, 1000u);
+    // Measured at 288x112 (llvmpipe, Mesa 22.3): Gouraud's largest error on
+    // the sharp sphere 2.10 against its peak of 2.16 (97%: the highlight is
+    // lost or misplaced), on the broad one 0.057 against 0.29 (20%); RMS
+    // 0.105 (4.9% of the peak) against 0.0067 (2.3%). Per-pixel (Phong)
+    // shading: 0.41 (19%) and 0.016 (5.5%), what the polygon's normals and
+    // positions leave.
+    const double sharpShare = gs.maxError / gs.peak, broadShare = gb.maxError / gb.peak;
+    EXPECT_GT(sharpShare, 0.6);
+    EXPECT_LT(broadShare, 0.4);
+    EXPECT_GT(sharpShare, 2.5 * broadShare);
+    EXPECT_GT(gs.rms / gs.peak, 1.4 * (gb.rms / gb.peak));
+    EXPECT_LT(ps.maxError, 0.4 * gs.maxError);
+    EXPECT_LT(pb.maxError / pb.peak, 0.5 * broadShare);
+}
+
+// The sphere's mean luminance over its pixels whose normal makes a cosine
+// with the view direction (eye to the sphere's centre) in [lo, hi).
+double meanLuminanceWhere(const Frame& f, std::uint32_t id, glm::vec3 toEye, double lo, double hi) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < f.pixelCount(); ++p) {
+        if (f.objectId[p] != id) continue;
+        const double c = glm::dot(f.normal[p], toEye);
+        if (c < lo || c >= hi) continue;
+        sum += luminance(f.rgba[p]);
+        ++n;
+    }
+    return n ? sum / double(n) : 0.0;
+}
+
+// reflection-models rendered exactly under three models (--reflection): what
+// its description says to look for, on the broad sphere.
+TEST_F(Teaching, ReflectionModelsFresnelRimAndOrenNayarFlatness) {
+    std::map<std::string, Frame> f;
+    for (const char* m : {"blinn-phong", "cook-torrance", "oren-nayar"}) {
+        const fs::path out = dir_ / (std::string(m) + ".exr");
+        const auto rr = shell(kCli + " render reflection-models --shading exact --reflection " + m +
+                              " --size 288x112 -o " + out.string());
+        ASSERT_EQ(rr.code, 0) << rr.out;
+        f[m] = shadediff::readFrame(out.string());
+    }
+    // The broad sphere (object 2, r = 0.7), by the cosine between its normal
+    // and the view direction: the rim (< 0.25) and the centre (>= 0.9).
+    const glm::vec3 eye(0, 1.2f, 11), centre(3.1f, 0.5f, 0);
+    const glm::vec3 v = glm::normalize(eye - centre);
+    std::map<std::string, double> rim, mid;
+    for (const auto& [m, frame] : f) {
+        rim[m] = meanLuminanceWhere(frame, 2, v, 0.0, 0.25);
+        mid[m] = meanLuminanceWhere(frame, 2, v, 0.9, 1.01);
+        std::printf("broad sphere, %-13s rim %.4g centre %.4g\n", m.c_str(), rim[m], mid[m]);
+    }
+    // Measured at 288x112: rim / centre 0.0836 / 0.355 under Blinn-Phong,
+    // 0.140 / 0.264 under Cook-Torrance, 0.120 / 0.293 under Oren-Nayar.
+    // Cook-Torrance's rim is 1.67x Blinn-Phong's (the back light at grazing
+    // angles: Schlick's F rises from ks = 0.12 towards 1 and 1/(4 N.V)
+    // grows), while its centre is dimmer.
+    EXPECT_GT(rim["cook-torrance"], 1.4 * rim["blinn-phong"]);
+    EXPECT_LT(mid["cook-torrance"], mid["blinn-phong"]);
+    // Oren-Nayar (the same Blinn-Phong specular) is flatter: darker head-on
+    // (A = 0.70 at sigma = 0.7) and brighter at the rim, where the key light
+    // near the viewer is scattered back: rim / centre 0.41 against 0.24
+    // (1.7x).
+    EXPECT_LT(mid["oren-nayar"], 0.9 * mid["blinn-phong"]);
+    EXPECT_GT(rim["oren-nayar"], 1.2 * rim["blinn-phong"]);
+    EXPECT_GT(rim["oren-nayar"] / mid["oren-nayar"], 1.4 * rim["blinn-phong"] / mid["blinn-phong"]);
+}
+}  // namespace
