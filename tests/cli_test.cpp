@@ -100,6 +100,31 @@ TEST(CliRender, WritesAnExrWithAovsAndReportsTimes) {
     std::filesystem::remove(out);
 }
 
+TEST(CliRender, EveryReflectionModelByName) {
+    const std::filesystem::path out =
+        std::filesystem::temp_directory_path() /
+        ("shadediff_cli_reflection_" + std::to_string(getpid()) + ".exr");
+    for (const char* model : {"phong", "blinn-phong", "cook-torrance", "oren-nayar"}) {
+        CliRun r = run("render sphere-point --size 16x12 --reflection " + std::string(model) +
+                       " -o " + out.string());
+        EXPECT_EQ(r.code, 0) << r.out;
+        EXPECT_NE(r.out.find("phong shading, " + std::string(model) + ")"), std::string::npos)
+            << r.out;
+    }
+    std::filesystem::remove(out);
+    CliRun bad = run("render sphere-point --reflection ward -o " + out.string(), true);
+    EXPECT_EQ(bad.code, 64);
+    EXPECT_NE(bad.out.find("cook-torrance"), std::string::npos) << bad.out;  // the choices
+}
+
+TEST(Cli, CheckShowsEachMaterialsRoughness) {
+    CliRun r = run("check reflection-models");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("cook-torrance reflection"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("ns 200 roughness 0.1 d 1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("ns 2 roughness 0.7 d 1"), std::string::npos) << r.out;
+}
+
 TEST(CliRender, BadOutputFailsBeforeRendering) {
     CliRun r = run("render sphere-point -o /tmp/shadediff-no-such-dir/x.exr", true);
     EXPECT_EQ(r.code, 4);
@@ -172,7 +197,9 @@ TEST(CliStability, PrintsTheTableAndWritesJson) {
     CliRun r = run("stability teapot --json " + json.string());
     EXPECT_EQ(r.code, 0) << r.out;
     for (const char* row : {"ns = 0", "ns = 1e+30", "N.L = -1e-8", "L = -V (Blinn)", "d = 1e-20",
-                            "spot inner = outer", "zero-length N", "porcelain / light 2"})
+                            "spot inner = outer", "zero-length N", "porcelain / light 2",
+                            "cook-torrance r = 1e-6, head-on", "cook-torrance VH = 1e-8",
+                            "oren-nayar theta = 90 deg"})
         EXPECT_NE(r.out.find(row), std::string::npos) << row;
     EXPECT_EQ(r.out.find(" YES "), std::string::npos) << "a NaN or Inf in the table\n" << r.out;
     EXPECT_TRUE(std::filesystem::exists(json));

@@ -201,6 +201,8 @@ TEST(SweepCli, BadVaryIsAUsageError) {
              {"--vary tessellation=0", "--vary tessellation: \"0\" is not a positive number"},
              {"--vary colour=red", "unknown key \"colour\""},
              {"--vary shading=toon", "\"toon\" is not one of flat, gouraud, phong, exact"},
+             {"--vary reflection=ward",
+              "\"ward\" is not one of phong, blinn-phong, cook-torrance, oren-nayar"},
              {"--vary msaa=1.5", "\"1.5\" is not a whole number"},
              {"--vary size=12", "--size: expected WxH"},
              {"--vary shading=flat --vary shading=phong", "--vary shading given twice"},
@@ -211,6 +213,27 @@ TEST(SweepCli, BadVaryIsAUsageError) {
         EXPECT_NE(p.out.find(message), std::string::npos) << args << ": " << p.out;
     }
     EXPECT_FALSE(fs::exists("/tmp/never"));
+}
+
+TEST(SweepCli, VariesTheReflectionModel) {
+    // Ray traced only (no GL needed): one row and one cached reference per model.
+    const fs::path dir =
+        fs::temp_directory_path() / ("shadediff_sweep_reflection_" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    Process p = shell(std::string(SHADEDIFF_CLI) +
+                      " sweep sphere-point --size 32x32 --repeat 1 --reference-spp 1 "
+                      "--vary renderer=raytrace --vary shading=phong "
+                      "--vary reflection=cook-torrance,oren-nayar -o " +
+                      dir.string());
+    ASSERT_EQ(p.code, 0) << p.out;
+    std::vector<std::string> header;
+    const auto rows = readCsv(dir / "sweep.csv", header);
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[0].at("reflection"), "cook-torrance");
+    EXPECT_EQ(rows[1].at("reflection"), "oren-nayar");
+    EXPECT_NE(p.out.find("reference 32x32 cook-torrance"), std::string::npos) << p.out;
+    EXPECT_NE(p.out.find("reference 32x32 oren-nayar"), std::string::npos) << p.out;
+    fs::remove_all(dir);
 }
 
 TEST(SweepErrors, KnownAnswers) {
