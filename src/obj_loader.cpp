@@ -398,7 +398,7 @@ struct MtlField {
 struct MtlBlock {
     std::string name;
     int line = 0;  // of its newmtl
-    MtlField ka, kd, ks, ns, d, tr, illum;
+    MtlField ka, kd, ks, ns, d, tr, illum, pr;
 };
 
 std::vector<MtlBlock> scanMtl(const std::string& path, std::string_view text,
@@ -465,6 +465,8 @@ std::vector<MtlBlock> scanMtl(const std::string& path, std::string_view text,
             reals(block.d, false);
         } else if (keyword == "Tr") {
             reals(block.tr, false);
+        } else if (keyword == "Pr") {  // PBR roughness: Cook-Torrance's r, Oren-Nayar's sigma
+            reals(block.pr, false);
         } else if (keyword == "illum") {
             long long value = 0;
             bool overflow = false;
@@ -618,6 +620,18 @@ Material toMaterial(const tinyobj::material_t& m, const MaterialOrigin& origin,
             warn(b.d.line ? b.d.line : b.tr.line,
                  std::string(b.d.line ? "d" : "1 - Tr") + " is outside [0, 1]; clamped");
             out.d = std::clamp(out.d, 0.0f, 1.0f);
+        }
+    }
+    if (b.pr.line) {
+        out.roughness = m.roughness;
+        // Scene files require (0, 1]; exporters write Pr 0 for a perfect mirror.
+        if (!(out.roughness > 0.0f) || out.roughness > 1.0f) {
+            const float clamped = std::clamp(out.roughness, 0.001f, 1.0f);
+            char text[96];
+            std::snprintf(text, sizeof text, "Pr %g is outside (0, 1]; %g is used",
+                          double(out.roughness), double(clamped));
+            warn(b.pr.line, text);
+            out.roughness = clamped;
         }
     }
     if (b.illum.line) {

@@ -472,6 +472,34 @@ TEST(ObjLoader, MtlFieldsAreParsed) {
     EXPECT_EQ(obj.mesh.materials, std::vector<std::uint32_t>({1, 0}));
 }
 
+TEST(ObjLoader, MtlPrIsTheRoughness) {
+    // Pr (the PBR roughness, as tinyobjloader reads it) is the material's
+    // roughness: Cook-Torrance's r, Oren-Nayar's sigma. Outside (0, 1] it
+    // is clamped with a warning at its line.
+    TempDir dir;
+    std::string mtl = dir.write("r.mtl",
+                                "newmtl satin\nKd 0.5\nPr 0.45\n"
+                                "newmtl plain\nKd 0.5\n"
+                                "newmtl mirror\nPr 0\n"
+                                "newmtl chalk\nPr 2.5\n");
+    std::string path = dir.write("r.obj", "mtllib r.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    ObjMesh obj = loadObj(path);
+    ASSERT_EQ(obj.materials.size(), 4u);
+    EXPECT_FLOAT_EQ(obj.materials[0].roughness, 0.45f);
+    EXPECT_FLOAT_EQ(obj.materials[1].roughness, Material{}.roughness);  // absent: 0.3
+    EXPECT_FLOAT_EQ(obj.materials[2].roughness, 0.001f);
+    EXPECT_FLOAT_EQ(obj.materials[3].roughness, 1.0f);
+    ASSERT_EQ(obj.warnings.size(), 2u) << allWarnings(obj);
+    EXPECT_EQ(obj.warnings[0], mtl + ":7: Pr 0 is outside (0, 1]; 0.001 is used");
+    EXPECT_EQ(obj.warnings[1], mtl + ":9: Pr 2.5 is outside (0, 1]; 1 is used");
+
+    dir.write("bad.mtl", "newmtl x\nPr rough\n");
+    Error e = loadError(dir.write("bad.obj", "mtllib bad.mtl\nv 0 0 0\n"));
+    EXPECT_EQ(e.code(), ExitCode::BadInput);
+    EXPECT_EQ(e.where().line, 2);
+    EXPECT_EQ(e.message(), "malformed number \"rough\"");
+}
+
 TEST(ObjLoader, MissingTextureIsAWarningAndTheMaterialStays) {
     TempDir dir;
     dir.write("m.mtl", "newmtl wood\nKd 0.4 0.5 0.6\nmap_Kd no-such.png\n");
