@@ -66,6 +66,9 @@ const BadInput kCorpus[] = {
      "CORPUS/scene-out-of-range.json:2:27: /camera/fov_y_deg: must be < 180, got 270"},
     {"SceneReferencesItself", "render CORPUS/scene-references-itself.json -o OUT/out.png", 4,
      "/objects/0/file: the mesh file is this scene file itself"},
+    {"SceneRoughnessOutOfRange", "render CORPUS/scene-roughness-out-of-range.json -o OUT/out.png",
+     4,
+     "CORPUS/scene-roughness-out-of-range.json:2:36: /materials/m/roughness: must be > 0, got 0"},
     {"SceneMissingMesh", "render CORPUS/scene-missing-mesh.json -o OUT/out.png", 4,
      "CORPUS/scene-missing-mesh.json:3:30: /objects/0/file: cannot read mesh"},
     // Resource limits (docs/scene-format.md, "Limits").
