@@ -64,12 +64,15 @@ struct Light {
 // The lecture's material, as MTL defines it.
 struct Material {
     std::string name;
-    glm::vec3 ka{0.8f};    // ambient reflectance, linear RGB, >= 0 (scene default: = kd)
-    glm::vec3 kd{0.8f};    // diffuse reflectance, linear RGB, >= 0
-    glm::vec3 ks{0.5f};    // specular reflectance, linear RGB, >= 0
-    float ns = 32.0f;      // specular exponent, >= 0
-    float d = 1.0f;        // opacity in [0, 1] (MTL "d"; 1 = opaque)
-    int illum = 2;         // MTL illumination model: 0 kd only, 1 ambient + diffuse, 2 all
+    glm::vec3 ka{0.8f};  // ambient reflectance, linear RGB, >= 0 (scene default: = kd)
+    glm::vec3 kd{0.8f};  // diffuse reflectance, linear RGB, >= 0
+    glm::vec3 ks{0.5f};  // specular reflectance, linear RGB, >= 0
+    float ns = 32.0f;    // specular exponent, >= 0
+    float d = 1.0f;      // opacity in [0, 1] (MTL "d"; 1 = opaque)
+    int illum = 2;       // MTL illumination model: 0 kd only, 1 ambient + diffuse, 2 all
+    // Roughness in (0, 1] (MTL "Pr"): Cook-Torrance's Beckmann r, Oren-Nayar's
+    // sigma in radians; (Blinn-)Phong do not use it.
+    float roughness = 0.3f;
     std::string mapKd;     // diffuse texture path (resolved, may be "builtin:..."), or empty
     int texture = -1;      // index into Scene::textures of mapKd, or -1 (untextured)
     SourceLocation where;  // where it was defined (scene file or MTL file)
@@ -149,18 +152,22 @@ struct Object {
 // mesh itself" (OBJ meshes: there exact equals phong).
 const char* exactReferenceName(const Object& object);
 
-enum class Reflection { Phong, BlinnPhong };
+// The reflection models of DESIGN.md ("The shading model"), by their
+// scene-file and CLI names: "phong", "blinn-phong", "cook-torrance",
+// "oren-nayar".
+enum class Reflection { Phong, BlinnPhong, CookTorrance, OrenNayar };
 enum class Shading { Flat, Gouraud, Phong, Exact };
 // Gouraud colour interpolation: perspective-correct (default) or in screen
 // space (GL `noperspective`, the historic variant).
 enum class Interpolation { Perspective, Screen };
-const char* toString(Reflection r);     // "phong", "blinn-phong"
+const char* toString(Reflection r);     // "phong", "blinn-phong", "cook-torrance", "oren-nayar"
 const char* toString(Shading s);        // "flat", "gouraud", "phong", "exact"
 const char* toString(Interpolation i);  // "perspective", "screen"
 
 // Every value of each enum, in declaration order: what the scene file, the
 // CLI and the sweep accept, by toString's names.
-inline constexpr Reflection kReflections[] = {Reflection::Phong, Reflection::BlinnPhong};
+inline constexpr Reflection kReflections[] = {Reflection::Phong, Reflection::BlinnPhong,
+                                              Reflection::CookTorrance, Reflection::OrenNayar};
 inline constexpr Shading kShadings[] = {Shading::Flat, Shading::Gouraud, Shading::Phong,
                                         Shading::Exact};
 inline constexpr Interpolation kInterpolations[] = {Interpolation::Perspective,

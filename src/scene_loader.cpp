@@ -325,6 +325,7 @@ Material readMaterial(const std::string& name, const Node& n, const std::string&
     m.ns = n.number("ns", m.ns);
     m.d = n.number("d", m.d);
     m.illum = n.integer("illum", m.illum);
+    m.roughness = n.number("roughness", m.roughness);
     if (n.has("map_kd")) {
         m.mapKd = resolveRelative(sceneFile, n.string("map_kd", ""));
         if (!fileExists(m.mapKd)) n["map_kd"].fail("cannot read texture " + m.mapKd);
