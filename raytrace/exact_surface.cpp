@@ -201,7 +201,7 @@ BoundsD transformedBox(const glm::dmat4& worldFromObject, glm::dvec3 lo, glm::dv
     return padded(b);
 }
 
-// Whether the object-space ray (o, d) crosses the box of slabs
+// Whether the ray (o, d) crosses the box of slabs
 // lower[k] <= axes[k].p <= upper[k] (rows of `axes`) for some t in (tMin, tMax).
 bool raySlabs(const glm::dvec3& o, const glm::dvec3& d, const glm::dmat3& axes,
               const glm::dvec3& lower, const glm::dvec3& upper, double tMin, double tMax) {
@@ -679,29 +679,39 @@ bool ExactShape::hitPiece(const Piece& s, const RayD& ray, double tMin, double t
         if (!(t > tMin && t < tMax)) return std::nullopt;
         return Root{glm::clamp(st, 0.0, 1.0), t, converged};
     };
+    // The outward normal direction at a root (not unit).
+    auto normalAt = [&](const Root& r) {
+        if (s.pole) {
+            const glm::dvec2 uv = s.origin + s.size * r.st;
+            return orientation_ * patchNormal(s.patch, uv.x, uv.y);
+        }
+        // dP/ds x dP/dt of the piece points as the patch's dP/du x dP/dv.
+        glm::dvec3 p, ps, pt;
+        evaluatePower(s.power, r.st.x, r.st.y, p, ps, pt);
+        return orientation_ * glm::cross(ps, pt);
+    };
     std::optional<Root> root = solve(seed);
+    glm::dvec3 n = root ? normalAt(*root) : glm::dvec3(0.0);
     // A ray within the piece's normal cone of its tangent plane may cross it
-    // twice: Newton also starts in each quarter, and the nearest root wins.
-    const glm::dvec3 axis(s.axes[0][0], s.axes[1][0], s.axes[2][0]);  // row 0: the mean normal
+    // twice. The piece is a graph over the plane of its mean normal n0, so
+    // from an origin on the n0 side of all of it the first crossing is the
+    // one where the ray goes against the normal (from the far side, with
+    // it): such a root is the nearest. Otherwise Newton also starts in each
+    // quarter, and the nearest root wins.
+    const glm::dvec3 axis(s.axes[0][0], s.axes[1][0], s.axes[2][0]);  // row 0: n0
     if (std::abs(glm::dot(axis, d)) < s.sinCone * glm::length(d)) {
-        for (int k = 0; k < 4; ++k) {
+        const double side = glm::dot(axis, ray.origin);
+        const bool first = root && ((side > s.upper.x && glm::dot(n, d) < 0.0) ||
+                                    (side < s.lower.x && glm::dot(n, d) > 0.0));
+        for (int k = 0; k < 4 && !first; ++k) {
             const std::optional<Root> r =
                 solve(glm::dvec2(0.25 + 0.5 * (k & 1), 0.25 + 0.5 * (k >> 1)));
-            if (r && (!root || r->t < root->t)) root = r;
+            if (r && (!root || r->t < root->t)) root = r, n = normalAt(*r);
         }
     }
     if (!root) return false;
     const glm::dvec2 uv = s.origin + s.size * root->st;
-    glm::dvec3 n;
-    if (s.pole) {
-        n = patchNormal(s.patch, uv.x, uv.y);
-    } else {
-        // dP/ds x dP/dt of the piece points as the patch's dP/du x dP/dv.
-        glm::dvec3 p, ps, pt;
-        evaluatePower(s.power, root->st.x, root->st.y, p, ps, pt);
-        n = glm::cross(ps, pt);
-    }
-    finishWorld(ray, root->t, orientation_ * n, hit);
+    finishWorld(ray, root->t, n, hit);
     hit.uv = uv;
     hit.primitive = s.patch;
     hit.converged = root->converged;

@@ -5,10 +5,12 @@
 // patches. Each shape is a list of primitives with conservative world-space
 // bounds, for Embree's user geometry (exact_geometry.h). No Embree here.
 //
-// Rays are intersected in object space (the world ray through
-// objectFromWorld); t is the same parameter in both spaces. Normals go back
-// with the inverse transpose, so rotations and non-uniform scales (an
-// ellipsoid, an elliptic cylinder, a squashed torus) are exact too.
+// The quadrics and the torus are intersected in object space (the world ray
+// through objectFromWorld; t is the same parameter in both spaces), their
+// normals taken back with the inverse transpose; the teapot's patches are
+// mapped to world space once (an affine image of a Bezier patch is the Bezier
+// patch of the mapped control points). So rotations and non-uniform scales
+// (an ellipsoid, an elliptic cylinder, a squashed torus or teapot) are exact.
 #pragma once
 
 #include <cstdint>
@@ -71,13 +73,14 @@ public:
     static constexpr double kPieceCone = 10.0;
     static constexpr double kConeMargin = 3.0;
     static constexpr int kPieceDepth = 7;
-    std::size_t pieceCount() const { return pieces_.size(); }
 
 private:
     // A piece of a teapot patch, everything in world space (the patches
     // through the object's affine transform are Bezier patches again).
     struct Piece {
-        BezierPatch power;     // the same relative to `base`: [4 i + j] weighs s^i t^j
+        // Its control net relative to `base`, in the power basis: [4 i + j]
+        // weighs s^i t^j, (s, t) in [0, 1]^2 the piece's own parameters.
+        BezierPatch power;
         glm::dvec3 base{0.0};  // P(0, 0)
         // An oriented box around the control points: rows of `axes` are its
         // unit axes (the mean normal first), lower/upper the control
