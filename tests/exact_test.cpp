@@ -335,11 +335,8 @@ dvec3 ownShade(const Scene& s, const Object& object, const WorldHit& h, dvec3 d)
             dvec3(glm::vec3(sampleBilinear(s.textures[std::size_t(mat.texture)], glm::vec2(h.uv))));
     const dvec3 n = glm::dot(h.normal, d) > 0 ? -h.normal : h.normal;
     const dvec3 v = glm::normalize(dvec3(s.camera.position) - h.position);
-    dvec3 c = f64::ambientTerm(m, dvec3(s.ambient));
-    for (const Light& l : s.lights)
-        c += f64::shadeLight(h.position, n, v, m, toShadingLight<f64::ShadingLight>(l),
-                             reflectionId(s.render.reflection));
-    return f64::finish(c);
+    const SceneLightsD lights(s, s.render.reflection);
+    return f64::shadeSurface(h.position, n, v, m, lights.lights());
 }
 
 // ---- accuracy ------------------------------------------------------------------
@@ -676,7 +673,7 @@ TEST(Exact, FlatFacesAndMeshesAreTheirOwnReference) {
                                                               "rotate_deg": [0, 30, 0]}},
                   {"type": "mesh", "file": ")" +
                              obj + R"(",
-                   "transform": {"translate": [0.6, 0, 0], "scale": 0.3}}]})";
+                   "transform": {"translate": [0.3, 0, -0.6], "scale": 0.0015}}]})";
     const Scene s = loadSceneFromText("flat.json", text);
     const Frame exact = render(s, Shading::Exact), phong = render(s, Shading::Phong);
     EXPECT_EQ(std::memcmp(exact.rgba.data(), phong.rgba.data(), exact.rgba.size() * 16), 0);
@@ -777,8 +774,10 @@ TEST(Exact, TranslucentExactSurfacesComposite) {
         }
     std::printf("translucent torus: exact vs phong (384 x 192) max %.3g, vs opaque %.3g\n", worst,
                 seeThrough);
+    // Measured: 1.3e-4 from phong on 384 x 192 (the tessellation's own
+    // error, four layers deep), 0.52 from the opaque torus.
     EXPECT_GT(seeThrough, 0.05);  // the layers behind show
-    EXPECT_LT(worst, 0.05);
+    EXPECT_LT(worst, 2e-3);
 }
 
 }  // namespace
