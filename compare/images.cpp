@@ -511,7 +511,7 @@ RgbImage renderAttributionMap(const Frame& ref, const Frame& test, const Compare
 
 void checkImagePath(const std::string& path) {
     imageFormat(path);
-    checkWritableLocation(path);
+    resolveOutput(path, OutputKind::Binary);
 }
 
 void writeImage(const RgbImage& image, const std::string& path) {
@@ -545,9 +545,9 @@ void writeImage(const RgbImage& image, const std::string& path) {
         }
     }
     if (!reason.empty()) throw Error(ExitCode::BadInput, "cannot write " + path + ": " + reason);
-    checkWritableLocation(path);
-    writeFileAtomically(
-        path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+    writeOutput(path,
+                std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
+                OutputKind::Binary);
 }
 
 }  // namespace shadediff::compare

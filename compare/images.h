@@ -91,7 +91,8 @@ RgbImage renderAttributionMap(const Frame& ref, const Frame& test, const Compare
                               const CompareOptions& options);
 
 // Writes an image by extension: .png (recommended), .jpg, .jpeg, .tif,
-// .tiff, .bmp. Atomic, as writeFrame: a temporary beside `path`, renamed.
+// .tiff, .bmp, through writeOutput (src/files.h): links written through,
+// FIFOs and devices written directly, regular files replaced atomically.
 // Throws Error(BadInput) "cannot write PATH: reason".
 void writeImage(const RgbImage& image, const std::string& path);
 

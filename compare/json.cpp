@@ -138,11 +138,10 @@ std::string toJsonText(const CompareResult& r, const OutputFiles& outputs) {
     return toJson(r, outputs).dump(2) + "\n";
 }
 
-void checkJsonPath(const std::string& path) { checkWritableLocation(path); }
+void checkJsonPath(const std::string& path) { resolveOutput(path, OutputKind::Text); }
 
 void writeJson(const CompareResult& result, const OutputFiles& outputs, const std::string& path) {
-    checkWritableLocation(path);
-    writeFileAtomically(path, toJsonText(result, outputs));
+    writeOutput(path, toJsonText(result, outputs), OutputKind::Text);
 }
 
 }  // namespace shadediff::compare

@@ -32,7 +32,8 @@ nlohmann::ordered_json toJson(const CompareResult& result, const OutputFiles& ou
 // Pretty-printed (2-space indent) JSON text, ending with a newline.
 std::string toJsonText(const CompareResult& result, const OutputFiles& outputs = {});
 
-// Writes toJsonText atomically. Throws Error(BadInput) "cannot write PATH: reason".
+// Writes toJsonText through writeOutput (src/files.h): "-" is standard output.
+// Throws Error(BadInput) "cannot write PATH: reason".
 void writeJson(const CompareResult& result, const OutputFiles& outputs, const std::string& path);
 
 // Throws what writeJson would for a missing directory, before any work.

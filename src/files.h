@@ -19,14 +19,62 @@ bool isBuiltinPath(const std::string& path);
 std::string readFile(const std::string& path);
 bool fileExists(const std::string& path);
 
-// Writes `bytes` to `path` atomically: a temporary ".NAME.tmp-PID-N.EXT"
-// beside it (created with O_EXCL, every write checked), then a rename. On
-// failure nothing is left and an existing file is untouched; throws
-// Error(BadInput) "cannot write PATH: reason".
-void writeFileAtomically(const std::string& path, std::string_view bytes);
+// ---------------------------------------------------------------------------
+// Outputs. Every file shadediff writes (text, JSON, images, heatmaps, plots)
+// goes through writeOutput, which never destroys what a path names:
+// - "-" is standard output, for text outputs (OutputKind::Text).
+// - A symbolic link is written through to its final target (links to links
+//   are followed, up to 40); the link itself is kept. A dangling link creates
+//   its target, as a shell's `>` does, when the target's directory exists.
+// - The process's own descriptors, /dev/stdout, /dev/stderr, /dev/fd/N and
+//   /proc/self/fd/N (also reached through a link), are written to the open
+//   descriptor itself: the bytes join that stream where it stands.
+// - A FIFO, a device or another file that is not regular is opened for
+//   writing (no create, no truncate) and written directly: no temporary, no
+//   rename. A FIFO waits for its reader, as any writer does.
+// - A directory (or a link to one) is an error; nothing is written.
+// - A regular file, or a new one: a temporary ".NAME.tmp-PID-N.EXT" in the
+//   same directory as the (link's) target, created with O_EXCL and the old
+//   file's permission bits, every write checked, fsync, rename onto the
+//   target, then fsync of the directory. On any failure (a full disk, a
+//   read-only directory) the temporary is removed and the old file is left
+//   byte for byte as it was. A hard-linked target gets a new inode: its other
+//   names keep the old contents.
+// Errors: Error(BadInput) "cannot write PATH: reason" (PATH as given, with
+// " (link to TARGET)" when a link was followed); "-" for a binary output is
+// Error(Usage).
 
-// Throws what writeFileAtomically would for a missing directory or a
-// directory in the way, before any work is done.
+// What an output holds; it decides what "-" means.
+enum class OutputKind {
+    Text,    // "-" is standard output
+    Binary,  // images: "-" is refused (use /dev/stdout to stream one)
+};
+
+// Where writeOutput would put a path's bytes, resolved now.
+struct OutputTarget {
+    enum class Kind {
+        Descriptor,   // an open descriptor of this process: `descriptor`
+        Special,      // FIFO, device, socket, /proc link: opened and written
+        RegularFile,  // an existing regular file: replaced atomically
+        NewFile,      // nothing there yet: created atomically
+    };
+    Kind kind = Kind::NewFile;
+    std::string path;     // the final target ("-" for standard output)
+    int descriptor = -1;  // for Kind::Descriptor: 1 for "-" and /dev/stdout
+};
+
+// Resolves `path` as writeOutput does, without writing anything; throws what
+// writeOutput would for a directory, a missing directory, a link loop or "-"
+// for a binary output. Lets a command fail before a long render.
+OutputTarget resolveOutput(const std::string& path, OutputKind kind = OutputKind::Text);
+
+// Writes `bytes` to `path` by the rules above.
+void writeOutput(const std::string& path, std::string_view bytes,
+                 OutputKind kind = OutputKind::Text);
+
+// The names earlier code calls: writeFileAtomically is writeOutput for a
+// text output; checkWritableLocation is resolveOutput for a text output.
+void writeFileAtomically(const std::string& path, std::string_view bytes);
 void checkWritableLocation(const std::string& path);
 
 // `relative` as seen from the folder holding `baseFile` (absolute paths and

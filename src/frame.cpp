@@ -11,8 +11,10 @@
 //   values to the neighbouring byte, and it would change with $OCIO.
 // - EXR keeps everything, bit-exact: float32 R G B A [Z] [N.X N.Y N.Z]
 //   [id.object id.primitive (uint32)], zip (lossless) compression.
-// - Writes encode the whole file in memory, write it to a temporary beside
-//   the target and rename that onto the target (no fsync: atomic, not durable).
+// - Writes encode the whole file in memory (OIIO writes into a vector, so no
+//   writer ever needs a file name), then hand the bytes to writeOutput
+//   (src/files.h): links written through, FIFOs and devices written
+//   directly, regular files replaced atomically (temporary, fsync, rename).
 #include "src/frame.h"
 
 #include <OpenImageIO/filesystem.h>
@@ -153,7 +155,7 @@ void checkFrame(const Frame& frame, const std::string& path) {
 // string or OIIO's reason for the failure.
 //
 // In memory because OIIO 2.4's PNG writer ignores failed writes (a full disk
-// gives a truncated file and success); writeFileAtomically checks every write.
+// gives a truncated file and success); writeOutput checks every write.
 std::string encodeImage(const std::string& extension, const ImageSpec& spec, const void* pixels,
                         std::vector<unsigned char>& encoded) {
     OIIO::Filesystem::IOVecOutput memory(encoded);  // outlives `out`
@@ -221,7 +223,7 @@ const OutputFormat& outputFormat(const std::string& path) {
 
 void checkOutputPath(const std::string& path) {
     outputFormat(path);
-    checkWritableLocation(path);
+    resolveOutput(path, OutputKind::Binary);
 }
 
 void writeImage8(const std::string& path, int width, int height, int channels,
@@ -235,9 +237,9 @@ void writeImage8(const std::string& path, int width, int height, int channels,
     std::vector<unsigned char> encoded;
     const std::string reason = encodeImage(extension, spec, pixels, encoded);
     if (!reason.empty()) throw writeError(path, reason);
-    checkWritableLocation(path);
-    writeFileAtomically(
-        path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+    writeOutput(path,
+                std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
+                OutputKind::Binary);
 }
 
 void writeFrame(const Frame& frame, const std::string& path) {
@@ -281,8 +283,9 @@ void writeFrame(const Frame& frame, const std::string& path) {
     const std::string reason = encodeImage(extension, spec, pixels, encoded);
     if (!reason.empty()) throw writeError(path, reason);
 
-    writeFileAtomically(
-        path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+    writeOutput(path,
+                std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
+                OutputKind::Binary);
 }
 
 namespace {
