@@ -1,7 +1,11 @@
 // Wavefront OBJ + MTL through tinyobjloader, with the checks tinyobjloader
 // leaves to its caller: non-finite positions and out-of-range indices are
 // errors naming the file and line; missing normals are computed from
-// area-weighted face normals, respecting smoothing groups.
+// area-weighted face normals, respecting smoothing groups. A face that names
+// a normal or texture coordinate index when the file defines none (before
+// it) loads as tinyobjloader and Blender load it: that index is dropped, with
+// one warning per attribute naming the first such line; an index past the
+// end of normals that do exist stays an error. The pieces: obj_parts.h.
 #pragma once
 
 #include <cstdint>

@@ -36,6 +36,13 @@ const BadInput kCorpus[] = {
     {"ObjRelativeIndexOutOfRange",
      "render CORPUS/obj-relative-index-out-of-range.scene.json -o OUT/out.png", 4,
      "CORPUS/obj-relative-index-out-of-range.obj:4:9: face index -4 out of range"},
+    {"ObjNormalIndexOutOfRange",
+     "render CORPUS/obj-normal-index-out-of-range.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-normal-index-out-of-range.obj:5:16: face normal index 2 out of range (1 normals "
+     "defined)"},
+    {"ObjNormalsNotDefinedIsAWarning", "check CORPUS/obj-normals-not-defined.scene.json", 0,
+     "warning: CORPUS/obj-normals-not-defined.obj:5:6: 3 face vertices name normals but the file "
+     "defines none before them; those indices are ignored and normals computed"},
     {"ObjNanCoordinate", "render CORPUS/obj-nan-coordinate.scene.json -o OUT/out.png", 4,
      "CORPUS/obj-nan-coordinate.obj:2:3: vertex position is not finite: \"nan\""},
     {"ObjInfCoordinate", "render CORPUS/obj-inf-coordinate.scene.json -o OUT/out.png", 4,

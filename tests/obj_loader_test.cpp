@@ -609,6 +609,109 @@ TEST(ObjLoader, TexcoordsMakeDistinctVerticesAndDefaultToZero) {
     for (int k = 0; k < 3; ++k) EXPECT_EQ(m.texcoords[m.triangles[2][k]], glm::vec2(0, 0));
 }
 
+// Real files that tinyobjloader and Blender load name normal indices with no
+// `vn` in the file (OpenSubdiv's catmark_torus_creases0.obj writes
+// "f 1//1 2//2 ..." without normals; tinyobjloader's own
+// smoothing-group-two-squares.obj has its vn lines commented out). Written
+// here in their style: the index is dropped with one warning at the first
+// such line, and normals are computed as for a file without any.
+TEST(ObjLoader, NormalIndicesWithoutNormalsAreDroppedWithOneWarning) {
+    TempDir dir;
+    // Two unit squares meeting at a right angle along x = 1, one smoothing
+    // group: the shared edge gets the average of +z and +x.
+    const std::string text =
+        "# normals were not exported\n"
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 1 0 -1\nv 1 1 -1\n"
+        "#vn 0 0 1\n"
+        "g squares\ns 1\n"
+        "f 1//1 2//2 3//3 4//4\n"
+        "f 2//2 5//5 6//6 3//3\n";
+    const std::string path = dir.write("two-squares.obj", text);
+    const ObjMesh obj = loadObj(path);
+    const Mesh& m = obj.mesh;
+    expectWellFormed(m);
+    ASSERT_EQ(m.triangles.size(), 4u);
+    EXPECT_EQ(m.positions.size(), 6u) << "one smooth vertex per position";
+    expectNear(normalAt(m, {0, 0, 0}), {0, 0, 1});
+    expectNear(normalAt(m, {1, 0, -1}), {1, 0, 0});
+    // On the shared edge: the area-weighted sum of the faces around it (the
+    // triangulation decides the weights), so strictly between +z and +x.
+    for (const glm::vec3 p : {glm::vec3(1, 0, 0), glm::vec3(1, 1, 0)}) {
+        glm::vec3 sum(0.0f);
+        for (std::size_t t = 0; t < m.triangles.size(); ++t)
+            for (int k = 0; k < 3; ++k)
+                if (m.positions[m.triangles[t][k]] == p) sum += geometricNormal(m, t);
+        const glm::vec3 n = normalAt(m, p);
+        expectNear(n, glm::normalize(sum));
+        EXPECT_GT(n.x, 0.1f);
+        EXPECT_GT(n.z, 0.1f);
+        EXPECT_EQ(n.y, 0.0f);
+    }
+    // Exactly one warning about it, at the first face's line and column.
+    std::size_t about = 0;
+    for (const std::string& w : obj.warnings)
+        if (w.find("normals but the file defines none") != std::string::npos) {
+            ++about;
+            EXPECT_EQ(w, path +
+                             ":11:6: 8 face vertices name normals but the file defines none "
+                             "before them; those indices are ignored and normals computed");
+        }
+    EXPECT_EQ(about, 1u) << allWarnings(obj);
+    EXPECT_EQ(obj.warnings.size(), 1u) << allWarnings(obj);
+
+    // Faceted when the file says so: the drop does not make it smooth.
+    const ObjMesh faceted =
+        loadObj(dir.write("faceted.obj",
+                          "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 1 0 -1\nv 1 1 -1\ns off\n"
+                          "f 1//1 2//2 3//3 4//4\nf 2//2 5//5 6//6 3//3\n"));
+    EXPECT_EQ(faceted.mesh.positions.size(), 12u);  // own vertices per triangle
+    for (int k = 0; k < 3; ++k)
+        expectNear(faceted.mesh.normals[faceted.mesh.triangles[3][k]], {1, 0, 0});
+}
+
+// The same for texture coordinates, also with relative indices (which
+// tinyobjloader refuses outright when there is nothing to be relative to),
+// and both at once.
+TEST(ObjLoader, TexcoordIndicesWithoutTexcoordsAreDroppedWithOneWarning) {
+    TempDir dir;
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    struct Case {
+        const char* faces;
+        std::size_t warnings;
+    };
+    for (const Case& c : {Case{"f 1/1 2/2 3/3\n", 1}, Case{"f -3/-1 -2/-1 -1/-1\n", 1},
+                          Case{"f 1/1/1 2/2/2 3/3/3\n", 2}, Case{"f 1//-1 2//-1 3//-1\n", 1}}) {
+        SCOPED_TRACE(c.faces);
+        const ObjMesh obj = loadObj(dir.write("t.obj", tri + c.faces));
+        expectWellFormed(obj.mesh);
+        ASSERT_EQ(obj.mesh.triangles.size(), 1u);
+        EXPECT_TRUE(obj.mesh.texcoords.empty());
+        expectNear(obj.mesh.normals[0], {0, 0, 1});
+        EXPECT_EQ(obj.warnings.size(), c.warnings) << allWarnings(obj);
+    }
+    const ObjMesh both = loadObj(dir.write("both.obj", tri + "f 1/1/1 2/2/2 3/3/3\n"));
+    EXPECT_TRUE(hasWarning(both,
+                           ":4:5: 3 face vertices name texture coordinates but the file "
+                           "defines none before them; those indices are ignored"))
+        << allWarnings(both);
+    EXPECT_TRUE(hasWarning(both, ":4:7: 3 face vertices name normals")) << allWarnings(both);
+    // Where the file does have texture coordinates they are kept.
+    const ObjMesh kept = loadObj(dir.write("kept.obj", tri + "vt 0.5 0.25\nf 1/1/1 2/1/1 3/1/1\n"));
+    ASSERT_EQ(kept.mesh.texcoords.size(), 3u);
+    EXPECT_EQ(kept.mesh.texcoords[0], glm::vec2(0.5f, 0.25f));
+}
+
+// Where the file defines normals, an index past them is still an error.
+TEST(ObjLoader, NormalIndexPastExistingNormalsIsStillAnError) {
+    TempDir dir;
+    const Error e =
+        loadError(dir.write("past.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n"));
+    EXPECT_EQ(e.code(), ExitCode::BadInput);
+    EXPECT_EQ(e.where().line, 5);
+    EXPECT_EQ(e.where().column, 16);
+    EXPECT_EQ(e.message(), "face normal index 2 out of range (1 normals defined)");
+}
+
 TEST(ObjLoader, RealModelsLoad) {
     const fs::path models = SHADEDIFF_MODELS_DIR;
     if (!fs::is_directory(models)) GTEST_SKIP() << "test models folder " << models << " is absent";
