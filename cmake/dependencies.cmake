@@ -26,3 +26,7 @@ find_package(PkgConfig REQUIRED)
 # pangocairo and fontconfig: only to release their caches at exit under
 # AddressSanitizer (src/plot.cpp).
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo pangocairo fontconfig)
+
+# MurmurHash3 (x86, 32-bit) for the Cryptomatte ids in EXR files
+# (src/cryptomatte.cpp): the hash the Cryptomatte specification names.
+pkg_check_modules(MURMURHASH REQUIRED IMPORTED_TARGET libmurmurhash)

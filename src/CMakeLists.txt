@@ -30,4 +30,6 @@ target_include_directories(shadediff_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR}
 target_link_libraries(shadediff_core
     PUBLIC glm::glm
     PRIVATE shadediff::warnings nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
-            OpenImageIO::OpenImageIO)
+            OpenImageIO::OpenImageIO PkgConfig::MURMURHASH)
+# "shadediff VERSION" (src/version.h): the EXR Software attribute.
+target_compile_definitions(shadediff_core PRIVATE SHADEDIFF_VERSION="${PROJECT_VERSION}")
