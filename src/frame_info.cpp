@@ -43,8 +43,14 @@ FrameInfo describeFrame(const Scene& scene, const RenderSettings& settings,
         for (std::size_t i = 0; i < frame.pixelCount(); ++i) {
             const std::uint32_t o = frame.objectId[i], p = frame.primitiveId[i];
             if (o >= scene.objects.size()) continue;
-            const std::vector<std::uint32_t>& materials = scene.objects[o].mesh.materials;
-            if (p < materials.size()) info.materialId[i] = materials[p];
+            // A primitive has one material; its primitive ids in `exact` are
+            // surface pieces, not triangles. A mesh's are its triangles.
+            const Object& object = scene.objects[o];
+            const std::vector<std::uint32_t>& materials = object.mesh.materials;
+            if (object.type != ObjectType::Mesh && !materials.empty())
+                info.materialId[i] = materials.front();
+            else if (p < materials.size())
+                info.materialId[i] = materials[p];
         }
     }
     return info;

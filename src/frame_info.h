@@ -13,8 +13,9 @@ namespace shadediff {
 // `settings` by `renderer` ("raytrace" or "raster"): the renderer, mode,
 // reflection, scene name and fingerprint, the camera matrices (from
 // makeCameraModel at the frame's size), the object and material names, and
-// each pixel's material (from its object and primitive ids: the material of
-// that triangle; kNoHit where nothing was hit or the ids are out of range).
+// each pixel's material (from its object and primitive ids: a primitive's
+// one material, a mesh triangle's own; kNoHit where nothing was hit or the
+// ids are out of range).
 FrameInfo describeFrame(const Scene& scene, const RenderSettings& settings,
                         const std::string& renderer, const Frame& frame);
 

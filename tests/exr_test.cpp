@@ -307,6 +307,35 @@ TEST(Exr, ReadFrameReadsTheInfoBackAndRestoresInfiniteDepth) {
     EXPECT_EQ(none.software.rfind("shadediff ", 0), 0u) << "Software is always written";
 }
 
+// Material per pixel from (object, primitive): in `exact` the primitive ids
+// of a sphere are surface pieces (0), not triangles; the material is still
+// the sphere's.
+TEST(Exr, DescribeFrameGivesEachPixelItsMaterialInEveryMode) {
+    const Scene scene = loadSceneFromText("exr-test.json", kSceneText);
+    for (const Shading mode : {Shading::Flat, Shading::Phong, Shading::Exact}) {
+        SCOPED_TRACE(toString(mode));
+        raytrace::Options options;
+        options.render = scene.render;
+        options.render.shading = mode;
+        const Frame frame = raytrace::render(scene, options);
+        const FrameInfo info = describeFrame(scene, options.render, "raytrace", frame);
+        EXPECT_EQ(info.shading, toString(mode));
+        ASSERT_EQ(info.materialId.size(), frame.pixelCount());
+        std::size_t hits = 0;
+        for (std::size_t i = 0; i < frame.pixelCount(); ++i) {
+            const std::uint32_t o = frame.objectId[i];
+            if (o == kNoHit) {
+                EXPECT_EQ(info.materialId[i], kNoHit);
+                continue;
+            }
+            ++hits;
+            EXPECT_EQ(info.materialNames.at(info.materialId[i]),
+                      o == 0 ? "bunny_porcelain_mat" : "default");
+        }
+        EXPECT_GT(hits, 20u);
+    }
+}
+
 // What the people who asked for this run: oiiotool lists the layers and
 // attributes, and idiff gives finite errors where silhouettes differ (with
 // +inf depth it printed "Mean error = inf").
