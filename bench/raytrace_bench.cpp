@@ -72,7 +72,7 @@ struct Throughput {
     double minMrays = 0.0, maxMrays = 0.0;
     double buildMs = 0.0;       // median scene build
     double coverage = 0.0;      // fraction of pixels that hit an object
-    std::size_t fallbacks = 0;  // exact: chord fallbacks in the last frame
+    std::size_t fallbacks = 0;  // exact: samples whose Newton did not converge, last frame
 };
 
 // Each scene/shading pair in `runs` rendered kWarmup + kFrames times, the
@@ -123,7 +123,7 @@ void teapotComparison(std::string& json) {
         phong.buildMs);
     std::printf(
         "  exact (32 Bezier patches, Newton in double): %.2f Mrays/s median of %d (min %.2f, max "
-        "%.2f), scene build %.1f ms, %zu chord fallbacks\n",
+        "%.2f), scene build %.1f ms, %zu Newton fallbacks\n",
         exact.mrays, kFrames, exact.minMrays, exact.maxMrays, exact.buildMs, exact.fallbacks);
     std::printf("  exact takes %.2fx the time of phong (goal: at most 2x; frames taken in turns)\n",
                 phong.mrays / exact.mrays);
