@@ -2,7 +2,6 @@
 // catch of shadediff::Error is here; it maps the error's kind to the exit code.
 #include <cstdio>
 #include <iostream>
-#include <string>
 
 #include <CLI/CLI.hpp>
 

@@ -7,6 +7,7 @@
 #include "pipeline/render.h"
 #include "src/error.h"
 #include "src/frame.h"
+#include "src/frame_info.h"
 
 namespace shadediff::cli {
 namespace {
@@ -54,7 +55,8 @@ int render(const RenderArgs& a) {
     if (job.renderer == pipeline::Renderer::Raytrace)
         job.progress = [&bar](double f) { bar.update(f); };
     const pipeline::RenderOutput out = pipeline::renderFrame(scene, job);
-    writeFrame(out.frame, a.output);
+    writeFrame(out.frame, a.output,
+               describeFrame(scene, job.render, toString(job.renderer), out.frame));
     if (a.time) printTimings(job, out.timings);
     const int samples = job.renderer == pipeline::Renderer::Raster
                             ? out.timings.raster.samples

@@ -20,70 +20,17 @@ struct RunArgs {
     pipeline::RunOptions options;
 };
 
-// --fail-reference T (every mode) or MODE=T, repeatable.
-std::vector<std::pair<Shading, double>> parseFailReference(const std::vector<std::string>& args,
-                                                           const std::vector<Shading>& modes) {
-    std::vector<std::pair<Shading, double>> out;
-    for (const std::string& a : args) {
-        const std::size_t eq = a.find('=');
-        const std::string value = eq == std::string::npos ? a : a.substr(eq + 1);
-        std::size_t used = 0;
-        double t = -1;
-        try {
-            t = std::stod(value, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        if (used != value.size() || !(t >= 0))
-            throw Error(ExitCode::Usage,
-                        "--fail-reference: expected T or MODE=T with T >= 0, got \"" + a + "\"");
-        if (eq == std::string::npos) {
-            for (Shading m : modes) out.emplace_back(m, t);
-            continue;
-        }
-        const auto mode = parseEnum(a.substr(0, eq), kShadings);
-        if (!mode || *mode == Shading::Exact)
-            throw Error(ExitCode::Usage, "--fail-reference: \"" + a.substr(0, eq) +
-                                             "\" is not one of flat, gouraud, phong");
-        out.emplace_back(*mode, t);
-    }
-    return out;
-}
-
-void printSummary(const pipeline::RunResult& r) {
-    using report::formatNumber;
-    std::printf("%-8s %14s %14s %14s %14s %12s %8s %8s\n", "mode", "interior max", "% int. > " ,
-                "RMSE all px", "max all px", "int. max vs", "gate", "draw ms");
-    std::printf("%-8s %14s %14s %14s %14s %12s %8s %8s\n", "", "(shading)",
-                formatNumber(r.threshold).c_str(), "(pixel)", "(pixel)", "twin", "", "");
-    for (const pipeline::ModeRun& e : r.modes) {
-        const compare::CompareResult& s = e.vsReference.result;
-        const compare::CompareResult& p = e.vsPixelReference.result;
-        const compare::SetStats& in = s.regions[int(compare::Region::Interior)];
-        const double pct = in.pixels ? 100.0 * double(in.overFail) / double(in.pixels) : 0.0;
-        std::printf("%-8s %14s %14s %14s %14s %12s %8s %8s\n", toString(e.mode),
-                    formatNumber(in.maxError).c_str(), formatNumber(pct).c_str(),
-                    formatNumber(p.rmsError).c_str(), formatNumber(p.max.value).c_str(),
-                    formatNumber(e.twinInteriorMax).c_str(),
-                    e.twinFails || e.referenceFails ? "FAIL" : "pass",
-                    formatNumber(1e3 * e.rasterTimings.drawSeconds).c_str());
-    }
-    std::printf("shading error: against the exact reference at %s; pixel error: against %d "
-                "samples per pixel; interior: away from edges and silhouettes\n",
-                r.referencePositions.c_str(), r.pixelReferenceSpp);
-}
-
 int runJob(const RunArgs& a) {
     Scene scene = loadSceneArgument(a.scene);
     pipeline::RunOptions options = a.options;
     if (!a.size.empty()) parseSize(a.size, options.width, options.height);
-    options.failReference = parseFailReference(a.failReference, options.modes);
+    options.failReference = pipeline::parseModeBounds(a.failReference, options.modes, "--fail-reference");
     ProgressBar bar("run " + scene.name);
     options.progress = [&bar](double f) { bar.update(f); };
     const pipeline::RunResult r = pipeline::run(scene, options);
     report::writeRunReport(r, options.dir, commandLine());
     bar.update(1.0);
-    printSummary(r);
+    std::fputs(report::runSummary(r).c_str(), stdout);
     namespace fs = std::filesystem;
     std::printf("report: %s\n", fs::absolute(fs::path(options.dir) / "report.html").c_str());
     if (r.failed) {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -93,35 +92,6 @@ void addAxis(pipeline::SweepAxes& axes, const std::string& arg, std::set<std::st
     }
 }
 
-void printTable(const pipeline::SweepResult& r) {
-    std::printf("%-8s %-7s %-11s %6s %4s %4s %9s %9s %10s %10s %10s %10s %9s %s\n", "renderer",
-                "shading", "reflection", "tess", "msaa", "spp", "size", "triangles", "setup ms",
-                "frame ms", "RMSE", "int. RMSE", "% over", "pareto");
-    for (std::size_t i = 0; i < r.configs.size(); ++i) {
-        const pipeline::SweepConfig& c = r.configs[i];
-        const pipeline::SweepMeasured& m = r.measured[i];
-        std::printf("%-8s %-7s %-11s %6g %4d %4d %9s %9zu %10.3g %10.3g %10.3g %10.3g %9.3g %s\n",
-                    toString(c.renderer), toString(c.shading), toString(c.reflection),
-                    c.tessellation, c.msaa, c.spp,
-                    (std::to_string(c.width) + "x" + std::to_string(c.height)).c_str(), m.triangles,
-                    m.setupMs, m.frameMedianMs, m.pixel.rmse, m.interior.rmse,
-                    m.pixel.percentOver, m.pareto ? "*" : "");
-    }
-    std::printf("RMSE: pixel error against the supersampled reference (all pixels); int. RMSE: "
-                "shading error at the same sample positions (interior)\n");
-    auto slope = [](double s) { return std::isfinite(s) ? std::to_string(s).substr(0, 5) : "n/a"; };
-    for (const pipeline::SweepSeries& s : r.series)
-        std::printf("convergence %s: slope %s (interior, shading error), %s (all pixels, pixel "
-                    "error)\n",
-                    s.name.c_str(), slope(s.interiorFit.slope).c_str(),
-                    slope(s.pixelFit.slope).c_str());
-    for (const pipeline::SweepReference& ref : r.references)
-        std::printf("reference %s %dx%d %s, %d samples (%s): %s, %.0f ms%s\n", ref.kind.c_str(),
-                    ref.width, ref.height, toString(ref.reflection), ref.samples,
-                    ref.positions.c_str(), ref.file.c_str(), 1e3 * ref.seconds,
-                    ref.cached ? " (cached)" : "");
-}
-
 int sweepJob(SweepArgs a) {
     std::set<std::string> seen;
     for (const std::string& v : a.vary) addAxis(a.options.axes, v, seen);
@@ -137,7 +107,7 @@ int sweepJob(SweepArgs a) {
                      "no exact mode\n",
                      r.skipped);
     report::writeSweepReport(r, a.options.dir, commandLine());
-    printTable(r);
+    std::fputs(report::sweepTable(r).c_str(), stdout);
     if (r.target) std::printf("%s\n", report::targetLine(r).c_str());
     namespace fs = std::filesystem;
     std::printf("sweep: %s\n", fs::absolute(fs::path(a.options.dir) / "sweep.json").c_str());

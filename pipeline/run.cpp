@@ -12,6 +12,7 @@
 #include "src/error.h"
 #include "src/files.h"
 #include "src/frame.h"
+#include "src/frame_info.h"
 
 namespace shadediff::pipeline {
 namespace {
@@ -23,9 +24,13 @@ double since(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-RunImage writeImages(const Frame& frame, const std::string& dir, const std::string& stem) {
+// The EXR carries what made it (describeFrame: renderer, mode, camera, ids'
+// names and Cryptomatte layers); the PNG is for eyes.
+RunImage writeImages(const Scene& scene, const RenderJob& job, const Frame& frame,
+                     const std::string& dir, const std::string& stem) {
     RunImage image{stem + ".png", stem + ".exr"};
-    writeFrame(frame, dir + "/" + image.exr);
+    writeFrame(frame, dir + "/" + image.exr,
+               describeFrame(scene, job.render, toString(job.renderer), frame));
     writeFrame(frame, dir + "/" + image.png);
     return image;
 }
@@ -51,6 +56,36 @@ RunComparison compareAndWrite(const Frame& ref, const Frame& test,
 }
 
 }  // namespace
+
+std::vector<std::pair<Shading, double>> parseModeBounds(const std::vector<std::string>& args,
+                                                       const std::vector<Shading>& modes,
+                                                       const std::string& option) {
+    std::vector<std::pair<Shading, double>> out;
+    for (const std::string& a : args) {
+        const std::size_t eq = a.find('=');
+        const std::string value = eq == std::string::npos ? a : a.substr(eq + 1);
+        std::size_t used = 0;
+        double t = -1;
+        try {
+            t = std::stod(value, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used != value.size() || !(t >= 0))
+            throw Error(ExitCode::Usage,
+                        option + ": expected T or MODE=T with T >= 0, got \"" + a + "\"");
+        if (eq == std::string::npos) {
+            for (Shading m : modes) out.emplace_back(m, t);
+            continue;
+        }
+        const auto mode = parseEnum(a.substr(0, eq), kShadings);
+        if (!mode || *mode == Shading::Exact)
+            throw Error(ExitCode::Usage, option + ": \"" + a.substr(0, eq) +
+                                             "\" is not one of flat, gouraud, phong");
+        out.emplace_back(*mode, t);
+    }
+    return out;
+}
 
 int runProgressSteps(const RunOptions& options) { return 3 + 5 * int(options.modes.size()); }
 
@@ -137,7 +172,8 @@ RunResult run(const Scene& scene, const RunOptions& options) {
         ModeRun e;
         e.mode = mode;
         e.rasterTimings = rasters.back().timings.raster;
-        e.raster = writeImages(rasters.back().frame, dir, "raster-" + std::string(toString(mode)));
+        e.raster = writeImages(scene, rj, rasters.back().frame, dir,
+                               "raster-" + std::string(toString(mode)));
         r.modes.push_back(std::move(e));
         advance();
     }
@@ -153,7 +189,7 @@ RunResult run(const Scene& scene, const RunOptions& options) {
     r.referenceSeconds = since(t);
     r.referenceSpp = int(ref.samplePositions.size());
     r.referencePositions = positionsName(ref.samplePositions);
-    r.reference = writeImages(reference, dir, "reference");
+    r.reference = writeImages(scene, ref, reference, dir, "reference");
     advance();
     RenderJob pixel = ref;
     pixel.samplePositions.clear();
@@ -162,7 +198,7 @@ RunResult run(const Scene& scene, const RunOptions& options) {
     const Frame pixelReference = renderFrame(scene, pixel).frame;
     r.pixelReferenceSeconds = since(t);
     r.pixelReferenceSpp = options.referenceSpp;
-    r.pixelReference = writeImages(pixelReference, dir, "reference-supersampled");
+    r.pixelReference = writeImages(scene, pixel, pixelReference, dir, "reference-supersampled");
     advance();
 
     for (std::size_t i = 0; i < r.modes.size(); ++i) {
@@ -178,7 +214,7 @@ RunResult run(const Scene& scene, const RunOptions& options) {
         t = Clock::now();
         const Frame twin = renderFrame(scene, tj).frame;
         e.twinSeconds = since(t);
-        e.twin = writeImages(twin, dir, "twin-" + m);
+        e.twin = writeImages(scene, tj, twin, dir, "twin-" + m);
         advance();
 
         copt.testLabel = e.raster.exr;

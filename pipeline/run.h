@@ -113,6 +113,12 @@ struct RunResult {
 // made, Error(RenderFailure) when a renderer fails.
 RunResult run(const Scene& scene, const RunOptions& options);
 
+// RunOptions::failReference from "T" (every mode of `modes`) or "MODE=T"
+// texts, as `option` takes them; throws Error(Usage) naming `option`.
+std::vector<std::pair<Shading, double>> parseModeBounds(const std::vector<std::string>& args,
+                                                       const std::vector<Shading>& modes,
+                                                       const std::string& option);
+
 // The number of progress steps run() reports (the report is the last one,
 // the caller's): 2 references + 5 per mode + 1.
 int runProgressSteps(const RunOptions& options);

@@ -348,6 +348,37 @@ std::string explanationText(const std::vector<Claim>& claims) {
     return text;
 }
 
+// One formatted line appended to `out` (through `line`).
+#define SD_APPEND(...) \
+    (std::snprintf(line, sizeof line, __VA_ARGS__), out += line)
+
+std::string runSummary(const RunResult& r) {
+    std::string out;
+    char line[512];
+    SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", "mode", "interior max", "% int. > " ,
+                "RMSE all px", "max all px", "int. max vs", "gate", "draw ms");
+    SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", "", "(shading)",
+                formatNumber(r.threshold).c_str(), "(pixel)", "(pixel)", "twin", "", "");
+    for (const ModeRun& e : r.modes) {
+        const compare::CompareResult& s = e.vsReference.result;
+        const compare::CompareResult& p = e.vsPixelReference.result;
+        const compare::SetStats& in = s.regions[int(compare::Region::Interior)];
+        const double pct = in.pixels ? 100.0 * double(in.overFail) / double(in.pixels) : 0.0;
+        SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", toString(e.mode),
+                    formatNumber(in.maxError).c_str(), formatNumber(pct).c_str(),
+                    formatNumber(p.rmsError).c_str(), formatNumber(p.max.value).c_str(),
+                    formatNumber(e.twinInteriorMax).c_str(),
+                    e.twinFails || e.referenceFails ? "FAIL" : "pass",
+                    formatNumber(1e3 * e.rasterTimings.drawSeconds).c_str());
+    }
+    SD_APPEND("shading error: against the exact reference at %s; pixel error: against %d "
+                "samples per pixel; interior: away from edges and silhouettes\n",
+                r.referencePositions.c_str(), r.pixelReferenceSpp);
+    return out;
+}
+
+#undef SD_APPEND
+
 void writeRunReport(const RunResult& r, const std::string& dir, const std::string& commandLine) {
     for (const ModeRun& e : r.modes)
         for (const RunComparison* c : {&e.vsReference, &e.vsPixelReference, &e.vsTwin})

@@ -39,6 +39,10 @@ struct Claim {
 std::vector<Claim> explanation(const pipeline::RunResult& run, const pipeline::ModeRun& mode);
 std::string explanationText(const std::vector<Claim>& claims);
 
+// The summary `shadediff run` prints: per mode the interior shading error,
+// the all-pixel pixel error, the twin agreement and the gate, each labelled.
+std::string runSummary(const pipeline::RunResult& run);
+
 // Writes each comparison's JSON, run.json and report.html into `dir`.
 // `commandLine` is recorded in run.json and shown in the report.
 void writeRunReport(const pipeline::RunResult& run, const std::string& dir,

@@ -17,6 +17,10 @@ inline constexpr const char* kSweepSchema = "shadediff-sweep/2";
 void writeSweepReport(const pipeline::SweepResult& result, const std::string& dir,
                       const std::string& commandLine);
 
+// The table `shadediff sweep` prints: a row per configuration, the errors
+// named, the convergence slopes and the references.
+std::string sweepTable(const pipeline::SweepResult& result);
+
 // "target rmse <= 0.01: raster phong t=2 (rmse 0.0042, 3.1 ms/frame, 7680
 // triangles): 41.2x cheaper than the reference (128 ms)", or that none
 // meets it; empty without a target.

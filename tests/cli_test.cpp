@@ -121,7 +121,8 @@ TEST(CliRender, EveryReflectionModelByName) {
         CliRun r = run("render sphere-point --size 16x12 --reflection " + std::string(model) +
                        " -o " + out.string());
         EXPECT_EQ(r.code, 0) << r.out;
-        EXPECT_NE(r.out.find("phong shading, " + std::string(model) + ")"), std::string::npos)
+        EXPECT_NE(r.out.find("shading phong, reflection " + std::string(model) + ","),
+                  std::string::npos)
             << r.out;
     }
     std::filesystem::remove(out);

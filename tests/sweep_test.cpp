@@ -285,8 +285,8 @@ TEST(SweepCli, VariesTheReflectionModel) {
     ASSERT_EQ(rows.size(), 2u);
     EXPECT_EQ(rows[0].at("reflection"), "cook-torrance");
     EXPECT_EQ(rows[1].at("reflection"), "oren-nayar");
-    EXPECT_NE(p.out.find("reference 32x32 cook-torrance"), std::string::npos) << p.out;
-    EXPECT_NE(p.out.find("reference 32x32 oren-nayar"), std::string::npos) << p.out;
+    EXPECT_NE(p.out.find("reference pixel 32x32 cook-torrance"), std::string::npos) << p.out;
+    EXPECT_NE(p.out.find("reference pixel 32x32 oren-nayar"), std::string::npos) << p.out;
     fs::remove_all(dir);
 }
 
