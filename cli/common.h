@@ -31,8 +31,8 @@ const std::string& commandLine();
 // An option whose value is one of `values`, by toString's names, parsed
 // straight into the enum (an unknown name is a usage error listing them).
 template <typename E, std::size_t N>
-CLI::Option* addEnumOption(CLI::App* cmd, const std::string& name, E& target,
-                           const E (&values)[N], const std::string& help) {
+CLI::Option* addEnumOption(CLI::App* cmd, const std::string& name, E& target, const E (&values)[N],
+                           const std::string& help) {
     std::map<std::string, E> names;
     for (E v : values) names[toString(v)] = v;
     return cmd->add_option(name, target, help)->transform(CLI::CheckedTransformer(names));

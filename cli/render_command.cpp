@@ -84,14 +84,14 @@ std::vector<Command> registerRenderCommands(CLI::App& app) {
                                "Shading mode (default: the scene's)");
     a->reflection = addEnumOption(cmd, "--reflection", j.render.reflection, kReflections,
                                   "Reflection model (default: the scene's)");
-    a->interpolation = addEnumOption(cmd, "--interpolation", j.render.interpolation,
-                                     kInterpolations,
-                                     "Gouraud colour interpolation (default: the scene's)");
+    a->interpolation =
+        addEnumOption(cmd, "--interpolation", j.render.interpolation, kInterpolations,
+                      "Gouraud colour interpolation (default: the scene's)");
     a->spp = cmd->add_option("--spp", j.render.spp, "Ray-traced samples per pixel")
                  ->check(CLI::Range(1, 4096));
-    a->msaa = cmd->add_option("--msaa", j.render.msaa,
-                              "Raster samples per pixel (default: the scene's)")
-                  ->check(CLI::IsMember({1, 2, 4, 8, 16}));
+    a->msaa =
+        cmd->add_option("--msaa", j.render.msaa, "Raster samples per pixel (default: the scene's)")
+            ->check(CLI::IsMember({1, 2, 4, 8, 16}));
     addEnumOption(cmd, "--gl-backend", j.backend, raster::kBackends,
                   "Headless GL for the raster renderer")
         ->default_str("osmesa");

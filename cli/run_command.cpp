@@ -24,7 +24,8 @@ int runJob(const RunArgs& a) {
     Scene scene = loadSceneArgument(a.scene);
     pipeline::RunOptions options = a.options;
     if (!a.size.empty()) parseSize(a.size, options.width, options.height);
-    options.failReference = pipeline::parseModeBounds(a.failReference, options.modes, "--fail-reference");
+    options.failReference =
+        pipeline::parseModeBounds(a.failReference, options.modes, "--fail-reference");
     ProgressBar bar("run " + scene.name);
     options.progress = [&bar](double f) { bar.update(f); };
     const pipeline::RunResult r = pipeline::run(scene, options);

@@ -97,8 +97,7 @@ int checkScene(const std::string& arg) {
     for (const Material& m : s.materials) {
         std::printf("  %-20s ka %s kd %s ks %s ns %g roughness %g d %g illum %d%s%s\n",
                     m.name.c_str(), fmt(m.ka).c_str(), fmt(m.kd).c_str(), fmt(m.ks).c_str(), m.ns,
-                    m.roughness, m.d, m.illum, m.mapKd.empty() ? "" : " map_kd ",
-                    m.mapKd.c_str());
+                    m.roughness, m.d, m.illum, m.mapKd.empty() ? "" : " map_kd ", m.mapKd.c_str());
     }
     std::printf("objects %zu, triangles %zu\n", s.objects.size(), s.triangleCount());
     for (std::size_t i = 0; i < s.objects.size(); ++i) {

@@ -37,16 +37,15 @@ int stability(const StabilityArgs& a) {
     std::vector<glm::vec3> glsl;
     std::string glslNote;
     try {
-        glsl = raster::evaluateCasesGlsl(
-            cases, a.backend);
+        glsl = raster::evaluateCasesGlsl(cases, a.backend);
     } catch (const Error& e) {
         glslNote = e.what();  // the C++ columns still stand; the table says why GLSL is missing
     }
     nlohmann::json rows = nlohmann::json::array();
     int width = 4;
     for (const shading::ModelCase& c : cases) width = std::max(width, int(c.name.size()));
-    std::printf("%-*s %12s %12s %8s  %s\n", width, "case", "float/double", "GLSL/double",
-                "NaN/Inf", "documented behaviour");
+    std::printf("%-*s %12s %12s %8s  %s\n", width, "case", "float/double", "GLSL/double", "NaN/Inf",
+                "documented behaviour");
     std::string floatLimit;
     int findings = 0;
     for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -82,14 +81,14 @@ int stability(const StabilityArgs& a) {
                         {"glsl_beyond_float_rounding", finding}});
     }
     std::printf("\nerrors: max over RGB of |x - double| / max(|double|, 1e-6)\n");
-    std::printf("float is enough while its error stays under %g (a quarter of an 8-bit step at "
-                "full intensity): %s\n",
-                kFloatEnough,
-                floatLimit.empty()
-                    ? "in every specular-exponent case above"
-                    : ("it is not from " + floatLimit +
-                       " on: distrust a rasterizer's highlights at such exponents")
-                          .c_str());
+    std::printf(
+        "float is enough while its error stays under %g (a quarter of an 8-bit step at "
+        "full intensity): %s\n",
+        kFloatEnough,
+        floatLimit.empty() ? "in every specular-exponent case above"
+                           : ("it is not from " + floatLimit +
+                              " on: distrust a rasterizer's highlights at such exponents")
+                                 .c_str());
     if (findings)
         std::printf(
             "* %d case(s) where the GLSL implementation differs from double by more than "

@@ -46,9 +46,8 @@ RenderOutput renderFrame(const Scene& scene, const RenderJob& job) {
     out.timings.setupSeconds = t.sceneBuildSeconds;
     out.timings.renderSeconds = t.renderSeconds;
     out.timings.rays = t.rays;
-    out.samplePositions = job.samplePositions.empty()
-                              ? samplePattern(std::max(1, job.render.spp))
-                              : job.samplePositions;
+    out.samplePositions = job.samplePositions.empty() ? samplePattern(std::max(1, job.render.spp))
+                                                      : job.samplePositions;
     return out;
 }
 

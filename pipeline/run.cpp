@@ -58,8 +58,8 @@ RunComparison compareAndWrite(const Frame& ref, const Frame& test,
 }  // namespace
 
 std::vector<std::pair<Shading, double>> parseModeBounds(const std::vector<std::string>& args,
-                                                       const std::vector<Shading>& modes,
-                                                       const std::string& option) {
+                                                        const std::vector<Shading>& modes,
+                                                        const std::string& option) {
     std::vector<std::pair<Shading, double>> out;
     for (const std::string& a : args) {
         const std::size_t eq = a.find('=');
@@ -151,7 +151,8 @@ RunResult run(const Scene& scene, const RunOptions& options) {
     r.threshold = options.threshold;
     r.fingerprint = fingerprint(scene);
     r.failTwin = options.failTwin;
-    for (const Object& o : scene.objects) r.exactSurfaces.emplace_back(o.name, exactReferenceName(o));
+    for (const Object& o : scene.objects)
+        r.exactSurfaces.emplace_back(o.name, exactReferenceName(o));
 
     compare::CompareOptions copt = compareOptionsFor(scene, options.threshold, options.threads);
     RenderJob base;

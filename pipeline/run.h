@@ -116,8 +116,8 @@ RunResult run(const Scene& scene, const RunOptions& options);
 // RunOptions::failReference from "T" (every mode of `modes`) or "MODE=T"
 // texts, as `option` takes them; throws Error(Usage) naming `option`.
 std::vector<std::pair<Shading, double>> parseModeBounds(const std::vector<std::string>& args,
-                                                       const std::vector<Shading>& modes,
-                                                       const std::string& option);
+                                                        const std::vector<Shading>& modes,
+                                                        const std::string& option);
 
 // The number of progress steps run() reports (the report is the last one,
 // the caller's): 2 references + 5 per mode + 1.

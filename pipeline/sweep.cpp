@@ -215,8 +215,8 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
     const std::size_t high = peakResidentBytes();
     m.peakRssMiB = double(peak ? high : std::max(high, residentBytes())) / 1048576.0;
     m.rssGrowthMiB = (double(high) - double(before)) / 1048576.0;
-    m.pixel = compare::sweepErrors(refs.pixel(c.width, c.height, c.reflection), frame, o.threshold)
-                  .all;
+    m.pixel =
+        compare::sweepErrors(refs.pixel(c.width, c.height, c.reflection), frame, o.threshold).all;
     const compare::SweepErrors s = compare::sweepErrors(
         refs.shading(c.width, c.height, c.reflection, positions, positionsName), frame,
         o.threshold);
@@ -339,8 +339,7 @@ SweepAxes defaultSweepAxes() {
     return a;
 }
 
-std::vector<SweepConfig> expandSweep(const SweepAxes& axes, const SweepConfig& base,
-                                     int& skipped) {
+std::vector<SweepConfig> expandSweep(const SweepAxes& axes, const SweepConfig& base, int& skipped) {
     std::vector<SweepConfig> configs{base};
     product(configs, axes.renderer, [](SweepConfig& c, Renderer v) { c.renderer = v; });
     product(configs, axes.shading, [](SweepConfig& c, Shading v) { c.shading = v; });

@@ -55,8 +55,7 @@ SweepAxes defaultSweepAxes();
 // tessellation, msaa, spp, size, the last varying fastest. Raster + exact
 // cannot run and is dropped (counted in `skipped`); duplicates after
 // normalisation are kept once.
-std::vector<SweepConfig> expandSweep(const SweepAxes& axes, const SweepConfig& base,
-                                     int& skipped);
+std::vector<SweepConfig> expandSweep(const SweepAxes& axes, const SweepConfig& base, int& skipped);
 
 // The figure --target-error reads, and the Pareto front is drawn for.
 enum class SweepMetric {
@@ -70,36 +69,36 @@ enum class SweepMetric {
     InteriorMax,   // shading error, interior
 };
 const char* toString(SweepMetric m);  // "rmse", "mean-abs", ..., "interior-max"
-inline constexpr SweepMetric kSweepMetrics[] = {
-    SweepMetric::Rmse,         SweepMetric::MeanAbs,     SweepMetric::P99,
-    SweepMetric::Max,          SweepMetric::PercentOver, SweepMetric::InteriorRmse,
-    SweepMetric::InteriorP99,  SweepMetric::InteriorMax};
+inline constexpr SweepMetric kSweepMetrics[] = {SweepMetric::Rmse,        SweepMetric::MeanAbs,
+                                                SweepMetric::P99,         SweepMetric::Max,
+                                                SweepMetric::PercentOver, SweepMetric::InteriorRmse,
+                                                SweepMetric::InteriorP99, SweepMetric::InteriorMax};
 
 struct SweepOptions {
-    std::string dir = "out/sweep";  // output folder; references are cached in DIR/cache
-    SweepAxes axes;                 // empty: defaultSweepAxes()
-    int width = 0, height = 0;      // pixels unless axes.size; 0 = the scene's
-    int repeat = 5;                 // timed frames per configuration, after one warm-up
-    int referenceSpp = 16;          // samples per pixel of the pixel-error reference
+    std::string dir = "out/sweep";     // output folder; references are cached in DIR/cache
+    SweepAxes axes;                    // empty: defaultSweepAxes()
+    int width = 0, height = 0;         // pixels unless axes.size; 0 = the scene's
+    int repeat = 5;                    // timed frames per configuration, after one warm-up
+    int referenceSpp = 16;             // samples per pixel of the pixel-error reference
     double referenceTessellation = 0;  // of the references' scene; 0: 1 (exact surfaces do
                                        // not depend on it; meshes have none)
     double threshold = 0.01;           // pixel error counted in percent-over (linear units)
     raster::Backend backend = raster::Backend::OSMesa;
-    int threads = 0;                       // ray tracer threads; 0 = all cores
-    std::optional<double> targetError;     // find the cheapest config with metric <= this
+    int threads = 0;                    // ray tracer threads; 0 = all cores
+    std::optional<double> targetError;  // find the cheapest config with metric <= this
     SweepMetric targetMetric = SweepMetric::Rmse;
     std::function<void(double)> progress;  // finished fraction in [0, 1]
 };
 
 struct SweepMeasured {
     std::size_t triangles = 0;
-    double setupMs = 0;                                 // median over the timed frames
+    double setupMs = 0;  // median over the timed frames
     double frameMedianMs = 0, frameMinMs = 0, frameMaxMs = 0;
-    double peakRssMiB = 0, rssGrowthMiB = 0;            // VmHWM during the config; growth
-    compare::ErrorFigures pixel;     // pixel error over all pixels
-    compare::ErrorFigures interior;  // shading error over the interior
-    compare::ErrorFigures shading;   // shading error over all pixels
-    bool pareto = false;             // on the front of (frame time, rmse)
+    double peakRssMiB = 0, rssGrowthMiB = 0;  // VmHWM during the config; growth
+    compare::ErrorFigures pixel;              // pixel error over all pixels
+    compare::ErrorFigures interior;           // shading error over the interior
+    compare::ErrorFigures shading;            // shading error over all pixels
+    bool pareto = false;                      // on the front of (frame time, rmse)
 };
 
 // One exact reference the sweep compared with.
@@ -107,20 +106,20 @@ struct SweepReference {
     std::string kind;  // "pixel" (supersampled) or "shading" (at the configs' positions)
     int width = 0, height = 0;
     Reflection reflection = Reflection::BlinnPhong;
-    int samples = 1;             // samples per pixel (pixel: referenceSpp)
-    std::string positions;       // "centre", "gl-msaa-4", "spp-4": where the samples are
-    double tessellation = 1;     // of the reference scene
-    std::string file;            // relative to the folder (DIR/cache/...)
-    double seconds = 0;          // what it cost to render (cached: when it was rendered)
-    bool cached = false;         // read from DIR/cache
+    int samples = 1;          // samples per pixel (pixel: referenceSpp)
+    std::string positions;    // "centre", "gl-msaa-4", "spp-4": where the samples are
+    double tessellation = 1;  // of the reference scene
+    std::string file;         // relative to the folder (DIR/cache/...)
+    double seconds = 0;       // what it cost to render (cached: when it was rendered)
+    bool cached = false;      // read from DIR/cache
 };
 
 // A convergence series: configurations alike but for their tessellation.
 struct SweepSeries {
-    std::string name;                 // from the fields that vary across the sweep
-    std::vector<std::size_t> configs; // indices, in sweep order
-    compare::LogLogFit pixelFit;      // all-pixel pixel-error RMSE against tessellation
-    compare::LogLogFit interiorFit;   // interior shading-error RMSE against tessellation
+    std::string name;                         // from the fields that vary across the sweep
+    std::vector<std::size_t> configs;         // indices, in sweep order
+    compare::LogLogFit pixelFit;              // all-pixel pixel-error RMSE against tessellation
+    compare::LogLogFit interiorFit;           // interior shading-error RMSE against tessellation
     std::vector<double> localInteriorSlopes;  // between neighbours; NaN where undefined
 };
 

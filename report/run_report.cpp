@@ -285,7 +285,8 @@ std::vector<Claim> explanation(const pipeline::RunResult& run, const pipeline::M
                 {});
             break;
         default:
-            add("Phong: the model runs at every pixel with the interpolated, renormalised normal of "
+            add("Phong: the model runs at every pixel with the interpolated, renormalised normal "
+                "of "
                 "the tessellation; the exact reference shades the true surface.",
                 {});
             break;
@@ -294,8 +295,7 @@ std::vector<Claim> explanation(const pipeline::RunResult& run, const pipeline::M
         const compare::SetStats& in = c.regions[int(Region::Interior)];
         const double pct = percent(double(in.overFail), double(in.pixels));
         const std::vector<ClaimFigure> figures = {
-            {"/vs_reference/masks/interior/over_fail", "/vs_reference/masks/interior/pixels",
-             pct},
+            {"/vs_reference/masks/interior/over_fail", "/vs_reference/masks/interior/pixels", pct},
             {"/vs_reference/masks/interior/max/value", "", in.maxError}};
         if (in.pixels == 0)
             add("No pixel lies in the interior of an object at this size.", {});
@@ -308,8 +308,8 @@ std::vector<Claim> explanation(const pipeline::RunResult& run, const pipeline::M
         else
             add("In the interior of objects no pixel differs from the exact reference by more "
                 "than " +
-                    T + " (shading error; the largest difference is " +
-                    formatNumber(in.maxError) + ").",
+                    T + " (shading error; the largest difference is " + formatNumber(in.maxError) +
+                    ").",
                 figures);
     }
     const double geometry = percent(count(c, Cause::Geometry), double(c.pixels));
@@ -349,31 +349,31 @@ std::string explanationText(const std::vector<Claim>& claims) {
 }
 
 // One formatted line appended to `out` (through `line`).
-#define SD_APPEND(...) \
-    (std::snprintf(line, sizeof line, __VA_ARGS__), out += line)
+#define SD_APPEND(...) (std::snprintf(line, sizeof line, __VA_ARGS__), out += line)
 
 std::string runSummary(const RunResult& r) {
     std::string out;
     char line[512];
-    SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", "mode", "interior max", "% int. > " ,
-                "RMSE all px", "max all px", "int. max vs", "gate", "draw ms");
+    SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", "mode", "interior max", "% int. > ",
+              "RMSE all px", "max all px", "int. max vs", "gate", "draw ms");
     SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", "", "(shading)",
-                formatNumber(r.threshold).c_str(), "(pixel)", "(pixel)", "twin", "", "");
+              formatNumber(r.threshold).c_str(), "(pixel)", "(pixel)", "twin", "", "");
     for (const ModeRun& e : r.modes) {
         const compare::CompareResult& s = e.vsReference.result;
         const compare::CompareResult& p = e.vsPixelReference.result;
         const compare::SetStats& in = s.regions[int(compare::Region::Interior)];
         const double pct = in.pixels ? 100.0 * double(in.overFail) / double(in.pixels) : 0.0;
         SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", toString(e.mode),
-                    formatNumber(in.maxError).c_str(), formatNumber(pct).c_str(),
-                    formatNumber(p.rmsError).c_str(), formatNumber(p.max.value).c_str(),
-                    formatNumber(e.twinInteriorMax).c_str(),
-                    e.twinFails || e.referenceFails ? "FAIL" : "pass",
-                    formatNumber(1e3 * e.rasterTimings.drawSeconds).c_str());
+                  formatNumber(in.maxError).c_str(), formatNumber(pct).c_str(),
+                  formatNumber(p.rmsError).c_str(), formatNumber(p.max.value).c_str(),
+                  formatNumber(e.twinInteriorMax).c_str(),
+                  e.twinFails || e.referenceFails ? "FAIL" : "pass",
+                  formatNumber(1e3 * e.rasterTimings.drawSeconds).c_str());
     }
-    SD_APPEND("shading error: against the exact reference at %s; pixel error: against %d "
-                "samples per pixel; interior: away from edges and silhouettes\n",
-                r.referencePositions.c_str(), r.pixelReferenceSpp);
+    SD_APPEND(
+        "shading error: against the exact reference at %s; pixel error: against %d "
+        "samples per pixel; interior: away from edges and silhouettes\n",
+        r.referencePositions.c_str(), r.pixelReferenceSpp);
     return out;
 }
 

@@ -50,15 +50,14 @@ void writeCsv(const SweepResult& r, const std::string& path) {
         const SweepMeasured& m = r.measured[i];
         const compare::ErrorFigures &a = m.pixel, &n = m.interior;
         out += std::string(toString(c.renderer)) + "," + toString(c.shading) + "," +
-               toString(c.reflection) + "," + field(c.tessellation) + "," +
-               std::to_string(c.msaa) + "," + std::to_string(c.spp) + "," +
-               std::to_string(c.width) + "," + std::to_string(c.height) + "," +
-               std::to_string(m.triangles) + "," + field(m.setupMs) + "," +
-               field(m.frameMedianMs) + "," + field(m.frameMinMs) + "," + field(m.frameMaxMs) +
-               "," + field(m.peakRssMiB) + "," + field(m.rssGrowthMiB) + "," + field(a.rmse) +
-               "," + field(a.meanAbs) + "," + field(a.p99) + "," + field(a.max) + "," +
-               field(a.percentOver) + "," + std::to_string(n.pixels) + "," + field(n.rmse) + "," +
-               field(n.meanAbs) + "," + field(n.p99) + "," + field(n.max) + "," +
+               toString(c.reflection) + "," + field(c.tessellation) + "," + std::to_string(c.msaa) +
+               "," + std::to_string(c.spp) + "," + std::to_string(c.width) + "," +
+               std::to_string(c.height) + "," + std::to_string(m.triangles) + "," +
+               field(m.setupMs) + "," + field(m.frameMedianMs) + "," + field(m.frameMinMs) + "," +
+               field(m.frameMaxMs) + "," + field(m.peakRssMiB) + "," + field(m.rssGrowthMiB) + "," +
+               field(a.rmse) + "," + field(a.meanAbs) + "," + field(a.p99) + "," + field(a.max) +
+               "," + field(a.percentOver) + "," + std::to_string(n.pixels) + "," + field(n.rmse) +
+               "," + field(n.meanAbs) + "," + field(n.p99) + "," + field(n.max) + "," +
                field(n.percentOver) + "," + field(m.shading.rmse) + "," + field(m.shading.max) +
                "," + (m.pareto ? "1" : "0") + "\n";
     }
@@ -75,9 +74,8 @@ json sweepJson(const SweepResult& r, const std::string& commandLine) {
     out["threshold"] = r.threshold;
     out["repeat"] = r.repeat;
     out["errors"] = {
-        {"error",
-         "pixel error over all pixels: against the supersampled exact reference (" +
-             std::to_string(r.referenceSpp) + " stratified samples, box filter)"},
+        {"error", "pixel error over all pixels: against the supersampled exact reference (" +
+                      std::to_string(r.referenceSpp) + " stratified samples, box filter)"},
         {"interior",
          "shading error over the interior: against the exact render at the configuration's "
          "own sample positions (coverage and sampling cancel)"},
@@ -226,38 +224,37 @@ bool convergencePlot(const SweepResult& r, const std::string& dir) {
 }  // namespace
 
 // One formatted line appended to `out` (through `line`).
-#define SD_APPEND(...) \
-    (std::snprintf(line, sizeof line, __VA_ARGS__), out += line)
+#define SD_APPEND(...) (std::snprintf(line, sizeof line, __VA_ARGS__), out += line)
 
 std::string sweepTable(const SweepResult& r) {
     std::string out;
     char line[512];
     SD_APPEND("%-8s %-7s %-11s %6s %4s %4s %9s %9s %10s %10s %10s %10s %9s %s\n", "renderer",
-                "shading", "reflection", "tess", "msaa", "spp", "size", "triangles", "setup ms",
-                "frame ms", "RMSE", "int. RMSE", "% over", "pareto");
+              "shading", "reflection", "tess", "msaa", "spp", "size", "triangles", "setup ms",
+              "frame ms", "RMSE", "int. RMSE", "% over", "pareto");
     for (std::size_t i = 0; i < r.configs.size(); ++i) {
         const SweepConfig& c = r.configs[i];
         const SweepMeasured& m = r.measured[i];
         SD_APPEND("%-8s %-7s %-11s %6g %4d %4d %9s %9zu %10.3g %10.3g %10.3g %10.3g %9.3g %s\n",
-                    toString(c.renderer), toString(c.shading), toString(c.reflection),
-                    c.tessellation, c.msaa, c.spp,
-                    (std::to_string(c.width) + "x" + std::to_string(c.height)).c_str(), m.triangles,
-                    m.setupMs, m.frameMedianMs, m.pixel.rmse, m.interior.rmse,
-                    m.pixel.percentOver, m.pareto ? "*" : "");
+                  toString(c.renderer), toString(c.shading), toString(c.reflection), c.tessellation,
+                  c.msaa, c.spp, (std::to_string(c.width) + "x" + std::to_string(c.height)).c_str(),
+                  m.triangles, m.setupMs, m.frameMedianMs, m.pixel.rmse, m.interior.rmse,
+                  m.pixel.percentOver, m.pareto ? "*" : "");
     }
-    SD_APPEND("RMSE: pixel error against the supersampled reference (all pixels); int. RMSE: "
-                "shading error at the same sample positions (interior)\n");
+    SD_APPEND(
+        "RMSE: pixel error against the supersampled reference (all pixels); int. RMSE: "
+        "shading error at the same sample positions (interior)\n");
     auto slope = [](double s) { return std::isfinite(s) ? std::to_string(s).substr(0, 5) : "n/a"; };
     for (const pipeline::SweepSeries& s : r.series)
-        SD_APPEND("convergence %s: slope %s (interior, shading error), %s (all pixels, pixel "
-                    "error)\n",
-                    s.name.c_str(), slope(s.interiorFit.slope).c_str(),
-                    slope(s.pixelFit.slope).c_str());
+        SD_APPEND(
+            "convergence %s: slope %s (interior, shading error), %s (all pixels, pixel "
+            "error)\n",
+            s.name.c_str(), slope(s.interiorFit.slope).c_str(), slope(s.pixelFit.slope).c_str());
     for (const pipeline::SweepReference& ref : r.references)
         SD_APPEND("reference %s %dx%d %s, %d samples (%s): %s, %.0f ms%s\n", ref.kind.c_str(),
-                    ref.width, ref.height, toString(ref.reflection), ref.samples,
-                    ref.positions.c_str(), ref.file.c_str(), 1e3 * ref.seconds,
-                    ref.cached ? " (cached)" : "");
+                  ref.width, ref.height, toString(ref.reflection), ref.samples,
+                  ref.positions.c_str(), ref.file.c_str(), 1e3 * ref.seconds,
+                  ref.cached ? " (cached)" : "");
     return out;
 }
 
