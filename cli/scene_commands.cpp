@@ -1,9 +1,14 @@
 #include "cli/scene_commands.h"
 
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "src/error.h"
 #include "src/files.h"
@@ -19,6 +24,30 @@ std::string fmt(glm::vec3 v) {
     return buf;
 }
 
+// The terminal's width on stdout, or 100 columns when it is not a terminal.
+int outputColumns() {
+    winsize w{};
+    if (isatty(STDOUT_FILENO) && ioctl(STDOUT_FILENO, TIOCGWINSZ, &w) == 0 && w.ws_col >= 40)
+        return w.ws_col;
+    return 100;
+}
+
+// `text` broken at spaces into lines of at most `columns`, every line after
+// the first indented by `indent` (a word longer than a line stands alone).
+std::string wrap(const std::string& text, std::size_t indent, std::size_t columns) {
+    std::string out, line;
+    std::istringstream words(text);
+    const std::size_t room = columns > indent + 20 ? columns - indent : 20;
+    for (std::string word; words >> word;) {
+        if (!line.empty() && line.size() + 1 + word.size() > room) {
+            out += line + "\n" + std::string(indent, ' ');
+            line.clear();
+        }
+        line += (line.empty() ? "" : " ") + word;
+    }
+    return out + line;
+}
+
 int listScenes() {
     std::size_t width = 0;
     std::vector<std::pair<std::string, std::string>> rows;
@@ -27,8 +56,10 @@ int listScenes() {
         rows.emplace_back(s.name, scene.description);
         width = std::max(width, s.name.size());
     }
+    const std::size_t columns = std::size_t(outputColumns());
     for (const auto& [name, description] : rows)
-        std::printf("%-*s  %s\n", int(width), name.c_str(), description.c_str());
+        std::printf("%-*s  %s\n", int(width), name.c_str(),
+                    wrap(description, width + 2, columns).c_str());
     return 0;
 }
 
@@ -67,16 +98,17 @@ int checkScene(const std::string& arg) {
     }
     std::printf("materials %zu\n", s.materials.size());
     for (const Material& m : s.materials) {
-        std::printf("  %-20s ka %s kd %s ks %s ns %g d %g illum %d%s%s\n", m.name.c_str(),
-                    fmt(m.ka).c_str(), fmt(m.kd).c_str(), fmt(m.ks).c_str(), m.ns, m.d, m.illum,
-                    m.mapKd.empty() ? "" : " map_kd ", m.mapKd.c_str());
+        std::printf("  %-20s ka %s kd %s ks %s ns %g roughness %g d %g illum %d%s%s\n",
+                    m.name.c_str(), fmt(m.ka).c_str(), fmt(m.kd).c_str(), fmt(m.ks).c_str(), m.ns,
+                    m.roughness, m.d, m.illum, m.mapKd.empty() ? "" : " map_kd ", m.mapKd.c_str());
     }
     std::printf("objects %zu, triangles %zu\n", s.objects.size(), s.triangleCount());
     for (std::size_t i = 0; i < s.objects.size(); ++i) {
         const Object& o = s.objects[i];
         std::printf("  [%zu] %-8s %-16s %8zu triangles %7zu vertices", i, toString(o.type),
                     o.name.c_str(), o.mesh.triangles.size(), o.mesh.positions.size());
-        if (o.sphere) std::printf(", analytic r %g", o.sphere->radius);
+        if (o.exact && o.exact->kind == ExactKind::Sphere)
+            std::printf(", analytic r %g", o.exact->radius);
         if (!o.file.empty()) std::printf(", %s", o.file.c_str());
         std::printf("\n");
     }

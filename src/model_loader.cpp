@@ -402,6 +402,7 @@ Material gltfMaterial(const std::string& name, glm::vec4 baseColor, float metall
     out.ks = glm::mix(glm::vec3(0.04f), base, m);
     const double alpha = std::max(double(r) * r, 1e-3);
     out.ns = float(std::clamp(2.0 / (alpha * alpha) - 2.0, 1.0, 4096.0));
+    out.roughness = float(alpha);
     out.d = blend ? std::clamp(std::isfinite(baseColor.a) ? baseColor.a : 1.0f, 0.0f, 1.0f) : 1.0f;
     out.illum = 2;
     return out;

@@ -64,9 +64,9 @@ Model loadModel(const std::string& path,
 //   kd = b (1 - m), ka = kd, ks = 0.04 (1 - m) + b m (the Fresnel F0 of a
 //   dielectric, or the metal's colour), ns = 2 / alpha^2 - 2 with alpha = r^2
 //   (the Blinn-Phong exponent whose lobe matches a Beckmann distribution of
-//   slope alpha), clamped to [1, 4096]; d = a for alphaMode BLEND, else 1.
-// TODO(after the reflection branch merges): also set Material::roughness =
-// clamp(r^2, 0.01, 1) (Beckmann slope, as alpha above) for cook-torrance.
+//   slope alpha), clamped to [1, 4096]; roughness = alpha, at least 0.001
+//   (Cook-Torrance's Beckmann slope; MTL Pr's clamp); d = a for alphaMode
+//   BLEND, else 1.
 Material gltfMaterial(const std::string& name, glm::vec4 baseColor, float metallic, float roughness,
                       bool blend);
 

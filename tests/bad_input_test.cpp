@@ -36,6 +36,13 @@ const BadInput kCorpus[] = {
     {"ObjRelativeIndexOutOfRange",
      "render CORPUS/obj-relative-index-out-of-range.scene.json -o OUT/out.png", 4,
      "CORPUS/obj-relative-index-out-of-range.obj:4:9: face index -4 out of range"},
+    {"ObjNormalIndexOutOfRange",
+     "render CORPUS/obj-normal-index-out-of-range.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-normal-index-out-of-range.obj:5:16: face normal index 2 out of range (1 normals "
+     "defined)"},
+    {"ObjNormalsNotDefinedIsAWarning", "check CORPUS/obj-normals-not-defined.scene.json", 0,
+     "warning: CORPUS/obj-normals-not-defined.obj:5:6: 3 face vertices name normals but the file "
+     "defines none before them; those indices are ignored and normals computed"},
     {"ObjNanCoordinate", "render CORPUS/obj-nan-coordinate.scene.json -o OUT/out.png", 4,
      "CORPUS/obj-nan-coordinate.obj:2:3: vertex position is not finite: \"nan\""},
     {"ObjInfCoordinate", "render CORPUS/obj-inf-coordinate.scene.json -o OUT/out.png", 4,
@@ -66,6 +73,9 @@ const BadInput kCorpus[] = {
      "CORPUS/scene-out-of-range.json:2:27: /camera/fov_y_deg: must be < 180, got 270"},
     {"SceneReferencesItself", "render CORPUS/scene-references-itself.json -o OUT/out.png", 4,
      "/objects/0/file: the mesh file is this scene file itself"},
+    {"SceneRoughnessOutOfRange", "render CORPUS/scene-roughness-out-of-range.json -o OUT/out.png",
+     4,
+     "CORPUS/scene-roughness-out-of-range.json:2:36: /materials/m/roughness: must be > 0, got 0"},
     {"SceneMissingMesh", "render CORPUS/scene-missing-mesh.json -o OUT/out.png", 4,
      "CORPUS/scene-missing-mesh.json:3:30: /objects/0/file: cannot read mesh"},
     // Resource limits (docs/scene-format.md, "Limits").

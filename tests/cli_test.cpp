@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "tests/shell.h"
 
@@ -24,8 +27,18 @@ TEST(Cli, ScenesListsEveryBuiltinSceneWithItsDescription) {
     for (const char* name :
          {"sphere-point", "gouraud-highlight", "spot-plane", "teapot", "cornell-box"})
         EXPECT_NE(r.out.find(name), std::string::npos) << name;
-    EXPECT_NE(r.out.find("Gouraud shading evaluates the model only at the four corners"),
-              std::string::npos);
+    // Not a terminal: lines wrapped to 100 columns, continuation lines
+    // indented; joined again, the descriptions read whole.
+    std::istringstream lines(r.out);
+    std::string joined;
+    for (std::string line; std::getline(lines, line);) {
+        EXPECT_LE(line.size(), 100u) << line;
+        const std::size_t text = line.find_first_not_of(' ');
+        joined += (text > 0 ? " " + line.substr(text) : "\n" + line);
+    }
+    EXPECT_NE(joined.find("Gouraud shading evaluates the model only at the four corners"),
+              std::string::npos)
+        << joined;
 }
 
 TEST(Cli, CheckPrintsTheSummary) {
@@ -98,6 +111,32 @@ TEST(CliRender, WritesAnExrWithAovsAndReportsTimes) {
         << r.out;
     EXPECT_TRUE(std::filesystem::exists(out));
     std::filesystem::remove(out);
+}
+
+TEST(CliRender, EveryReflectionModelByName) {
+    const std::filesystem::path out =
+        std::filesystem::temp_directory_path() /
+        ("shadediff_cli_reflection_" + std::to_string(getpid()) + ".exr");
+    for (const char* model : {"phong", "blinn-phong", "cook-torrance", "oren-nayar"}) {
+        CliRun r = run("render sphere-point --size 16x12 --reflection " + std::string(model) +
+                       " -o " + out.string());
+        EXPECT_EQ(r.code, 0) << r.out;
+        EXPECT_NE(r.out.find("shading phong, reflection " + std::string(model) + ","),
+                  std::string::npos)
+            << r.out;
+    }
+    std::filesystem::remove(out);
+    CliRun bad = run("render sphere-point --reflection ward -o " + out.string(), true);
+    EXPECT_EQ(bad.code, 64);
+    EXPECT_NE(bad.out.find("cook-torrance"), std::string::npos) << bad.out;  // the choices
+}
+
+TEST(Cli, CheckShowsEachMaterialsRoughness) {
+    CliRun r = run("check reflection-models");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("cook-torrance reflection"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("ns 200 roughness 0.1 d 1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("ns 2 roughness 0.7 d 1"), std::string::npos) << r.out;
 }
 
 TEST(CliRender, BadOutputFailsBeforeRendering) {
@@ -175,11 +214,64 @@ TEST(CliStability, PrintsTheTableAndWritesJson) {
     CliRun r = run("stability teapot --json " + json.string());
     EXPECT_EQ(r.code, 0) << r.out;
     for (const char* row : {"ns = 0", "ns = 1e+30", "N.L = -1e-8", "L = -V (Blinn)", "d = 1e-20",
-                            "spot inner = outer", "zero-length N", "porcelain / light 2"})
+                            "spot inner = outer", "zero-length N", "porcelain / light 2",
+                            "cook-torrance r = 1e-6, head-on", "cook-torrance VH = 1e-8",
+                            "oren-nayar theta = 90 deg"})
         EXPECT_NE(r.out.find(row), std::string::npos) << row;
     EXPECT_EQ(r.out.find(" YES "), std::string::npos) << "a NaN or Inf in the table\n" << r.out;
+    // Long case names ("porcelain / light 2: grazing, N.L = 1e-8") keep the
+    // columns aligned: every row's float column ends where the header's does.
+    std::istringstream lines(r.out);
+    std::string line, header;
+    std::getline(lines, header);
+    const std::size_t end = header.find("float/double") + std::string("float/double").size();
+    int rows = 0;
+    while (std::getline(lines, line) && !line.empty()) {
+        ++rows;
+        ASSERT_GT(line.size(), end) << line;
+        EXPECT_NE(line[end - 1], ' ') << line;
+        EXPECT_EQ(line[end], ' ') << line;
+    }
+    EXPECT_GT(rows, 30);
+    // The line that says where float stops being enough (ns = 1e6: 2.2e-2).
+    EXPECT_NE(r.out.find("it is not from ns = 1e+06"), std::string::npos) << r.out;
     EXPECT_TRUE(std::filesystem::exists(json));
     std::filesystem::remove(json);
+}
+
+}  // namespace
+
+namespace {
+
+// run as a CI gate: a twin bound of 0 fails on float noise (exit 2, the gate
+// column says FAIL), the default passes; bad --fail-reference is a usage
+// error; the full command line is recorded.
+TEST(CliRun, TheGateFailsOverItsBoundAndRecordsTheCommandLine) {
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("shadediff_cli_gate_" + std::to_string(getpid()));
+    std::filesystem::remove_all(dir);
+    const std::string base =
+        "run gouraud-highlight --size 48x48 --spp 4 --modes phong -o " + dir.string();
+    CliRun pass = run(base);
+    if (pass.code == 5 && pass.out.find("cannot create") != std::string::npos)
+        GTEST_SKIP() << pass.out;
+    EXPECT_EQ(pass.code, 0) << pass.out;
+    EXPECT_NE(pass.out.find(" pass "), std::string::npos) << pass.out;
+    const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir / "run.json"));
+    EXPECT_NE(j["command"].get<std::string>().find("--size 48x48 --spp 4 --modes phong"),
+              std::string::npos)
+        << j["command"];
+    EXPECT_EQ(j["modes"].size(), 1u);
+    EXPECT_EQ(j["pixel_reference"]["spp"], 4);
+    CliRun fail = run(base + " --fail-twin 0");
+    EXPECT_EQ(fail.code, 2) << fail.out;
+    EXPECT_NE(fail.out.find(" FAIL "), std::string::npos) << fail.out;
+    CliRun ref = run(base + " --fail-reference phong=0");
+    EXPECT_EQ(ref.code, 2) << ref.out;
+    CliRun bad = run(base + " --fail-reference toon=1", true);
+    EXPECT_EQ(bad.code, 64) << bad.out;
+    EXPECT_NE(bad.out.find("\"toon\" is not one of flat, gouraud, phong"), std::string::npos);
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -131,13 +131,16 @@ TEST(ModelLoader, GltfMaterialMapping) {
     EXPECT_EQ(metal.ka, metal.kd);
     EXPECT_EQ(metal.ks, glm::vec3(1.0f, 0.8f, 0.3f));  // F0 = the base colour
     EXPECT_FLOAT_EQ(metal.ns, 30.0f);                  // alpha = 0.25: 2 / 0.0625 - 2
+    EXPECT_FLOAT_EQ(metal.roughness, 0.25f);           // Beckmann slope alpha = r^2
     const Material plastic = gltfMaterial("p", {0.5f, 0.25f, 1.0f, 0.4f}, 0.0f, 1.0f, true);
     EXPECT_EQ(plastic.kd, glm::vec3(0.5f, 0.25f, 1.0f));
     EXPECT_EQ(plastic.ks, glm::vec3(0.04f));  // a dielectric's F0
     EXPECT_FLOAT_EQ(plastic.ns, 1.0f);        // alpha = 1: 0, clamped to 1
-    EXPECT_FLOAT_EQ(plastic.d, 0.4f);         // alphaMode BLEND
+    EXPECT_FLOAT_EQ(plastic.roughness, 1.0f);
+    EXPECT_FLOAT_EQ(plastic.d, 0.4f);  // alphaMode BLEND
     const Material mirror = gltfMaterial("m", {1, 1, 1, 1}, 1.0f, 0.0f, false);
-    EXPECT_FLOAT_EQ(mirror.ns, 4096.0f);  // the clamp
+    EXPECT_FLOAT_EQ(mirror.ns, 4096.0f);        // the clamp
+    EXPECT_FLOAT_EQ(mirror.roughness, 0.001f);  // (0, 1], as MTL Pr is clamped
     EXPECT_FLOAT_EQ(mirror.d, 1.0f);
 }
 
