@@ -1,10 +1,12 @@
 // Container checks made before OIIO opens a file that claims to be a PNG or
 // an EXR (frame_parts.h): both guard against faults found by fuzz/fuzz_image.
+#include <algorithm>
 #include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "src/frame_parts.h"
 
@@ -43,12 +45,71 @@ void checkPngChunks(const std::string& path, std::ifstream& in, std::uint64_t si
     }
 }
 
+// The bytes a value of `type` takes when OpenEXR 3.1 reads it, or -1 where
+// that is its declared size (string, stringvector, types OpenEXR keeps
+// opaque). `value` holds the declared bytes; a value that runs past them
+// takes value.size() + 1.
+std::int64_t exrValueSize(const std::string& type, const std::string& value) {
+    static const std::pair<const char*, int> fixed[] = {
+        {"box2i", 16},
+        {"box2f", 16},
+        {"v2i", 8},
+        {"v2f", 8},
+        {"v2d", 16},
+        {"v3i", 12},
+        {"v3f", 12},
+        {"v3d", 24},
+        {"int", 4},
+        {"float", 4},
+        {"double", 8},
+        {"compression", 1},
+        {"lineOrder", 1},
+        {"envmap", 1},
+        {"m33f", 36},
+        {"m44f", 64},
+        {"m33d", 72},
+        {"m44d", 128},
+        {"chromaticities", 32},
+        {"keycode", 28},
+        {"timecode", 8},
+        {"rational", 8},
+        {"tiledesc", 9},
+        {"deepImageState", 1},
+    };
+    for (const auto& [name, bytes] : fixed)
+        if (type == name) return bytes;
+    const std::int64_t past = std::int64_t(value.size()) + 1;
+    if (type == "chlist") {  // channels (name, nul, 16 bytes) up to an empty name
+        std::size_t at = 0;
+        while (at < value.size() && value[at] != '\0') {
+            const std::size_t nul = value.find('\0', at);
+            if (nul == std::string::npos || value.size() - nul < 17) return past;
+            at = nul + 17;
+        }
+        return at < value.size() ? std::int64_t(at) + 1 : past;
+    }
+    if (type == "preview") {  // width, height, then 4 bytes per pixel
+        if (value.size() < 8) return past;
+        const auto u32 = [&](std::size_t i) {
+            const auto b = [&](std::size_t k) { return std::uint64_t(std::uint8_t(value[i + k])); };
+            return b(0) | b(1) << 8 | b(2) << 16 | b(3) << 24;
+        };
+        return std::int64_t(std::min<std::uint64_t>(8 + 4 * u32(0) * u32(4), past));
+    }
+    return -1;
+}
+
 // OpenEXR 3.1 allocates each header attribute at the size the file declares
 // (up to 2 GiB) before it finds the file too short: a 431-byte file took 3.5 s
 // and gigabytes to fail in OIIO's open (found by fuzz/fuzz_image, input in
 // tests/fuzz-regressions/image). So a file with the EXR magic number has its
 // header walked here first: every attribute (name, type, 4-byte size, value)
 // must end inside the file. Headers only; the pixel data is OpenEXR's.
+// OpenEXR reads a value of a known type by what the type holds, not by the
+// declared size: a chlist up to its empty channel name, a box2i as 16 bytes
+// (a 206-byte chlist whose channels ran on let the next "attribute" declare
+// 1.7 GB: 10 s in OpenEXR, found by fuzz/fuzz_image). So a value of a known
+// type must take exactly the size it declares, as every writer makes it.
 // `in` holds the whole file, `size` bytes; `start` is its first 8 bytes: the
 // EXR magic number and the version field.
 void checkExrHeader(const std::string& path, std::ifstream& in, std::uint64_t size,
@@ -88,6 +149,17 @@ void checkExrHeader(const std::string& path, std::ifstream& in, std::uint64_t si
                 throw truncated("attribute \"" + name + "\" (" + type + ") at byte " +
                                 std::to_string(at) + " declares " + std::to_string(length) +
                                 " bytes");
+            std::string value;
+            if (type == "chlist" || type == "preview") {
+                value.resize(std::size_t(length));
+                in.read(value.data(), length);
+            }
+            const std::int64_t takes = exrValueSize(type, value);
+            if (takes >= 0 && takes != length)
+                throw readError(path, "malformed EXR: attribute \"" + name + "\" (" + type +
+                                          ") at byte " + std::to_string(at) + " declares " +
+                                          std::to_string(length) + " bytes, its value takes " +
+                                          (takes > length ? "more" : std::to_string(takes)));
             in.seekg(std::streamoff(at + std::uint64_t(length)));
         }
     } while (multipart && in.peek() != 0 && in.peek() != std::char_traits<char>::eof());

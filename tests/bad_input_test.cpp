@@ -128,6 +128,10 @@ const BadInput kCorpus[] = {
      "compare CORPUS/img-attribute-past-end.exr CORPUS/img-8x8.png --json OUT/j.json", 4,
      "cannot read CORPUS/img-attribute-past-end.exr: truncated EXR: attribute \"Software\" "
      "(string) at byte 159 declares 1191182460 bytes, the file ends at byte 431"},
+    {"CompareExrChannelListPastItsSize",
+     "compare CORPUS/img-chlist-past-its-size.exr CORPUS/img-8x8.png --json OUT/j.json", 4,
+     "cannot read CORPUS/img-chlist-past-its-size.exr: malformed EXR: attribute \"channels\" "
+     "(chlist) at byte 66 declares 206 bytes, its value takes more"},
     {"CompareZeroSize",
      "compare CORPUS/img-8x8.png CORPUS/img-zero-size.png --json OUT/j.json --heatmap OUT/h.png", 4,
      "cannot read CORPUS/img-zero-size.png"},
