@@ -27,55 +27,18 @@
 #include <thread>
 
 #include "src/error.h"
+#include "tests/temp_dir.h"
 
 namespace shadediff {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::readBytes;
+using testing::writeBytes;
 
-// A fresh directory for one test (mode 0755, so that an unprivileged child
-// can reach it), removed with everything in it.
-class OutputDir {
-public:
-    OutputDir() {
-        static std::atomic<int> counter{0};
-        path_ = fs::temp_directory_path() / ("shadediff-files-test-" + std::to_string(::getpid()) +
-                                             "-" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-        fs::permissions(path_, fs::perms(0755));
-    }
-    ~OutputDir() {
-        std::error_code ignored;
-        fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ignored);
-        for (const auto& e : fs::recursive_directory_iterator(path_, ignored))
-            if (e.is_directory(ignored) && !e.is_symlink(ignored))
-                fs::permissions(e.path(), fs::perms::owner_all, fs::perm_options::add, ignored);
-        fs::remove_all(path_, ignored);
-    }
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-    // Names in `sub` (hidden ones included): a leftover temporary shows here.
-    std::set<std::string> entries(const std::string& sub = "") const {
-        std::set<std::string> out;
-        for (const auto& e : fs::directory_iterator(sub.empty() ? path_ : path_ / sub))
-            out.insert(e.path().filename().string());
-        return out;
-    }
-
-private:
-    fs::path path_;
+struct OutputDir : testing::TempDir {
+    OutputDir() : TempDir("files-test") {}
 };
-
-std::string readBytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-void writeBytes(const std::string& path, const std::string& bytes) {
-    std::ofstream(path, std::ios::binary) << bytes;
-}
 
 // Bytes that are not all alike, so a partial or shuffled write shows.
 std::string payload(std::size_t n) {

@@ -20,51 +20,20 @@
 #include <sstream>
 
 #include "src/error.h"
+#include "tests/temp_dir.h"
 
 namespace shadediff {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::readBytes;
+using testing::writeBytes;
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
-
-// A fresh, empty directory for one test, removed with everything in it.
-class FrameTempDir {
-public:
-    FrameTempDir() {
-        static std::atomic<int> counter{0};
-        path_ = fs::temp_directory_path() / ("shadediff-frame-test-" + std::to_string(::getpid()) +
-                                             "-" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~FrameTempDir() {
-        std::error_code ignored;
-        fs::remove_all(path_, ignored);
-    }
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-    // Names of the directory's entries (hidden ones included).
-    std::set<std::string> entries() const {
-        std::set<std::string> out;
-        for (const auto& e : fs::directory_iterator(path_))
-            out.insert(e.path().filename().string());
-        return out;
-    }
-
-private:
-    fs::path path_;
+struct FrameTempDir : testing::TempDir {
+    FrameTempDir() : TempDir("frame-test") {}
 };
 
-std::string readBytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-void writeBytes(const std::string& path, const std::string& bytes) {
-    std::ofstream(path, std::ios::binary) << bytes;
-}
+constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // The bits of a float, for exact comparison (NaN, -0, denormals).
 std::uint32_t bits(float f) { return std::bit_cast<std::uint32_t>(f); }

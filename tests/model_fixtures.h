@@ -15,39 +15,14 @@
 
 #include <glm/glm.hpp>
 
+#include "tests/temp_dir.h"
+
 namespace shadediff::fixtures {
 
 namespace fs = std::filesystem;
 
-// A fresh folder under the system temp folder, removed with its contents.
-class TempDir {
-public:
-    TempDir() {
-        std::random_device rd;
-        const auto tick = std::chrono::steady_clock::now().time_since_epoch().count();
-        path_ = fs::temp_directory_path() /
-                ("shadediff-model-test-" + std::to_string(rd()) + "-" + std::to_string(tick));
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    // Writes `bytes` to `relative` and returns the file's path.
-    std::string write(const std::string& relative, const std::string& bytes) const {
-        const fs::path file = path_ / relative;
-        fs::create_directories(file.parent_path());
-        std::ofstream out(file, std::ios::binary);
-        out << bytes;
-        return file.string();
-    }
-    std::string path(const std::string& relative) const { return (path_ / relative).string(); }
-
-private:
-    fs::path path_;
+struct TempDir : testing::TempDir {
+    TempDir() : testing::TempDir("model-test") {}
 };
 
 // The box from `lo` to `hi`: corner i has x = hi.x when bit 0 of i is set

@@ -11,43 +11,15 @@
 #include <gtest/gtest.h>
 
 #include "src/error.h"
+#include "tests/temp_dir.h"
 
 namespace shadediff {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh folder under the system temp folder, removed with its contents.
-class TempDir {
-public:
-    TempDir() {
-        std::random_device rd;
-        auto tick = std::chrono::steady_clock::now().time_since_epoch().count();
-        path_ = fs::temp_directory_path() /
-                ("shadediff-obj-test-" + std::to_string(rd()) + "-" + std::to_string(tick));
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    // Writes `text` (bytes as given) to `relative` and returns the file's path.
-    std::string write(const std::string& relative, const std::string& text) const {
-        fs::path file = path_ / relative;
-        fs::create_directories(file.parent_path());
-        std::ofstream out(file, std::ios::binary);
-        out << text;
-        return file.string();
-    }
-    std::string path(const std::string& relative) const {
-        return (path_ / relative).lexically_normal().string();
-    }
-
-private:
-    fs::path path_;
+struct TempDir : testing::TempDir {
+    TempDir() : testing::TempDir("obj-test") {}
 };
 
 // The Error loadObj(path) throws; a test failure if it throws none.
