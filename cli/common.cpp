@@ -12,7 +12,8 @@ namespace shadediff::cli {
 
 Scene loadSceneArgument(const std::string& arg, const LoadOptions& options) {
     std::optional<std::string> path = resolveSceneArgument(arg);
-    if (!path && modelFormatOf(arg)) throw Error(ExitCode::BadInput, "cannot read model " + arg);
+    if (!path && modelFormatOf(arg))
+        throw Error(ExitCode::BadInput, "cannot read model " + arg + ": no such file");
     if (!path) {
         std::string names;
         for (const BuiltinScene& s : builtinScenes()) names += (names.empty() ? "" : ", ") + s.name;

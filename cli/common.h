@@ -22,6 +22,10 @@ using Command = std::pair<CLI::App*, std::function<int()>>;
 // its warnings to stderr, with `options` and the resource limits the
 // environment sets (withEnvironmentLimits). Throws Error(BadInput) when it is
 // neither.
+// The help text of every SCENE argument: what loadSceneArgument accepts.
+inline constexpr const char* kSceneArgumentHelp =
+    "Scene file (.json), model file (OBJ, PLY, STL, glTF, GLB) or built-in scene name";
+
 Scene loadSceneArgument(const std::string& arg, const LoadOptions& options = {});
 
 // The command line as typed (argv joined, arguments with spaces or quotes

@@ -75,7 +75,7 @@ std::vector<Command> registerRenderCommands(CLI::App& app) {
     pipeline::RenderJob& j = a->job;
     CLI::App* cmd =
         app.add_subcommand("render", "Render a scene into an image (EXR with AOVs, or PNG)");
-    cmd->add_option("SCENE", a->scene, "Scene file or built-in scene name")->required();
+    cmd->add_option("SCENE", a->scene, kSceneArgumentHelp)->required();
     cmd->add_option("-o,--output", a->output, "Output image: .exr (float + AOVs) or .png (sRGB)")
         ->required();
     addEnumOption(cmd, "--renderer", j.renderer, pipeline::kRenderers, "Renderer")

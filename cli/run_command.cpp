@@ -50,7 +50,7 @@ std::vector<Command> registerRunCommands(CLI::App& app) {
         "run",
         "The main job: reference + every raster mode and its ray-traced twin, compared, "
         "with DIR/report.html");
-    cmd->add_option("SCENE", a->scene, "Scene file or built-in scene name")->default_str("teapot");
+    cmd->add_option("SCENE", a->scene, kSceneArgumentHelp)->default_str("teapot");
     cmd->add_option("-o,--output", o.dir, "Output folder")->default_str("out/run");
     cmd->add_option("--size", a->size, "Image size WxH (default: the scene's)");
     cmd->add_option("--threshold", o.threshold,

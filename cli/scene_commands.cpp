@@ -142,7 +142,7 @@ std::vector<Command> registerSceneCommands(CLI::App& app) {
                                          "Validate a scene; print its objects, "
                                          "triangles, lights and materials");
     auto scene = std::make_shared<std::string>();
-    check->add_option("SCENE", *scene, "Scene file, model file or built-in scene name")->required();
+    check->add_option("SCENE", *scene, kSceneArgumentHelp)->required();
     out.emplace_back(check, [scene] { return checkScene(*scene); });
 
     CLI::App* sceneCmd = app.add_subcommand("scene", "Scene files from other things");

@@ -123,7 +123,7 @@ std::vector<Command> registerSweepCommands(CLI::App& app) {
         "sweep",
         "Speed versus accuracy: render configurations, time them, compare each with exact "
         "references (shading and pixel error); DIR/sweep.csv, sweep.json, sweep.svg/png");
-    cmd->add_option("SCENE", a->scene, "Scene file or built-in scene name")->required();
+    cmd->add_option("SCENE", a->scene, kSceneArgumentHelp)->required();
     cmd->add_option("-o,--output", o.dir, "Output folder (the reference cache is DIR/cache)")
         ->default_str("out/sweep");
     cmd->add_option("--vary", a->vary,
