@@ -14,6 +14,7 @@
 #include "cli/stability_command.h"
 #include "cli/sweep_command.h"
 #include "cli/texture_command.h"
+#include "cli/validate.h"
 
 namespace shadediff::cli {
 namespace {
@@ -31,6 +32,9 @@ void registerCommands(CLI::App& app) {
     for (auto& [sub, run] : registerSweepCommands(app)) handlers()[sub] = std::move(run);
     for (auto& [sub, run] : registerStabilityCommands(app)) handlers()[sub] = std::move(run);
     for (auto& [sub, run] : registerTextureCommands(app)) handlers()[sub] = std::move(run);
+    for (auto& [sub, run] : registerValidateCommands(app)) handlers()[sub] = std::move(run);
+    for (auto& [sub, run] : registerShaderTemplateCommands(app)) handlers()[sub] = std::move(run);
+    for (auto& [sub, run] : registerCameraCommands(app)) handlers()[sub] = std::move(run);
 }
 
 int runSelected(CLI::App& app) {

@@ -1,7 +1,15 @@
-# shadediff::pipeline — the jobs: render dispatch, run, sweep. Composes the
-# renderers and compare; plain structs in and out, progress as a callback,
-# nothing printed.
-add_library(shadediff_pipeline STATIC render.cpp run.cpp sweep.cpp)
+# shadediff::pipeline — the jobs: render dispatch, run, sweep, validate.
+# Composes the renderers and compare; plain structs in and out, progress as a
+# callback, nothing printed.
+set(validate_files_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_validate.cpp)
+shadediff_embed_files(OUTPUT ${validate_files_cpp} NAMESPACE shadediff::validate_files
+                      BASE ${CMAKE_CURRENT_SOURCE_DIR}
+                      FILES ${CMAKE_CURRENT_SOURCE_DIR}/diagnosis.glsl
+                            ${CMAKE_CURRENT_SOURCE_DIR}/shaders/template.frag
+                            ${CMAKE_CURRENT_SOURCE_DIR}/shaders/template_gouraud.vert
+                            ${CMAKE_CURRENT_SOURCE_DIR}/shaders/template_gouraud.frag)
+add_library(shadediff_pipeline STATIC render.cpp run.cpp sweep.cpp validate.cpp
+            ${validate_files_cpp})
 add_library(shadediff::pipeline ALIAS shadediff_pipeline)
 shadediff_export_folder(shadediff_pipeline pipeline)
 target_link_libraries(shadediff_pipeline

@@ -23,7 +23,7 @@ find_path(EGL_INCLUDE_DIR EGL/egl.h REQUIRED)
 
 add_library(shadediff_raster STATIC
     gl_context.cpp osmesa_context.cpp egl_context.cpp gl_check.cpp program.cpp rasterizer.cpp
-    model_eval.cpp)
+    model_eval.cpp user_program.cpp)
 add_library(shadediff::raster ALIAS shadediff_raster)
 shadediff_export_folder(shadediff_raster raster)
 target_include_directories(shadediff_raster SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR} ${EGL_INCLUDE_DIR})

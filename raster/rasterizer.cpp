@@ -81,6 +81,7 @@ struct Rasterizer::Impl {
     LinkedProgram program;
     std::vector<GpuMesh> meshes;
     std::vector<GLuint> textures;                  // one per Scene::textures entry, unit i
+    std::vector<GLuint> userTextures;              // user programs: makeUserTextures
     std::vector<std::size_t> opaque, transparent;  // object indices by kind
     glm::vec3 eye{0.0f};
     GLuint materialBuffer = 0, triangleMaterialBuffer = 0;
@@ -102,6 +103,8 @@ struct Rasterizer::Impl {
             glDeleteBuffers(1, &m.indexBuffer);
         }
         if (!textures.empty()) glDeleteTextures(GLsizei(textures.size()), textures.data());
+        if (!userTextures.empty())
+            glDeleteTextures(GLsizei(userTextures.size()), userTextures.data());
         glDeleteBuffers(1, &materialBuffer);
         glDeleteBuffers(1, &triangleMaterialBuffer);
         aovTarget.release();
@@ -172,6 +175,7 @@ struct Rasterizer::Impl {
             glTextureSubImage2D(id, 0, 0, 0, t.width, t.height, GL_RGBA, GL_FLOAT, t.texels.data());
             textures.push_back(id);
         }
+        if (options.user) userTextures = makeUserTextures(scene);
         // Draw order: opaque objects in scene order, then the transparent ones.
         for (std::size_t i = 0; i < scene.objects.size(); ++i)
             (transparentObject(scene, scene.objects[i]) ? transparent : opaque).push_back(i);
@@ -193,6 +197,8 @@ struct Rasterizer::Impl {
         for (std::size_t i = 0; i < textures.size(); ++i)
             glProgramUniform1i(p, loc("sd_texture" + std::to_string(i)), GLint(i));
         eye = camera.eye;
+        if (options.user)
+            setUserUniforms(p, scene, camera.clipFromWorld, camera.viewFromWorld, camera.eye);
         glCheck("setting uniforms");
     }
 
@@ -285,6 +291,9 @@ struct Rasterizer::Impl {
             glProgramUniform1ui(program.id, baseLoc, meshes[i].triangleBase);
             const std::vector<std::uint32_t>& mats = scene.objects[i].mesh.materials;
             glProgramUniform1ui(program.id, materialLoc, mats.empty() ? 0u : mats.front());
+            if (!userTextures.empty())
+                glBindTextureUnit(GLuint(userTextureUnit(scene)),
+                                  userTextures[userTextureOf(scene, scene.objects[i])]);
             glBindVertexArray(meshes[i].vao);
             glDrawElements(GL_TRIANGLES, meshes[i].indexCount, GL_UNSIGNED_INT, nullptr);
         };
@@ -361,9 +370,11 @@ Rasterizer::Rasterizer(const Scene& scene, const Options& options)
     timings_.renderer = r.context->describe();
 
     start = Clock::now();
-    r.source = generateProgram(scene, options.render);
+    r.source = options.user ? generateUserProgram(scene, options.render, *options.user)
+                            : generateProgram(scene, options.render);
     r.sources = {r.source.vertex, r.source.geometry, r.source.fragment};
-    r.program = buildProgram(r.source, programCacheDir(options.programCache));
+    r.program = options.user ? buildUserProgram(r.source, *options.user)
+                             : buildProgram(r.source, programCacheDir(options.programCache));
     timings_.compileSeconds = r.program.seconds;
     timings_.programFromCache = r.program.fromCache;
     r.upload();
@@ -395,6 +406,12 @@ std::vector<glm::vec2> Rasterizer::samplePositions() const {
     }
     glCheck("glGetMultisamplefv");
     return out;
+}
+
+void Rasterizer::setUniform(const std::string& name, unsigned value) {
+    const GLint loc = glGetUniformLocation(impl_->program.id, name.c_str());
+    if (loc >= 0) glProgramUniform1ui(impl_->program.id, loc, value);
+    glCheck("glProgramUniform1ui");
 }
 
 Frame Rasterizer::draw() {

@@ -5,9 +5,11 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "raster/user_program.h"
 #include "src/frame.h"
 #include "src/scene.h"
 
@@ -33,6 +35,9 @@ struct Options {
     // false: colour only, no AOV targets, cleared, written or read back (for
     // timing and sweeps, where only the image is compared).
     bool aovs = true;
+    // A user's shader (raster/user_program.h) in place of the generated
+    // program; render.shading is then only a label.
+    std::optional<UserProgram> user;
 };
 
 struct Timings {
@@ -74,6 +79,9 @@ public:
     // The sample positions the GL reports for the colour pass, converted to
     // shadediff's pixel convention (offsets in [0, 1)^2 from the top-left, y down).
     std::vector<glm::vec2> samplePositions() const;
+    // Sets a uint uniform of the program for the next draws (a user
+    // program's switches); a name the program lacks is ignored.
+    void setUniform(const std::string& name, unsigned value);
 
 private:
     struct Impl;

@@ -6,8 +6,13 @@ shadediff_embed_files(OUTPUT ${report_template_cpp} NAMESPACE shadediff::report_
                       BASE ${CMAKE_CURRENT_SOURCE_DIR}
                       FILES ${CMAKE_CURRENT_SOURCE_DIR}/report.html.mustache)
 
-add_library(shadediff_report STATIC plot.cpp run_report.cpp sweep_report.cpp
-            ${report_template_cpp})
+set(validate_template_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_validate_report.cpp)
+shadediff_embed_files(OUTPUT ${validate_template_cpp} NAMESPACE shadediff::validate_template
+                      BASE ${CMAKE_CURRENT_SOURCE_DIR}
+                      FILES ${CMAKE_CURRENT_SOURCE_DIR}/validate.html.mustache)
+
+add_library(shadediff_report STATIC plot.cpp run_report.cpp sweep_report.cpp validate_report.cpp
+            ${report_template_cpp} ${validate_template_cpp})
 add_library(shadediff::report ALIAS shadediff_report)
 shadediff_export_folder(shadediff_report report)
 target_include_directories(shadediff_report SYSTEM PRIVATE ${KAINJOW_INCLUDE_DIR})
