@@ -199,6 +199,15 @@ double distance(const Coverage& c, const Frame& a, const Frame& b) {
     return std::sqrt(sum / (3.0 * c.pixels.size())) / std::max(c.referenceRms, 1e-6);
 }
 
+// The RMS of `a` over the covered pixels (RGB), linear units.
+double rms(const Coverage& c, const Frame& a) {
+    if (c.pixels.empty()) return 0;
+    double sum = 0;
+    for (std::size_t i : c.pixels)
+        for (int k = 0; k < 3; ++k) sum += double(a.rgba[i][k]) * a.rgba[i][k];
+    return std::sqrt(sum / (3.0 * c.pixels.size()));
+}
+
 ProbeError measure(const Frame& ref, const Frame& test, const Coverage& c) {
     ProbeError e;
     for (std::size_t i = 0; i < ref.pixelCount(); ++i) {
@@ -295,8 +304,14 @@ Explanation diagnose(const Scene& scene, const RenderSettings& settings, int wid
             tried |= singles[i].bugs;
         }
     }
+    // Explained: most of the error is gone, and what is left is small beside
+    // the images themselves (a variant that darkens the probe to almost
+    // nothing is not near a black image in this sense).
+    const double scale =
+        std::max(rms(c, test), rms(c, best.frame)) / std::max(c.referenceRms, 1e-6);
+    const bool near = scale < 1e-9 || best.after <= kExplainedFraction * scale;
     Explanation e;
-    if (!(best.after <= kExplainedFraction * before)) {
+    if (!(best.after <= kExplainedFraction * before) || !near) {
         e.findings = {Finding::Other};
         e.residual = before;
         return e;

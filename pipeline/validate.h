@@ -68,7 +68,9 @@ inline constexpr double kFailRelative = 0.01;
 inline constexpr double kFailBadFraction = 0.005;
 inline constexpr double kBadPixel = 0.02;
 // A variant explains a probe when its residual is at most this fraction of
-// the error before.
+// the error before and of the larger RMS of the user's and the variant's
+// images (so that a variant which darkens a probe to almost black does not
+// "explain" a black image).
 inline constexpr double kExplainedFraction = 0.35;
 
 struct ValidateOptions {

@@ -137,6 +137,22 @@ const BadInput kCorpus[] = {
     {"CompareSizesDiffer",
      "compare CORPUS/img-8x8.png CORPUS/img-8x9.png --json OUT/j.json --heatmap OUT/h.png", 3,
      "compare: image sizes differ: reference 8x8, test 8x9"},
+    {"ValidateShaderDoesNotCompile",
+     "validate sphere-point --fragment CORPUS/shader-does-not-compile.frag --json OUT/v.json", 4,
+     "CORPUS/shader-does-not-compile.frag:4:"},
+    {"ValidateShaderRedeclaresOutput",
+     "validate sphere-point --fragment CORPUS/shader-redeclares-output.frag --json OUT/v.json", 4,
+     "CORPUS/shader-redeclares-output.frag:2:"},
+    {"ValidateShaderLinkMismatch",
+     "validate sphere-point --vertex CORPUS/shader-link-mismatch.vert --fragment "
+     "CORPUS/shader-link-mismatch.frag --json OUT/v.json",
+     4, "shader program does not link"},
+    {"ValidateShaderMissing",
+     "validate sphere-point --fragment CORPUS/no-such-shader.frag --json OUT/v.json", 4,
+     "cannot read CORPUS/no-such-shader.frag"},
+    {"ValidateReflectionNotInTheInterface",
+     "validate reflection-models --fragment CORPUS/shader-does-not-compile.frag", 64,
+     "the shader interface has phong and blinn-phong"},
 };
 
 std::string replaceAll(std::string s, const std::string& from, const std::string& to) {
