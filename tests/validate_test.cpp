@@ -45,14 +45,14 @@ pipeline::ValidateOptions shaderOptions(const std::string& fragment, Reflection 
 }
 
 // Validates on the built-in sphere-point scene, or skips without GL.
-#define VALIDATE_OR_SKIP(result, options)                                     \
-    pipeline::ValidateResult result;                                          \
-    try {                                                                     \
-        result = pipeline::validate(loadScene("builtin:sphere-point.json"), options);      \
-    } catch (const Error& e) {                                                \
-        if (std::string(e.what()).find("cannot create") != std::string::npos) \
-            GTEST_SKIP() << "no GL context on this machine: " << e.what();    \
-        throw;                                                                \
+#define VALIDATE_OR_SKIP(result, options)                                             \
+    pipeline::ValidateResult result;                                                  \
+    try {                                                                             \
+        result = pipeline::validate(loadScene("builtin:sphere-point.json"), options); \
+    } catch (const Error& e) {                                                        \
+        if (std::string(e.what()).find("cannot create") != std::string::npos)         \
+            GTEST_SKIP() << "no GL context on this machine: " << e.what();            \
+        throw;                                                                        \
     }
 
 std::set<Finding> named(const pipeline::ValidateResult& r) {
