@@ -62,8 +62,9 @@ const char* findingAdvice(Finding f);
 // kFailBadFraction of its covered pixels differ by more than kBadPixel times
 // the probe's brightest reference channel, or a pixel is NaN or infinite.
 // Measured on llvmpipe: the correct shaders of tests/shaders/ stay under
-// 2e-5 relative on every untextured probe, 3e-3 on the textured one (the
-// GL's texture filter against the model's bilinear arithmetic).
+// 2.4e-5 relative on every probe (phong.frag on specular-high-ns: float pow
+// near the peak; the textured probe 4.4e-7, the GL's bilinear filter against
+// the model's arithmetic), with no bad pixel: 400x room.
 inline constexpr double kFailRelative = 0.01;
 inline constexpr double kFailBadFraction = 0.005;
 inline constexpr double kBadPixel = 0.02;
