@@ -1,4 +1,5 @@
 #include "cli/compare_command.h"
+#include "cli/compare_aovs.h"
 
 #include <cstdio>
 #include <exception>
@@ -23,7 +24,7 @@ struct CompareArgs {
     double warn = 1e-6, fail = 1e-6;  // idiff's defaults
     double warnPercent = 0, failPercent = 0;
     double hardWarn = kInf, hardFail = kInf;
-    std::string heatmap, sideBySide, attribution, json;
+    std::string heatmap, sideBySide, attribution, json, aovs;
     std::string colormap = "magma";
     bool signedMap = false;
     double heatmapMax = 0;
@@ -116,6 +117,7 @@ int run(const CompareArgs& a) {
     if (testFailure) std::rethrow_exception(testFailure);
 
     compare::CompareOptions options;
+    if (!a.aovs.empty()) lendAovs(a.aovs, ref.frame, test.frame, options.objectNames);
     options.warnThreshold = a.warn;
     options.failThreshold = a.fail;
     options.warnPercent = a.warnPercent;
@@ -207,6 +209,9 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
     cmd->add_option("--attribution", a->attribution,
                     "Write the attribution map: the cause of each pixel's difference (.png)");
     cmd->add_option("--json", a->json, "Write every figure as JSON (schema shadediff-compare/1)");
+    cmd->add_option("--aovs", a->aovs,
+                    "A shadediff EXR of the same view whose ids, depth and normals both images "
+                    "use (masks and attribution for a test image from elsewhere)");
     cmd->add_option("--threads", a->threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     return {{cmd, [a] { return run(*a); }}};

@@ -126,6 +126,23 @@ LogLocation firstError(const std::string& log) {
     return out;
 }
 
+int countErrors(const std::string& log) {
+    int n = 0;
+    for (std::size_t at = log.find("error:"); at != std::string::npos;
+         at = log.find("error:", at + 1))
+        ++n;
+    return n;
+}
+
+// The log's lines joined with "; ".
+std::string oneLine(const std::string& log) {
+    std::string s;
+    std::istringstream in(log);
+    for (std::string line; std::getline(in, line);)
+        if (!line.empty()) s += (s.empty() ? "" : "; ") + line;
+    return s;
+}
+
 std::string infoLog(GLuint object, bool program) {
     GLint length = 0;
     if (program)
@@ -155,17 +172,21 @@ GLuint compileUserStage(GLenum stage, const std::string& body, const char* name,
     glDeleteShader(shader);
     const LogLocation where = firstError(log);
     const std::string& file = stage == GL_VERTEX_SHADER ? user.vertexFile : user.fragmentFile;
+    // One line, like a compiler's first error (the CLI's last line is its
+    // message); the count of the others.
+    const int errors = countErrors(log);
+    const std::string more =
+        errors > 1 ? " (" + std::to_string(errors - 1) + " more errors in the log)" : "";
     if (where.user)
         throw Error(ExitCode::BadInput, SourceLocation{file, where.line, where.column},
-                    std::string(name) + " shader does not compile: " + where.message +
-                        "\n  compiler log (lines of " + file + "):\n" + log);
+                    std::string(name) + " shader does not compile: " + where.message + more);
     // Not in the user's text: a name the user declared that clashes with
     // the interface, or shadediff's own bug.
     throw Error(ExitCode::BadInput, SourceLocation{file, 0, 0},
                 std::string(name) +
                     " shader does not compile with the shadediff interface (does it declare "
-                    "an sd_* name itself?):\n" +
-                    log);
+                    "an sd_* name itself?): " +
+                    oneLine(where.message.empty() ? log : where.message));
 }
 
 }  // namespace
@@ -235,8 +256,8 @@ LinkedProgram buildUserProgram(const ProgramSource& source, const UserProgram& u
         const std::string& file = user.vertex.empty() ? user.fragmentFile : user.vertexFile;
         throw Error(ExitCode::BadInput, SourceLocation{file, 0, 0},
                     "shader program does not link (vertex outputs and fragment inputs must "
-                    "match):\n" +
-                        log);
+                    "match): " +
+                        oneLine(log));
     }
     glCheck("glLinkProgram (user program)");
     return out;

@@ -349,3 +349,47 @@ TEST_F(ValidateCli, CameraPrintsTheMatricesTheRenderersUse) {
 
 }  // namespace
 }  // namespace shadediff
+
+namespace shadediff {
+namespace {
+
+// compare --aovs: two PNGs (no ids) get a shadediff EXR's masks; without
+// it every differing pixel is "other".
+TEST_F(ValidateCli, CompareAovsLendsAShadediffRendersMasks) {
+    const std::string d = dir_.string();
+    auto exr =
+        shell(cli() + " render sphere-point --renderer raster --size 48x48 -o " + d + "/ids.exr");
+    if (exr.out.find("cannot create") != std::string::npos) GTEST_SKIP() << exr.out;
+    ASSERT_EQ(exr.code, 0) << exr.out;
+    ASSERT_EQ(
+        shell(cli() + " render sphere-point --renderer raytrace --size 48x48 -o " + d + "/ref.png")
+            .code,
+        0);
+    ASSERT_EQ(shell(cli() +
+                    " render sphere-point --renderer raster --shading gouraud --size "
+                    "48x48 -o " +
+                    d + "/test.png")
+                  .code,
+              0);
+    shell(cli() + " compare " + d + "/ref.png " + d + "/test.png --json " + d + "/plain.json");
+    shell(cli() + " compare " + d + "/ref.png " + d + "/test.png --aovs " + d + "/ids.exr --json " +
+          d + "/aovs.json");
+    const nlohmann::json plain = nlohmann::json::parse(std::ifstream(dir_ / "plain.json"));
+    const nlohmann::json aovs = nlohmann::json::parse(std::ifstream(dir_ / "aovs.json"));
+    EXPECT_GT(plain["attribution"]["other"].get<int>(), 0);
+    EXPECT_EQ(aovs["attribution"]["other"].get<int>(), 0);
+    EXPECT_GT(aovs["attribution"]["interpolation"].get<int>(), 0);  // Gouraud on the interior
+    EXPECT_EQ(
+        aovs["attribution"]["interpolation"].get<int>() +
+            aovs["attribution"]["geometry"].get<int>() +
+            aovs["attribution"]["quantization"].get<int>(),
+        plain["attribution"]["other"].get<int>() + plain["attribution"]["quantization"].get<int>());
+    // Not a shadediff EXR, or another size: refused.
+    EXPECT_EQ(
+        shell(cli() + " compare " + d + "/ref.png " + d + "/test.png --aovs " + d + "/ref.png")
+            .code,
+        4);
+}
+
+}  // namespace
+}  // namespace shadediff
