@@ -105,7 +105,8 @@ constexpr ProbeSpec kProbes[] = {
         "materials": {"m": {"kd": [0.3, 0.3, 0.3], "ks": [0.6, 0.6, 0.6], "ns": 2}},
         "objects": [)" SD_SPHERE("m") "]"},
     {"attenuation",
-     "three spheres, centres 1.8, 3.0 and 4.5 units from a point light, (kc, kl, kq) = (0.2, 0.3, 0.15)",
+     "three spheres, centres 1.8, 3.0 and 4.5 units from a point light, (kc, kl, kq) = (0.2, 0.3, "
+     "0.15)",
      R"("ambient": [0, 0, 0],
         "lights": [{"type": "point", "position": [-2.2, 0.8, 1.8], "intensity": 5,
                     "attenuation": [0.2, 0.3, 0.15]}],
