@@ -1,5 +1,6 @@
 #include "report/validate_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -84,6 +85,9 @@ void writeProbeImages(const ProbeResult& p, const std::string& dir) {
     compare::HeatmapOptions h;
     h.signedMap = true;
     h.threads = 1;
+    // One scale a student can read across probes: half the probe's brightest
+    // reference channel saturates the map.
+    h.scale = std::max(0.5 * p.error.peak, 1e-3);
     compare::writeImage(compare::renderHeatmap(p.reference, p.test, r, h), dir + "/" + n.heatmap);
     if (!n.explained.empty()) writeFrame(p.explained, dir + "/" + n.explained);
 }
@@ -131,7 +135,14 @@ kainjow::mustache::data pageView(const ValidateResult& r, const std::string& com
     view.set("findings", findings);
     view.set("hasFindings", !r.findings.empty());
     list probes;
-    for (const ProbeResult& p : r.probes) {
+    // The failing probes first: what a student has to look at.
+    std::vector<const ProbeResult*> order;
+    for (const ProbeResult& p : r.probes)
+        if (!p.pass) order.push_back(&p);
+    for (const ProbeResult& p : r.probes)
+        if (p.pass) order.push_back(&p);
+    for (const ProbeResult* probe : order) {
+        const ProbeResult& p = *probe;
         const ProbeImages n = imageNames(p);
         data d;
         d.set("name", p.name);
