@@ -12,6 +12,7 @@
 #include "cli/run_command.h"
 #include "cli/scene_commands.h"
 #include "cli/stability_command.h"
+#include "cli/suite_command.h"
 #include "cli/sweep_command.h"
 #include "cli/texture_command.h"
 
@@ -31,6 +32,7 @@ void registerCommands(CLI::App& app) {
     for (auto& [sub, run] : registerSweepCommands(app)) handlers()[sub] = std::move(run);
     for (auto& [sub, run] : registerStabilityCommands(app)) handlers()[sub] = std::move(run);
     for (auto& [sub, run] : registerTextureCommands(app)) handlers()[sub] = std::move(run);
+    for (auto& [sub, run] : registerSuiteCommands(app)) handlers()[sub] = std::move(run);
 }
 
 int runSelected(CLI::App& app) {

@@ -7,6 +7,8 @@ file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 file(GLOB builtin_scene_files CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/scenes/*.json
      ${PROJECT_SOURCE_DIR}/scenes/models/*)
+# scenes/suite.json is the shipped suite manifest (docs/suite.md), not a scene.
+list(FILTER builtin_scene_files EXCLUDE REGEX "/scenes/suite\\.json$")
 
 set(embedded_scenes_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
 shadediff_embed_files(OUTPUT ${embedded_scenes_cpp} NAMESPACE shadediff::builtin

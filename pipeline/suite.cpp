@@ -1,0 +1,415 @@
+#include "pipeline/suite.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <future>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include "compare/images.h"
+#include "compare/json.h"
+#include "src/error.h"
+#include "src/frame_info.h"
+#include "src/scene_loader.h"
+
+namespace shadediff::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string format(const char* f, double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return b;
+}
+
+// Frames and scenes made once per suite and shared by the cases that need
+// them (references of the same scene, size, model and sample positions);
+// the first case to ask renders, the others wait for it.
+template <typename T>
+class OnceCache {
+public:
+    // The value of `key`, made by `make` (which returns it and its cost in
+    // seconds) the first time; `seconds` is that cost for the maker, 0 for
+    // everyone else.
+    template <typename Make>
+    std::shared_ptr<const T> get(const std::string& key, Make make, double& seconds) {
+        std::promise<std::shared_ptr<const T>> promise;
+        std::shared_future<std::shared_ptr<const T>> future;
+        bool maker = false;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            auto it = entries_.find(key);
+            if (it == entries_.end()) {
+                future = promise.get_future().share();
+                entries_.emplace(key, future);
+                maker = true;
+            } else {
+                future = it->second;
+            }
+        }
+        seconds = 0;
+        if (maker) {
+            try {
+                const Clock::time_point t = Clock::now();
+                promise.set_value(std::make_shared<const T>(make()));
+                seconds = since(t);
+            } catch (...) {
+                promise.set_exception(std::current_exception());
+            }
+        }
+        return future.get();
+    }
+
+private:
+    std::mutex mutex_;
+    std::map<std::string, std::shared_future<std::shared_ptr<const T>>> entries_;
+};
+
+std::string positionsKey(const std::vector<glm::vec2>& positions) {
+    std::string k;
+    for (const glm::vec2& p : positions) k += format("%.9g,", p.x) + format("%.9g;", p.y);
+    return k;
+}
+
+struct Shared {
+    const SuiteOptions& options;
+    int threads = 1;
+    OnceCache<Scene> scenes;
+    OnceCache<Frame> references;
+};
+
+// The figures of the case's mask, and its verdict.
+void judge(const SuiteCase& c, const compare::CompareResult& r, CaseResult& out) {
+    CaseFigures& f = out.figures;
+    const bool interior = c.mask == SuiteMask::Interior && r.hasIds;
+    const compare::SetStats& in = r.regions[int(compare::Region::Interior)];
+    f.allMax = r.max.value;
+    f.allRms = r.rmsError;
+    f.psnr = r.psnr;
+    f.interiorMax = r.hasIds ? in.maxError : 0;
+    if (interior) {
+        f.pixels = in.pixels;
+        f.over = in.overFail;
+        f.max = in.maxError;
+        f.rms = in.rmsError;
+        f.mean = in.meanError;
+        f.maxX = in.maxX;
+        f.maxY = in.maxY;
+    } else {
+        f.pixels = r.pixels;
+        f.over = r.overFail.count + r.nonFinite.mismatched;
+        f.max = r.max.value;
+        f.rms = r.rmsError;
+        f.mean = r.meanError;
+        f.maxX = r.max.x;
+        f.maxY = r.max.y;
+    }
+    f.percentOver = f.pixels ? 100.0 * double(f.over) / double(f.pixels) : 0;
+    const bool fails = double(f.over) > c.failPercent / 100.0 * double(f.pixels);
+    out.status = fails ? CaseStatus::Fail : CaseStatus::Pass;
+    const std::string what = std::string(interior ? "interior" : "all-pixel") + " " +
+                             (c.against == Against::Golden ? "image" : toString(c.metric)) +
+                             " error against " + out.referenceKind;
+    out.message = what + ": max " + format("%.4g", f.max) + " at (" + std::to_string(f.maxX) +
+                  ", " + std::to_string(f.maxY) + "), rms " + format("%.4g", f.rms) + "; " +
+                  std::to_string(f.over) + " of " + std::to_string(f.pixels) + " pixels (" +
+                  format("%.3g", f.percentOver) + "%) over " + format("%g", c.fail) +
+                  ", allowed " + format("%g", c.failPercent) + "%";
+}
+
+// The golden of a case for --update: written when new or different, with
+// what changed; `test` is the render.
+void updateGolden(const SuiteCase& c, const Scene& scene, const RenderJob& job, const Frame& test,
+                  CaseUpdate& u) {
+    std::error_code ec;
+    if (fs::is_regular_file(c.golden, ec)) {
+        const Frame old = readFrame(c.golden);
+        if (old.width == test.width && old.height == test.height) {
+            compare::CompareOptions o;
+            o.warnThreshold = o.failThreshold = 0;
+            o.channels = 4;
+            o.threads = job.threads;
+            const compare::CompareResult r = compare::compareFrames(old, test, o);
+            u.max = r.max.value;
+            u.rms = r.rmsError;
+            u.differing = r.overFail.count + r.nonFinite.mismatched;
+            if (u.differing == 0) {
+                u.action = "unchanged";
+                return;
+            }
+        } else {
+            u.max = std::numeric_limits<double>::infinity();
+        }
+        u.action = "changed";
+    } else {
+        u.action = "created";
+    }
+    fs::create_directories(fs::path(c.golden).parent_path(), ec);
+    writeFrame(test, c.golden, describeFrame(scene, job.render, toString(job.renderer), test));
+}
+
+CaseResult runCase(const SuiteCase& c, Shared& shared) {
+    const Clock::time_point start = Clock::now();
+    const SuiteOptions& options = shared.options;
+    CaseResult out;
+    out.spec = c;
+    out.threads = shared.threads;
+    const std::shared_ptr<const Scene> scene = shared.scenes.get(
+        c.sceneFile, [&] { return loadScene(c.sceneFile, withEnvironmentLimits()); },
+        out.timings.sceneSeconds);
+
+    RenderJob job;
+    job.renderer = c.renderer;
+    job.render = scene->render;
+    job.render.shading = c.shading;
+    if (c.reflectionSet) job.render.reflection = c.reflection;
+    if (c.msaa > 0) job.render.msaa = c.msaa;
+    if (c.spp > 0) job.render.spp = c.spp;
+    job.width = c.width > 0 ? c.width : scene->image.width;
+    job.height = c.height > 0 ? c.height : scene->image.height;
+    job.threads = shared.threads;
+    job.backend = options.backend;
+    const RenderOutput test = renderFrame(*scene, job);
+    out.timings.setupSeconds = test.timings.setupSeconds;
+    out.timings.renderSeconds = test.timings.renderSeconds;
+
+    std::shared_ptr<const Frame> reference;
+    if (c.against == Against::Golden) {
+        if (options.update) updateGolden(c, *scene, job, test.frame, out.update);
+        std::error_code ec;
+        if (!fs::is_regular_file(c.golden, ec))
+            throw Error(ExitCode::BadInput, "no golden " + c.golden +
+                                                " (shadediff suite --update writes it)");
+        const Clock::time_point t = Clock::now();
+        reference = std::make_shared<const Frame>(readFrame(c.golden));
+        out.timings.referenceSeconds = since(t);
+        out.referenceKind = "golden " + c.golden;
+    } else {
+        RenderJob ref = job;
+        ref.renderer = Renderer::Raytrace;
+        ref.render.shading = c.against == Against::Twin ? c.shading : Shading::Exact;
+        if (c.metric == SuiteMetric::Pixel) {
+            ref.render.spp = options.referenceSpp;
+            ref.samplePositions.clear();
+            out.referenceKind = "exact, " + std::to_string(options.referenceSpp) +
+                                " stratified samples per pixel";
+        } else {
+            ref.samplePositions = test.samplePositions;
+            const std::string at = test.samplePositions.size() == 1
+                                       ? "pixel centres"
+                                       : std::to_string(test.samplePositions.size()) +
+                                             " samples per pixel";
+            out.referenceKind = std::string(c.against == Against::Twin ? "twin" : "exact") +
+                                " at the render's " + at;
+        }
+        const std::string key = c.sceneFile + "|" + toString(ref.render.shading) + "|" +
+                                toString(ref.render.reflection) + "|" +
+                                std::to_string(ref.width) + "x" + std::to_string(ref.height) +
+                                "|" + std::to_string(ref.render.spp) + "|" +
+                                positionsKey(ref.samplePositions);
+        reference = shared.references.get(
+            key, [&] { return renderFrame(*scene, ref).frame; }, out.timings.referenceSeconds);
+    }
+
+    const Clock::time_point t = Clock::now();
+    compare::CompareOptions copt = compareOptionsFor(*scene, c.fail, shared.threads);
+    copt.referenceLabel = out.referenceKind;
+    copt.testLabel = c.name;
+    const compare::CompareResult r = compare::compareFrames(*reference, test.frame, copt);
+    judge(c, r, out);
+
+    const std::string rel = "cases/" + c.name;
+    const fs::path folder = fs::path(options.dir) / rel;
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    out.test = rel + "/test.png";
+    out.reference = rel + "/reference.png";
+    out.heatmap = rel + "/heatmap.png";
+    out.json = rel + "/compare.json";
+    writeFrame(test.frame, (fs::path(options.dir) / out.test).string());
+    writeFrame(*reference, (fs::path(options.dir) / out.reference).string());
+    compare::HeatmapOptions heat;
+    heat.threads = shared.threads;
+    compare::OutputFiles files;
+    files.heatmap = "heatmap.png";
+    files.colormap = compare::toString(heat.colormap);
+    files.heatmapScale = compare::heatmapScale(r, heat);
+    compare::writeImage(compare::renderHeatmap(*reference, test.frame, r, heat),
+                        (fs::path(options.dir) / out.heatmap).string());
+    compare::writeJson(r, files, (fs::path(options.dir) / out.json).string());
+    out.timings.compareSeconds = since(t);
+    out.timings.totalSeconds = since(start);
+    return out;
+}
+
+}  // namespace
+
+const char* toString(CaseStatus s) {
+    return s == CaseStatus::Pass ? "pass" : s == CaseStatus::Fail ? "fail" : "error";
+}
+
+int shardOf(const std::string& name, int count) {
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bits
+    for (unsigned char ch : name) h = (h ^ ch) * 1099511628211ull;
+    return int(h % std::uint64_t(std::max(1, count))) + 1;
+}
+
+std::vector<SuiteCase> selectCases(const Manifest& manifest, const SuiteOptions& options,
+                                   std::size_t* filtered) {
+    if (options.shardCount < 1 || options.shardIndex < 1 ||
+        options.shardIndex > options.shardCount)
+        throw Error(ExitCode::Usage, "--shard " + std::to_string(options.shardIndex) + "/" +
+                                         std::to_string(options.shardCount) +
+                                         ": expected I/N with 1 <= I <= N");
+    std::regex filter;
+    try {
+        filter = std::regex(options.filter.empty() ? ".*" : options.filter);
+    } catch (const std::regex_error& e) {
+        throw Error(ExitCode::Usage,
+                    "--filter \"" + options.filter + "\": not a regular expression: " + e.what());
+    }
+    std::vector<SuiteCase> out;
+    std::size_t left = 0;
+    for (const SuiteCase& c : manifest.cases) {
+        if (shardOf(c.name, options.shardCount) != options.shardIndex) continue;
+        if (!std::regex_search(c.name, filter)) {
+            ++left;
+            continue;
+        }
+        out.push_back(c);
+    }
+    if (filtered) *filtered = left;
+    return out;
+}
+
+SuiteResult runSuite(const Manifest& manifest, const SuiteOptions& options) {
+    const Clock::time_point start = Clock::now();
+    SuiteResult result;
+    result.manifest = manifest.file;
+    result.description = manifest.description;
+    result.fingerprint = manifest.fingerprint;
+    result.dir = options.dir;
+    result.shardIndex = options.shardIndex;
+    result.shardCount = options.shardCount;
+    result.manifestCases = manifest.cases.size();
+    const std::vector<SuiteCase> cases = selectCases(manifest, options, &result.filtered);
+    std::error_code ec;
+    fs::create_directories(options.dir, ec);
+    if (ec || !fs::is_directory(options.dir))
+        throw Error(ExitCode::BadInput,
+                    "suite: cannot create the output folder " + options.dir + ": " + ec.message());
+
+    // The thread budget: jobs x threads <= cores.
+    const int cores = options.threads > 0 ? options.threads
+                                          : int(std::max(1u, std::thread::hardware_concurrency()));
+    result.jobs = std::max(1, std::min(options.jobs, int(std::max<std::size_t>(1, cases.size()))));
+    result.threadsPerJob = std::max(1, cores / result.jobs);
+    Shared shared{options, result.threadsPerJob, {}, {}};
+
+    // Every scene first: a scene that does not load is bad input for the
+    // whole suite (exit 4), found before any case runs.
+    for (const SuiteCase& c : cases) {
+        double seconds = 0;
+        shared.scenes.get(
+            c.sceneFile, [&] { return loadScene(c.sceneFile, withEnvironmentLimits()); }, seconds);
+    }
+
+    result.cases.resize(cases.size());
+    std::atomic<std::size_t> next{0};
+    std::size_t done = 0;
+    std::mutex progressMutex;
+    auto worker = [&] {
+        for (std::size_t i = next++; i < cases.size(); i = next++) {
+            const Clock::time_point t = Clock::now();
+            CaseResult r;
+            try {
+                r = runCase(cases[i], shared);
+            } catch (const Error& e) {
+                r.spec = cases[i];
+                r.status = CaseStatus::Error;
+                r.errorCode = int(e.code());
+                r.message = e.what();
+                r.timings.totalSeconds = since(t);
+            } catch (const std::exception& e) {
+                r.spec = cases[i];
+                r.status = CaseStatus::Error;
+                r.errorCode = int(ExitCode::RenderFailure);
+                r.message = std::string("internal error: ") + e.what();
+                r.timings.totalSeconds = since(t);
+            }
+            result.cases[i] = std::move(r);
+            std::lock_guard<std::mutex> lock(progressMutex);
+            ++done;
+            if (options.progress) options.progress(done, cases.size());
+        }
+    };
+    std::vector<std::thread> workers;
+    for (int j = 1; j < result.jobs; ++j) workers.emplace_back(worker);
+    worker();
+    for (std::thread& w : workers) w.join();
+    result.wallSeconds = since(start);
+    return result;
+}
+
+int suiteExitCode(const SuiteResult& result) {
+    bool render = false, bad = false, fail = false;
+    for (const CaseResult& c : result.cases) {
+        render |= c.status == CaseStatus::Error && c.errorCode == int(ExitCode::RenderFailure);
+        bad |= c.status == CaseStatus::Error && c.errorCode != int(ExitCode::RenderFailure);
+        fail |= c.status == CaseStatus::Fail;
+    }
+    return render ? int(ExitCode::RenderFailure)
+           : bad  ? int(ExitCode::BadInput)
+           : fail ? int(ExitCode::Fail)
+                  : 0;
+}
+
+SuiteResult mergeSuites(const std::vector<SuiteResult>& shards) {
+    if (shards.empty()) throw Error(ExitCode::Usage, "suite merge: no shard folders");
+    SuiteResult m = shards.front();
+    m.cases.clear();
+    m.shards.clear();
+    m.wallSeconds = 0;
+    m.filtered = 0;
+    m.shardIndex = 1;
+    m.shardCount = 1;
+    std::map<std::string, std::string> seen;  // case -> the folder it came from
+    for (const SuiteResult& s : shards) {
+        if (s.fingerprint != m.fingerprint)
+            throw Error(ExitCode::BadInput, "suite merge: " + s.dir + " ran another manifest (" +
+                                                s.manifest + ") than " + shards.front().dir +
+                                                " (" + m.manifest + ") or another version of it");
+        m.shards.push_back(s.dir);
+        m.wallSeconds = std::max(m.wallSeconds, s.wallSeconds);
+        m.filtered += s.filtered;
+        for (CaseResult c : s.cases) {
+            if (const auto [it, fresh] = seen.emplace(c.spec.name, s.dir); !fresh)
+                throw Error(ExitCode::BadInput, "suite merge: case \"" + c.spec.name +
+                                                    "\" is in both " + it->second + " and " +
+                                                    s.dir);
+            for (std::string* f : {&c.test, &c.reference, &c.heatmap, &c.json})
+                if (!f->empty()) *f = (fs::path(s.dir) / *f).string();
+            m.cases.push_back(std::move(c));
+        }
+    }
+    std::sort(m.cases.begin(), m.cases.end(),
+              [](const CaseResult& a, const CaseResult& b) { return a.spec.line != b.spec.line
+                                                                        ? a.spec.line < b.spec.line
+                                                                        : a.spec.name < b.spec.name; });
+    return m;
+}
+
+}  // namespace shadediff::pipeline
