@@ -48,18 +48,27 @@ struct Field {
     std::string pointer;
 };
 
-// The built-in scenes and files (relative to the manifest) a glob names,
-// sorted; a plain name is itself.
+// What a glob names, sorted: without a '/', built-in scenes ("teapot-*");
+// with one, scene files relative to the manifest ("./*.json",
+// "scenes/*.json"; JSON files but the manifest itself). A plain name is itself.
 std::vector<std::string> expandSceneGlob(const std::string& manifest, const std::string& pattern) {
     if (pattern.find_first_of("*?[") == std::string::npos) return {pattern};
     std::set<std::string> out;
-    for (const BuiltinScene& s : builtinScenes())
-        if (fnmatch(pattern.c_str(), s.name.c_str(), 0) == 0) out.insert(s.name);
+    if (pattern.find('/') == std::string::npos) {
+        for (const BuiltinScene& s : builtinScenes())
+            if (fnmatch(pattern.c_str(), s.name.c_str(), 0) == 0) out.insert(s.name);
+        return {out.begin(), out.end()};
+    }
+    const fs::path base = fs::absolute(manifest).parent_path();
     glob_t g{};
-    const std::string onDisk = resolveRelative(manifest, pattern);
-    if (glob(onDisk.c_str(), 0, nullptr, &g) == 0)
-        for (std::size_t i = 0; i < g.gl_pathc; ++i)
-            out.insert(fs::relative(g.gl_pathv[i], fs::path(manifest).parent_path()).string());
+    if (!isBuiltinPath(manifest) && glob((base / pattern).c_str(), 0, nullptr, &g) == 0)
+        for (std::size_t i = 0; i < g.gl_pathc; ++i) {
+            const fs::path p = g.gl_pathv[i];
+            std::error_code ec;
+            if (p.extension() == ".json" && fs::is_regular_file(p, ec) &&
+                !fs::equivalent(p, manifest, ec))
+                out.insert(fs::relative(p, base).generic_string());
+        }
     globfree(&g);
     return {out.begin(), out.end()};
 }

@@ -140,7 +140,7 @@ void updateGolden(const SuiteCase& c, const Scene& scene, const RenderJob& job, 
         if (old.width == test.width && old.height == test.height) {
             compare::CompareOptions o;
             o.warnThreshold = o.failThreshold = 0;
-            o.channels = 4;
+            o.channels = 3;  // RGB: the EXR's alpha is coverage, the render's 1
             o.threads = job.threads;
             const compare::CompareResult r = compare::compareFrames(old, test, o);
             u.max = r.max.value;

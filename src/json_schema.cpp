@@ -22,8 +22,14 @@ struct JsonSchema::Impl {
     EnumChooser chooseEnum;
 
     // The choices of the "enum" constraining the property at `pointer`.
+    // An element of a list ("/cases/0/shading/2") takes its list's.
     std::string enumChoices(const std::string& pointer) const {
-        const std::string key = pointer.substr(pointer.rfind('/') + 1);
+        std::string key = pointer.substr(pointer.rfind('/') + 1);
+        if (!key.empty() && key.find_first_not_of("0123456789") == std::string::npos &&
+            pointer.rfind('/') != std::string::npos && pointer.rfind('/') > 0) {
+            const std::string parent = pointer.substr(0, pointer.rfind('/'));
+            key = parent.substr(parent.rfind('/') + 1);
+        }
         std::vector<std::string> matches;
         for (const auto& [k, list] : enums)
             if (k == key) matches.push_back(list);
@@ -99,18 +105,22 @@ std::string contextPointer(const std::vector<std::string>& context, const json& 
 // Schema keywords that wrap another failure; the wrapped one is the useful one.
 bool isWrapperMessage(const std::string& d) { return d.rfind("Failed to validate", 0) == 0; }
 
-// Every "enum" in the schema, by the property name it constrains.
+// Every "enum" in the schema, by the property name it constrains (or the
+// name of the definition holding it: a property "$ref"s a definition of its
+// own name).
 std::vector<std::pair<std::string, std::string>> enumTable(const json& schema) {
     std::vector<std::pair<std::string, std::string>> out;
     std::function<void(const json&)> walk = [&](const json& node) {
         if (!node.is_object()) return;
-        if (node.contains("properties"))
-            for (const auto& [key, sub] : node["properties"].items())
-                if (sub.is_object() && sub.contains("enum")) {
-                    std::string list;
-                    for (const json& v : sub["enum"]) list += (list.empty() ? "" : ", ") + v.dump();
-                    out.emplace_back(key, list);
-                }
+        for (const char* holder : {"properties", "definitions"})
+            if (node.contains(holder) && node[holder].is_object())
+                for (const auto& [key, sub] : node[holder].items())
+                    if (sub.is_object() && sub.contains("enum")) {
+                        std::string list;
+                        for (const json& v : sub["enum"])
+                            list += (list.empty() ? "" : ", ") + v.dump();
+                        out.emplace_back(key, list);
+                    }
         for (const auto& [key, sub] : node.items()) walk(sub);
     };
     walk(schema);

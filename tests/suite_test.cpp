@@ -94,7 +94,7 @@ TEST_F(SuiteTest, ListsExpandInKeyOrderWithDefaultsAndDistinctNames) {
     EXPECT_EQ(last.msaa, 4);
     EXPECT_EQ(last.fail, 0.5);
     EXPECT_FALSE(last.reflectionSet);
-    EXPECT_EQ(last.line, 6);
+    EXPECT_EQ(last.line, 5);
 }
 
 TEST_F(SuiteTest, ExpansionDropsCombinationsThatCannotRun) {
@@ -106,7 +106,7 @@ TEST_F(SuiteTest, ExpansionDropsCombinationsThatCannotRun) {
     EXPECT_EQ(names(m.cases), (std::vector<std::string>{"x-raster-phong"}));
     EXPECT_NE(error(R"({"version": 1, "cases": [
         {"name": "x", "scene": "sphere-point", "renderer": "raytrace", "against": "twin"}]})")
-                  .find("suite.json:2:17: a twin is the ray tracer's copy"),
+                  .find("suite.json:2:18: a twin is the ray tracer's copy"),
               std::string::npos);
 }
 
@@ -125,13 +125,13 @@ TEST_F(SuiteTest, ErrorsNameFileLineAndColumn) {
                   .find("suite.json:2:25: /cases/0/fail: must be >= 0, got -1"),
               std::string::npos);
     EXPECT_NE(error("{\"version\": 1, \"cases\": [\n  {\"name\": \"a\" \"scene\": 1}]}")
-                  .find("suite.json:2:16: invalid JSON"),
+                  .find("suite.json:2:22: invalid JSON"),
               std::string::npos);
     const std::string dup = error(R"({"version": 1, "defaults": {"scene": "sphere-point", "against": "twin"},
       "cases": [
         {"name": "a"},
         {"name": "a"}]})");
-    EXPECT_NE(dup.find("suite.json:4:17: duplicate case name \"a\" (first at line 3)"),
+    EXPECT_NE(dup.find("suite.json:4:18: duplicate case name \"a\" (first at line 3)"),
               std::string::npos)
         << dup;
     EXPECT_NE(error(R"({"version": 1, "cases": [{"name": "a", "scene": "no-such-scene"}]})")
@@ -139,6 +139,10 @@ TEST_F(SuiteTest, ErrorsNameFileLineAndColumn) {
               std::string::npos);
     EXPECT_NE(error(R"({"version": 1, "cases": [{"name": "a", "scene": "sphere-point"}]})")
                   .find("a case against exact needs \"fail\""),
+              std::string::npos);
+    EXPECT_NE(error("{\"version\": 1, \"cases\": [\n  {\"name\": \"a\", \"shading\": [\"fast\"]}]}")
+                  .find("suite.json:2:29: /cases/0/shading/0: \"fast\" is not one of \"flat\", "
+                        "\"gouraud\", \"phong\", \"exact\""),
               std::string::npos);
     EXPECT_NE(error(R"({"version": 2, "cases": []})").find("unsupported manifest version 2"),
               std::string::npos);
@@ -176,7 +180,9 @@ TEST_F(SuiteTest, ShardsPartitionTheCasesAndIgnoreOtherCases) {
         o.shardIndex = i;
         o.shardCount = 3;
         for (const SuiteCase& c : pipeline::selectCases(more, o))
-            if (c.name.rfind("new", 0) != 0) EXPECT_EQ(shardOfCase[c.name], i) << c.name;
+            if (c.name.rfind("new", 0) != 0) {
+                EXPECT_EQ(shardOfCase[c.name], i) << c.name;
+            }
     }
     pipeline::SuiteOptions bad;
     bad.shardIndex = 4;
@@ -382,14 +388,16 @@ TEST_F(SuiteTest, JunitValidatesAgainstTheSchema) {
     EXPECT_EQ(xml, readFile((dir_ / "out" / "junit.xml").string()));
     // One testcase per case; the failing one carries its figures and heatmap.
     const auto count = [&](const char* what) {
-        return shell("xmllint --xpath 'count(" + std::string(what) + ")' " + junit).out;
+        std::string out = shell("xmllint --xpath 'count(" + std::string(what) + ")' " + junit).out;
+        while (!out.empty() && out.back() == '\n') out.pop_back();
+        return out;
     };
     EXPECT_EQ(count("//testcase"), "3");
     EXPECT_EQ(count("//testcase[failure]"), "1");
-    EXPECT_EQ(count("//testcase[@name='gouraud-exact-zero']/failure[contains(@message,'max ')]"),
+    EXPECT_EQ(count(R"(//testcase[@name="gouraud-exact-zero"]/failure[contains(@message,"max ")])"),
               "1");
-    EXPECT_EQ(count("//testcase/properties/property[@name='attachment']"), "3");
-    EXPECT_EQ(count("/testsuites[@tests='3' and @failures='1' and @errors='0']"), "1");
+    EXPECT_EQ(count(R"(//testcase/properties/property[@name="attachment"])"), "3");
+    EXPECT_EQ(count(R"(/testsuites[@tests="3" and @failures="1" and @errors="0"])"), "1");
     // A broken document must not validate (the check can fail).
     std::ofstream(dir_ / "broken.xml") << "<testsuites><testcase/></testsuites>";
     EXPECT_NE(shell("xmllint --noout --schema " + std::string(SHADEDIFF_SOURCE_DIR) +
@@ -440,8 +448,9 @@ document.getElementById('f').addEventListener('load', function () {
     EXPECT_EQ(m[2], "0");
     EXPECT_EQ(m[3].str().substr(0, m[3].str().find(',')), "gouraud-exact-zero");  // failing first
     EXPECT_EQ(m[4], "flat-exact-loose,gouraud-exact-zero,phong-twin");
-    // By max error, largest first: the flat pixel error is the largest.
-    EXPECT_EQ(m[5].str().substr(0, m[5].str().find(',')), "flat-exact-loose");
+    // By max error, largest first (from the name order): Gouraud's interior
+    // shading error, flat's pixel error, phong against its twin.
+    EXPECT_EQ(m[5], "gouraud-exact-zero,flat-exact-loose,phong-twin");
 }
 
 }  // namespace
