@@ -118,6 +118,15 @@ void judge(const SuiteCase& c, const compare::CompareResult& r, CaseResult& out)
         f.maxY = r.max.y;
     }
     f.percentOver = f.pixels ? 100.0 * double(f.over) / double(f.pixels) : 0;
+    if (f.pixels == 0) {
+        // A bound over no pixels passes anything: the case tests nothing.
+        out.status = CaseStatus::Error;
+        out.errorCode = int(ExitCode::BadInput);
+        out.message = "the interior mask has no pixels at " + std::to_string(r.width) + "x" +
+                      std::to_string(r.height) +
+                      " (every pixel is near an edge): use \"mask\": \"all\" or a larger size";
+        return;
+    }
     const bool fails = double(f.over) > c.failPercent / 100.0 * double(f.pixels);
     out.status = fails ? CaseStatus::Fail : CaseStatus::Pass;
     const std::string what = std::string(interior ? "interior" : "all-pixel") + " " +

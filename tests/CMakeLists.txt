@@ -63,3 +63,24 @@ endforeach()
 add_test(NAME layering.sources
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
+
+# The shipped suite (scenes/suite.json, docs/suite.md) as CI runs it: two
+# shards, then their merge (which exits with the whole suite's code). The
+# merged suite.json, junit.xml and index.html stay in suite-shipped/merged.
+set(suite_shipped_dir ${CMAKE_CURRENT_BINARY_DIR}/suite-shipped)
+foreach(shard 1 2)
+    add_test(NAME suite.shipped.shard${shard}
+             COMMAND ${CMAKE_COMMAND} -E env LP_NUM_THREADS=1
+                     $<TARGET_FILE:shadediff> suite ${PROJECT_SOURCE_DIR}/scenes/suite.json
+                     --shard ${shard}/2 --threads 1 -o ${suite_shipped_dir}/shard-${shard})
+    set_tests_properties(suite.shipped.shard${shard} PROPERTIES FIXTURES_SETUP suite_shipped
+                         TIMEOUT 1200)
+endforeach()
+add_test(NAME suite.shipped.merge
+         COMMAND $<TARGET_FILE:shadediff> suite merge ${suite_shipped_dir}/shard-1
+                 ${suite_shipped_dir}/shard-2 -o ${suite_shipped_dir}/merged)
+set_tests_properties(suite.shipped.merge PROPERTIES FIXTURES_REQUIRED suite_shipped)
+if(SHADEDIFF_SANITIZE)
+    set_tests_properties(suite.shipped.shard1 suite.shipped.shard2 suite.shipped.merge
+                         PROPERTIES ENVIRONMENT "${SHADEDIFF_SANITIZER_ENVIRONMENT}")
+endif()
