@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
+#include <limits>
 #include <filesystem>
 #include <future>
 #include <map>
@@ -55,6 +57,13 @@ public:
             if (it == entries_.end()) {
                 future = promise.get_future().share();
                 entries_.emplace(key, future);
+                order_.push_back(key);
+                // Bounded: the oldest goes (cases sharing a reference are
+                // mostly neighbours in the manifest); its users keep their copy.
+                if (order_.size() > capacity_) {
+                    entries_.erase(order_.front());
+                    order_.pop_front();
+                }
                 maker = true;
             } else {
                 future = it->second;
@@ -73,9 +82,13 @@ public:
         return future.get();
     }
 
+    explicit OnceCache(std::size_t capacity) : capacity_(capacity) {}
+
 private:
+    std::size_t capacity_;
     std::mutex mutex_;
     std::map<std::string, std::shared_future<std::shared_ptr<const T>>> entries_;
+    std::deque<std::string> order_;  // keys, oldest first
 };
 
 std::string positionsKey(const std::vector<glm::vec2>& positions) {
@@ -87,8 +100,8 @@ std::string positionsKey(const std::vector<glm::vec2>& positions) {
 struct Shared {
     const SuiteOptions& options;
     int threads = 1;
-    OnceCache<Scene> scenes;
-    OnceCache<Frame> references;
+    OnceCache<Scene> scenes{std::numeric_limits<std::size_t>::max()};
+    OnceCache<Frame> references{64};  // 64 frames of 256x256 with AOVs: ~200 MiB
 };
 
 // The figures of the case's mask, and its verdict.
@@ -193,6 +206,7 @@ CaseResult runCase(const SuiteCase& c, Shared& shared) {
     job.backend = options.backend;
     const RenderOutput test = renderFrame(*scene, job);
     out.timings.setupSeconds = test.timings.setupSeconds;
+    out.timings.contextSeconds = test.timings.raster.contextSeconds;
     out.timings.renderSeconds = test.timings.renderSeconds;
 
     std::shared_ptr<const Frame> reference;
@@ -239,6 +253,8 @@ CaseResult runCase(const SuiteCase& c, Shared& shared) {
     copt.testLabel = c.name;
     const compare::CompareResult r = compare::compareFrames(*reference, test.frame, copt);
     judge(c, r, out);
+    out.timings.compareSeconds = since(t);
+    const Clock::time_point written = Clock::now();
 
     const std::string rel = "cases/" + c.name;
     const fs::path folder = fs::path(options.dir) / rel;
@@ -259,7 +275,7 @@ CaseResult runCase(const SuiteCase& c, Shared& shared) {
     compare::writeImage(compare::renderHeatmap(*reference, test.frame, r, heat),
                         (fs::path(options.dir) / out.heatmap).string());
     compare::writeJson(r, files, (fs::path(options.dir) / out.json).string());
-    out.timings.compareSeconds = since(t);
+    out.timings.writeSeconds = since(written);
     out.timings.totalSeconds = since(start);
     return out;
 }
@@ -326,15 +342,19 @@ SuiteResult runSuite(const Manifest& manifest, const SuiteOptions& options) {
                                           : int(std::max(1u, std::thread::hardware_concurrency()));
     result.jobs = std::max(1, std::min(options.jobs, int(std::max<std::size_t>(1, cases.size()))));
     result.threadsPerJob = std::max(1, cores / result.jobs);
-    Shared shared{options, result.threadsPerJob, {}, {}};
+    Shared shared{options, result.threadsPerJob};
 
     // Every scene first: a scene that does not load is bad input for the
     // whole suite (exit 4), found before any case runs.
+    std::set<std::string> loaded;
     for (const SuiteCase& c : cases) {
         double seconds = 0;
         shared.scenes.get(
             c.sceneFile, [&] { return loadScene(c.sceneFile, withEnvironmentLimits()); }, seconds);
+        result.sceneSeconds += seconds;
+        loaded.insert(c.sceneFile);
     }
+    result.scenes = loaded.size();
 
     result.cases.resize(cases.size());
     std::atomic<std::size_t> next{0};

@@ -51,9 +51,13 @@ struct CaseFigures {
 struct CaseTimings {
     double sceneSeconds = 0;      // loading the scene (0 when another case loaded it)
     double setupSeconds = 0;      // the test render's setup (GL context, program, BVH)
+    double contextSeconds = 0;    // of which making the GL context (~0 when the thread's kept one
+                                  // was reused; raster only)
     double renderSeconds = 0;     // its draw/cast and readback
     double referenceSeconds = 0;  // the reference (0 when another case rendered it)
-    double compareSeconds = 0;    // compare, heatmap and images written
+    double compareSeconds = 0;    // compare (figures, masks, attribution)
+    double writeSeconds = 0;      // heatmap drawn; test, reference and heatmap PNGs and the
+                                  // compare JSON written
     double totalSeconds = 0;      // wall time of the case
 };
 
@@ -87,6 +91,8 @@ struct SuiteResult {
     std::size_t filtered = 0;       // left out by --filter
     int jobs = 1, threadsPerJob = 1;
     double wallSeconds = 0;
+    std::size_t scenes = 0;          // scenes loaded (once each, before the cases)
+    double sceneSeconds = 0;         // loading them
     std::vector<CaseResult> cases;  // this shard's, in manifest order
     std::vector<std::string> shards;  // merged: the folders merged (else empty)
 };

@@ -118,6 +118,11 @@ public:
         }
         loadGl([](const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); });
     }
+    void makeCurrent() override {
+        if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+            throw Error(ExitCode::RenderFailure,
+                        "raster: egl: eglMakeCurrent failed on a kept context");
+    }
     ~EglContext() override {
         eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         eglDestroyContext(display_, context_);

@@ -34,4 +34,16 @@ std::unique_ptr<GlContext> createContext(Backend backend) {
     return backend == Backend::OSMesa ? createOsMesaContext() : createEglContext();
 }
 
+std::shared_ptr<GlContext> acquireContext(Backend backend) {
+    thread_local std::shared_ptr<GlContext> kept[2];  // by backend
+    std::shared_ptr<GlContext>& k = kept[backend == Backend::OSMesa ? 0 : 1];
+    if (k && k.use_count() == 1) {
+        k->makeCurrent();
+        return k;
+    }
+    std::shared_ptr<GlContext> fresh = createContext(backend);
+    if (!k) k = fresh;
+    return fresh;
+}
+
 }  // namespace shadediff::raster

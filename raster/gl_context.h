@@ -18,6 +18,9 @@ public:
     // "osmesa: 4.5 (Core Profile) Mesa 22.3.6, llvmpipe (LLVM 15.0.6, 256 bits)"
     std::string describe() const;
     Backend backend() const { return backend_; }
+    // Makes the context current on the calling thread again (after another
+    // was); throws Error(RenderFailure) naming the backend.
+    virtual void makeCurrent() = 0;
 
 protected:
     explicit GlContext(Backend b) : backend_(b) {}
@@ -34,5 +37,12 @@ private:
 std::unique_ptr<GlContext> createOsMesaContext();
 std::unique_ptr<GlContext> createEglContext();
 std::unique_ptr<GlContext> createContext(Backend backend);
+
+// A context of `backend` for a Rasterizer on this thread: the thread's kept
+// context, made current, when no other Rasterizer holds it, else a new one
+// (kept if the thread has none). Creating a context (and loading the entry
+// points) is the largest fixed cost of a small render; a suite or a sweep
+// pays it once per thread. The kept context is destroyed when the thread ends.
+std::shared_ptr<GlContext> acquireContext(Backend backend);
 
 }  // namespace shadediff::raster

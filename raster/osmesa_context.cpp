@@ -41,6 +41,12 @@ public:
     }
     ~OsMesaContext() override { OSMesaDestroyContext(context_); }
 
+    void makeCurrent() override {
+        if (!OSMesaMakeCurrent(context_, buffer_, 0x1401 /* GL_UNSIGNED_BYTE */, 1, 1))
+            throw Error(ExitCode::RenderFailure,
+                        "raster: osmesa: OSMesaMakeCurrent failed on a kept context");
+    }
+
 private:
     OSMesaContext context_ = nullptr;
     unsigned char buffer_[4] = {};

@@ -75,7 +75,7 @@ struct Rasterizer::Impl {
     const Scene& scene;
     Options options;
     int width, height;
-    std::unique_ptr<GlContext> context;
+    std::shared_ptr<GlContext> context;  // this thread's kept one when free (acquireContext)
     ProgramSource source;
     std::vector<std::string> sources;
     LinkedProgram program;
@@ -96,6 +96,13 @@ struct Rasterizer::Impl {
 
     ~Impl() {
         if (!context) return;
+        // The names below are this context's: another Rasterizer on the
+        // thread may have made its own current since.
+        try {
+            context->makeCurrent();
+        } catch (const Error&) {
+            return;  // the context's objects go with it
+        }
         for (GpuMesh& m : meshes) {
             glDeleteVertexArrays(1, &m.vao);
             glDeleteBuffers(1, &m.vertexBuffer);
@@ -356,7 +363,7 @@ Rasterizer::Rasterizer(const Scene& scene, const Options& options)
     : impl_(std::make_unique<Impl>(scene, options)) {
     Impl& r = *impl_;
     Clock::time_point start = Clock::now();
-    r.context = createContext(options.backend);
+    r.context = acquireContext(options.backend);
     timings_.contextSeconds = secondsSince(start);
     timings_.renderer = r.context->describe();
 
@@ -405,6 +412,7 @@ Frame Rasterizer::draw() {
 
 void Rasterizer::draw(Frame& frame) {
     Impl& r = *impl_;
+    r.context->makeCurrent();  // another Rasterizer on this thread may have made its own current
     Clock::time_point start = Clock::now();
     if (r.samples > 1 || r.options.render.msaa > 1) {
         // Per-sample shading: the fragment program runs at every sample

@@ -78,8 +78,10 @@ json caseJson(const CaseResult& c) {
                     {"psnr", number(f.psnr)},      {"interior_max", f.interiorMax}};
     const pipeline::CaseTimings& t = c.timings;
     j["seconds"] = {{"scene", t.sceneSeconds},         {"setup", t.setupSeconds},
+                    {"context", t.contextSeconds},
                     {"render", t.renderSeconds},       {"reference", t.referenceSeconds},
-                    {"compare", t.compareSeconds},     {"total", t.totalSeconds}};
+                    {"compare", t.compareSeconds},     {"write", t.writeSeconds},
+                    {"total", t.totalSeconds}};
     j["threads"] = c.threads;
     if (!c.update.action.empty())
         j["update"] = {{"action", c.update.action},
@@ -141,9 +143,14 @@ CaseResult caseFromJson(const nlohmann::json& j) {
     c.figures.psnr = numberOf(f, "psnr");
     c.figures.interiorMax = f.at("interior_max").get<double>();
     const nlohmann::json& t = j.at("seconds");
-    c.timings = {t.at("scene").get<double>(),     t.at("setup").get<double>(),
-                 t.at("render").get<double>(),    t.at("reference").get<double>(),
-                 t.at("compare").get<double>(),   t.at("total").get<double>()};
+    c.timings.sceneSeconds = t.at("scene").get<double>();
+    c.timings.setupSeconds = t.at("setup").get<double>();
+    c.timings.contextSeconds = t.at("context").get<double>();
+    c.timings.renderSeconds = t.at("render").get<double>();
+    c.timings.referenceSeconds = t.at("reference").get<double>();
+    c.timings.compareSeconds = t.at("compare").get<double>();
+    c.timings.writeSeconds = t.at("write").get<double>();
+    c.timings.totalSeconds = t.at("total").get<double>();
     c.threads = j.at("threads").get<int>();
     if (j.contains("update")) {
         const nlohmann::json& u = j["update"];
@@ -220,6 +227,7 @@ json suiteJson(const SuiteResult& r, const std::string& commandLine) {
     j["jobs"] = r.jobs;
     j["threads_per_job"] = r.threadsPerJob;
     j["wall_seconds"] = r.wallSeconds;
+    j["scenes"] = {{"loaded", r.scenes}, {"seconds", r.sceneSeconds}};
     const Counts n = count(r);
     j["counts"] = {{"cases", r.cases.size()}, {"pass", n.pass}, {"fail", n.fail},
                    {"error", n.error}};
@@ -248,6 +256,8 @@ SuiteResult readSuiteJson(const std::string& path) {
         r.jobs = j.at("jobs").get<int>();
         r.threadsPerJob = j.at("threads_per_job").get<int>();
         r.wallSeconds = j.at("wall_seconds").get<double>();
+        r.scenes = j.at("scenes").at("loaded").get<std::size_t>();
+        r.sceneSeconds = j.at("scenes").at("seconds").get<double>();
         for (const nlohmann::json& c : j.at("cases")) r.cases.push_back(caseFromJson(c));
         return r;
     } catch (const std::exception& e) {

@@ -137,6 +137,20 @@ const BadInput kCorpus[] = {
     {"CompareSizesDiffer",
      "compare CORPUS/img-8x8.png CORPUS/img-8x9.png --json OUT/j.json --heatmap OUT/h.png", 3,
      "compare: image sizes differ: reference 8x8, test 8x9"},
+    // Suite manifests (docs/suite.md): nothing runs, no output folder is made.
+    {"SuiteUnknownKey", "suite CORPUS/suite-unknown-key.json -o OUT/suite", 4,
+     "CORPUS/suite-unknown-key.json:3:46: unknown key \"shadng\" in /cases/0"},
+    {"SuiteDuplicateName", "suite CORPUS/suite-duplicate-name.json -o OUT/suite", 4,
+     "CORPUS/suite-duplicate-name.json:6:14: duplicate case name \"same\" (first at line 5)"},
+    {"SuiteTruncated", "suite CORPUS/suite-truncated.json -o OUT/suite", 4,
+     "CORPUS/suite-truncated.json:4:1: invalid JSON"},
+    {"SuiteUnknownScene", "suite CORPUS/suite-unknown-scene.json -o OUT/suite", 4,
+     "CORPUS/suite-unknown-scene.json:3:36: no scene file CORPUS/no-such-scene.json and no "
+     "built-in scene \"no-such-scene.json\""},
+    {"SuiteBadEnumInAList", "suite CORPUS/suite-bad-enum.json -o OUT/suite", 4,
+     "CORPUS/suite-bad-enum.json:3:66: /cases/0/shading/1: \"wireframe\" is not one of \"flat\", "
+     "\"gouraud\", \"phong\", \"exact\""},
+    {"SuiteMergeNotASuite", "suite merge CORPUS -o OUT/merged", 4, "suite.json"},
 };
 
 std::string replaceAll(std::string s, const std::string& from, const std::string& to) {

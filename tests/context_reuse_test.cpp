@@ -1,0 +1,66 @@
+// The rasterizer keeps one GL context per thread (raster/gl_context.h,
+// acquireContext): a render on a reused context must be the render a fresh
+// context gives, whatever ran on it before (another scene, MSAA,
+// transparency), and two Rasterizers alive at once on one thread must not
+// draw into each other.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <thread>
+
+#include "raster/rasterizer.h"
+#include "src/files.h"
+#include "src/scene_loader.h"
+#include "tests/raster_or_skip.h"
+
+namespace shadediff {
+namespace {
+
+Scene builtin(const char* name) { return loadScene(*resolveSceneArgument(name)); }
+
+bool sameFrame(const Frame& a, const Frame& b) {
+    return a.width == b.width && a.height == b.height && a.rgba.size() == b.rgba.size() &&
+           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(a.rgba[0])) == 0 &&
+           a.objectId == b.objectId && a.depth == b.depth;
+}
+
+raster::Options options(Shading shading, int msaa) {
+    raster::Options o;
+    o.width = 48;
+    o.height = 36;
+    o.render.shading = shading;
+    o.render.msaa = msaa;
+    return o;
+}
+
+TEST(ContextReuse, AReusedContextRendersWhatAFreshOneDoes) {
+    const Scene teapot = builtin("teapot"), earth = builtin("earth");
+    // On a thread of its own, the first render makes the thread's context.
+    Frame fresh;
+    std::thread([&] { fresh = raster::render(teapot, options(Shading::Gouraud, 1)); }).join();
+    // Here: transparency (earth) with MSAA first, then the same teapot.
+    RASTER_OR_SKIP(before, earth, options(Shading::Phong, 4));
+    ASSERT_GT(before.width, 0);
+    const Frame reused = raster::render(teapot, options(Shading::Gouraud, 1));
+    EXPECT_TRUE(sameFrame(fresh, reused));
+    // A different image would not compare equal (the check can fail).
+    const Frame flat = raster::render(teapot, options(Shading::Flat, 1));
+    EXPECT_FALSE(sameFrame(fresh, flat));
+}
+
+TEST(ContextReuse, TwoRasterizersAliveAtOnceKeepTheirOwnObjects) {
+    const Scene teapot = builtin("teapot"), sphere = builtin("sphere-point");
+    RASTER_OR_SKIP(teapotAlone, teapot, options(Shading::Phong, 1));
+    const Frame sphereAlone = raster::render(sphere, options(Shading::Phong, 1));
+    raster::Rasterizer a(teapot, options(Shading::Phong, 1));  // the kept context
+    {
+        raster::Rasterizer b(sphere, options(Shading::Phong, 1));  // a context of its own
+        EXPECT_TRUE(sameFrame(a.draw(), teapotAlone));
+        EXPECT_TRUE(sameFrame(b.draw(), sphereAlone));
+    }
+    // b's objects went with b; a still draws its own.
+    EXPECT_TRUE(sameFrame(a.draw(), teapotAlone));
+}
+
+}  // namespace
+}  // namespace shadediff
