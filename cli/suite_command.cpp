@@ -24,6 +24,7 @@ struct SuiteArgs {
     std::string shard;  // "I/N"
     std::string junit, json;
     bool list = false;
+    bool failingImagesOnly = false;
     pipeline::SuiteOptions options;
     // merge
     std::vector<std::string> dirs;
@@ -69,13 +70,13 @@ int listCases(const pipeline::Manifest& manifest, const pipeline::SuiteOptions& 
         std::printf("%s  %s %s\n", c.name.c_str(), c.scene.c_str(),
                     pipeline::describeCase(c).c_str());
     std::printf("%zu cases of %zu in %s (shard %d/%d, %zu left out by --filter)\n", cases.size(),
-                manifest.cases.size(), manifest.file.c_str(), o.shardIndex, o.shardCount,
-                filtered);
+                manifest.cases.size(), manifest.file.c_str(), o.shardIndex, o.shardCount, filtered);
     return 0;
 }
 
 int runSuiteCommand(SuiteArgs& a) {
     pipeline::SuiteOptions o = a.options;
+    o.passingImages = !a.failingImagesOnly;
     chooseShard(a.shard, o);
     const pipeline::Manifest manifest = pipeline::loadManifest(a.manifest);
     if (a.list) return listCases(manifest, o);
@@ -83,8 +84,8 @@ int runSuiteCommand(SuiteArgs& a) {
     if (!a.junit.empty()) checkWritableLocation(a.junit);
     // llvmpipe's threads come from the environment, read when the first
     // context is made: the job's share of the budget unless the user set it.
-    const int cores = o.threads > 0 ? o.threads
-                                    : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int cores =
+        o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
     const std::string perJob = std::to_string(std::max(1, cores / std::max(1, o.jobs)));
     setenv("LP_NUM_THREADS", perJob.c_str(), 0);
 
@@ -159,6 +160,8 @@ std::vector<Command> registerSuiteCommands(CLI::App& app) {
     cmd->add_flag("--update", o.update,
                   "Write the goldens of \"against\": \"golden\" cases, listing what changed");
     cmd->add_option("--filter", o.filter, "Only cases whose name matches this regex");
+    cmd->add_flag("--failing-images-only", a->failingImagesOnly,
+                  "Write images and compare JSON for failing cases only (default: every case)");
     cmd->add_flag("--list", a->list, "Print the cases (after expansion) and exit");
     cmd->add_option("--spp", o.referenceSpp,
                     "Samples per pixel of the supersampled reference (metric pixel)")
@@ -171,16 +174,15 @@ std::vector<Command> registerSuiteCommands(CLI::App& app) {
     CLI::App* merge = cmd->add_subcommand(
         "merge", "Merge shards' folders into one suite.json, junit.xml and index.html");
     merge->add_option("DIR", a->dirs, "Shard output folders")->required();
-    merge->add_option("-o,--output", a->mergeDir, "Output folder")
-        ->default_str("out/suite-merged");
+    merge->add_option("-o,--output", a->mergeDir, "Output folder")->default_str("out/suite-merged");
     merge->add_option("--junit", a->mergeJunit, "Also write the JUnit XML here (- = stdout)");
     merge->add_option("--json", a->mergeJson, "Also write suite.json here (- = stdout)");
     cmd->require_subcommand(0, 1);
-    return {{cmd,
-             [a, merge] {
+    return {{cmd, [a, merge] {
                  if (merge->parsed()) return mergeCommand(*a);
                  if (a->manifest.empty())
-                     throw Error(ExitCode::Usage, "suite: a MANIFEST is needed (or: suite merge DIR...)");
+                     throw Error(ExitCode::Usage,
+                                 "suite: a MANIFEST is needed (or: suite merge DIR...)");
                  return runSuiteCommand(*a);
              }}};
 }

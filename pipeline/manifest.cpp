@@ -170,7 +170,8 @@ bool makeCase(const std::string& manifest, const std::map<std::string, Field>& f
         const auto f = fields.find(key);
         return f == fields.end() ? nullptr : f->second.value;
     };
-    if (!axis.count("scene")) throwBadInput(at("name"), "case has no \"scene\" (nor do the defaults)");
+    if (!axis.count("scene"))
+        throwBadInput(at("name"), "case has no \"scene\" (nor do the defaults)");
     c.scene = axis.at("scene").get<std::string>();
     c.sceneFile = resolveScene(manifest, c.scene, at("scene"));
     if (axis.count("renderer")) c.renderer = enumValue(axis.at("renderer"), kRenderers);
@@ -303,9 +304,9 @@ Manifest loadManifestFromText(const std::string& path, const std::string& text) 
             values["name"] = c.name;
             std::set<std::string> used;
             if (const auto f = fields.find("golden"); f != fields.end())
-                c.golden = resolveRelative(path, substitute(f->second.value->get<std::string>(),
-                                                            values, where.value(f->second.pointer),
-                                                            used));
+                c.golden =
+                    resolveRelative(path, substitute(f->second.value->get<std::string>(), values,
+                                                     where.value(f->second.pointer), used));
             else
                 c.golden = resolveRelative(path, "goldens/" + c.name + ".exr");
             if (const auto [it, fresh] = lines.emplace(c.name, c.line); !fresh)

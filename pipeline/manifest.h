@@ -45,12 +45,12 @@ struct SuiteCase {
     int msaa = 0;                // rasterizer samples per pixel; 0 = the scene's
     int spp = 0;                 // ray tracer samples per pixel; 0 = the scene's
     Against against = Against::Exact;
-    std::string golden;       // Golden: the EXR, resolved against the manifest's folder
-    double fail = 1e-3;       // bound on the pixel error, linear units
-    double failPercent = 0;   // % of the masked pixels allowed over `fail`
+    std::string golden;      // Golden: the EXR, resolved against the manifest's folder
+    double fail = 1e-3;      // bound on the pixel error, linear units
+    double failPercent = 0;  // % of the masked pixels allowed over `fail`
     SuiteMetric metric = SuiteMetric::Shading;
     SuiteMask mask = SuiteMask::Interior;
-    int line = 0;             // the manifest line of the case (its "name")
+    int line = 0;  // the manifest line of the case (its "name")
 };
 
 struct Manifest {

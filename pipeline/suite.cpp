@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
-#include <limits>
 #include <filesystem>
 #include <future>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -148,8 +148,8 @@ void judge(const SuiteCase& c, const compare::CompareResult& r, CaseResult& out)
     out.message = what + ": max " + format("%.4g", f.max) + " at (" + std::to_string(f.maxX) +
                   ", " + std::to_string(f.maxY) + "), rms " + format("%.4g", f.rms) + "; " +
                   std::to_string(f.over) + " of " + std::to_string(f.pixels) + " pixels (" +
-                  format("%.3g", f.percentOver) + "%) over " + format("%g", c.fail) +
-                  ", allowed " + format("%g", c.failPercent) + "%";
+                  format("%.3g", f.percentOver) + "%) over " + format("%g", c.fail) + ", allowed " +
+                  format("%g", c.failPercent) + "%";
 }
 
 // The golden of a case for --update: written when new or different, with
@@ -214,8 +214,8 @@ CaseResult runCase(const SuiteCase& c, Shared& shared) {
         if (options.update) updateGolden(c, *scene, job, test.frame, out.update);
         std::error_code ec;
         if (!fs::is_regular_file(c.golden, ec))
-            throw Error(ExitCode::BadInput, "no golden " + c.golden +
-                                                " (shadediff suite --update writes it)");
+            throw Error(ExitCode::BadInput,
+                        "no golden " + c.golden + " (shadediff suite --update writes it)");
         const Clock::time_point t = Clock::now();
         reference = std::make_shared<const Frame>(readFrame(c.golden));
         out.timings.referenceSeconds = since(t);
@@ -227,21 +227,21 @@ CaseResult runCase(const SuiteCase& c, Shared& shared) {
         if (c.metric == SuiteMetric::Pixel) {
             ref.render.spp = options.referenceSpp;
             ref.samplePositions.clear();
-            out.referenceKind = "exact, " + std::to_string(options.referenceSpp) +
-                                " stratified samples per pixel";
+            out.referenceKind =
+                "exact, " + std::to_string(options.referenceSpp) + " stratified samples per pixel";
         } else {
             ref.samplePositions = test.samplePositions;
-            const std::string at = test.samplePositions.size() == 1
-                                       ? "pixel centres"
-                                       : std::to_string(test.samplePositions.size()) +
-                                             " samples per pixel";
+            const std::string at =
+                test.samplePositions.size() == 1
+                    ? "pixel centres"
+                    : std::to_string(test.samplePositions.size()) + " samples per pixel";
             out.referenceKind = std::string(c.against == Against::Twin ? "twin" : "exact") +
                                 " at the render's " + at;
         }
         const std::string key = c.sceneFile + "|" + toString(ref.render.shading) + "|" +
-                                toString(ref.render.reflection) + "|" +
-                                std::to_string(ref.width) + "x" + std::to_string(ref.height) +
-                                "|" + std::to_string(ref.render.spp) + "|" +
+                                toString(ref.render.reflection) + "|" + std::to_string(ref.width) +
+                                "x" + std::to_string(ref.height) + "|" +
+                                std::to_string(ref.render.spp) + "|" +
                                 positionsKey(ref.samplePositions);
         reference = shared.references.get(
             key, [&] { return renderFrame(*scene, ref).frame; }, out.timings.referenceSeconds);
@@ -256,6 +256,10 @@ CaseResult runCase(const SuiteCase& c, Shared& shared) {
     out.timings.compareSeconds = since(t);
     const Clock::time_point written = Clock::now();
 
+    if (out.status == CaseStatus::Pass && !options.passingImages) {
+        out.timings.totalSeconds = since(start);
+        return out;
+    }
     const std::string rel = "cases/" + c.name;
     const fs::path folder = fs::path(options.dir) / rel;
     std::error_code ec;
@@ -294,8 +298,7 @@ int shardOf(const std::string& name, int count) {
 
 std::vector<SuiteCase> selectCases(const Manifest& manifest, const SuiteOptions& options,
                                    std::size_t* filtered) {
-    if (options.shardCount < 1 || options.shardIndex < 1 ||
-        options.shardIndex > options.shardCount)
+    if (options.shardCount < 1 || options.shardIndex < 1 || options.shardIndex > options.shardCount)
         throw Error(ExitCode::Usage, "--shard " + std::to_string(options.shardIndex) + "/" +
                                          std::to_string(options.shardCount) +
                                          ": expected I/N with 1 <= I <= N");
@@ -419,8 +422,8 @@ SuiteResult mergeSuites(const std::vector<SuiteResult>& shards) {
     for (const SuiteResult& s : shards) {
         if (s.fingerprint != m.fingerprint)
             throw Error(ExitCode::BadInput, "suite merge: " + s.dir + " ran another manifest (" +
-                                                s.manifest + ") than " + shards.front().dir +
-                                                " (" + m.manifest + ") or another version of it");
+                                                s.manifest + ") than " + shards.front().dir + " (" +
+                                                m.manifest + ") or another version of it");
         m.shards.push_back(s.dir);
         m.wallSeconds = std::max(m.wallSeconds, s.wallSeconds);
         m.filtered += s.filtered;
@@ -434,10 +437,9 @@ SuiteResult mergeSuites(const std::vector<SuiteResult>& shards) {
             m.cases.push_back(std::move(c));
         }
     }
-    std::sort(m.cases.begin(), m.cases.end(),
-              [](const CaseResult& a, const CaseResult& b) { return a.spec.line != b.spec.line
-                                                                        ? a.spec.line < b.spec.line
-                                                                        : a.spec.name < b.spec.name; });
+    std::sort(m.cases.begin(), m.cases.end(), [](const CaseResult& a, const CaseResult& b) {
+        return a.spec.line != b.spec.line ? a.spec.line < b.spec.line : a.spec.name < b.spec.name;
+    });
     return m;
 }
 

@@ -20,13 +20,16 @@ namespace shadediff::pipeline {
 int shardOf(const std::string& caseName, int count);
 
 struct SuiteOptions {
-    std::string dir = "out/suite";  // output folder: DIR/cases/NAME/ per case
+    std::string dir = "out/suite";       // output folder: DIR/cases/NAME/ per case
     int shardIndex = 1, shardCount = 1;  // run the cases with shardOf(name, count) == index
     std::string filter;                  // ECMAScript regex searched in the case name; empty: all
     int jobs = 1;                        // cases run at once (threads in this process), >= 1
-    int threads = 0;         // the thread budget, split over the jobs; 0 = all cores
-    bool update = false;     // golden cases: write the render as the golden (see CaseUpdate)
-    int referenceSpp = 16;   // samples per pixel of the supersampled (pixel-error) reference
+    int threads = 0;                     // the thread budget, split over the jobs; 0 = all cores
+    bool update = false;    // golden cases: write the render as the golden (see CaseUpdate)
+    int referenceSpp = 16;  // samples per pixel of the supersampled (pixel-error) reference
+    // false: a passing case writes no files (its figures are in suite.json):
+    // each file costs two fsyncs (writeOutput), most of a small case's time.
+    bool passingImages = true;
     raster::Backend backend = raster::Backend::OSMesa;
     // Called after each case, from the worker that ran it (serialised).
     std::function<void(std::size_t done, std::size_t total)> progress;
@@ -38,9 +41,9 @@ const char* toString(CaseStatus s);  // "pass", "fail", "error"
 // The figures of a case's comparison (pixel error: max over RGB of |test - ref|,
 // linear units).
 struct CaseFigures {
-    std::uint64_t pixels = 0;  // in the mask
-    std::uint64_t over = 0;    // of those, with pixel error > the case's `fail`
-    double percentOver = 0;    // 100 * over / pixels
+    std::uint64_t pixels = 0;           // in the mask
+    std::uint64_t over = 0;             // of those, with pixel error > the case's `fail`
+    double percentOver = 0;             // 100 * over / pixels
     double max = 0, rms = 0, mean = 0;  // channel errors over the mask
     int maxX = 0, maxY = 0;             // where max is
     double allMax = 0, allRms = 0;      // every pixel
@@ -63,7 +66,7 @@ struct CaseTimings {
 
 // What --update did to a golden.
 struct CaseUpdate {
-    std::string action;  // "created", "changed", "unchanged" (not rewritten); empty: no update
+    std::string action;       // "created", "changed", "unchanged" (not rewritten); empty: no update
     double max = 0, rms = 0;  // changed: the old golden against the new render, every pixel
     std::uint64_t differing = 0;  // changed: pixels with any difference
 };
@@ -91,9 +94,9 @@ struct SuiteResult {
     std::size_t filtered = 0;       // left out by --filter
     int jobs = 1, threadsPerJob = 1;
     double wallSeconds = 0;
-    std::size_t scenes = 0;          // scenes loaded (once each, before the cases)
-    double sceneSeconds = 0;         // loading them
-    std::vector<CaseResult> cases;  // this shard's, in manifest order
+    std::size_t scenes = 0;           // scenes loaded (once each, before the cases)
+    double sceneSeconds = 0;          // loading them
+    std::vector<CaseResult> cases;    // this shard's, in manifest order
     std::vector<std::string> shards;  // merged: the folders merged (else empty)
 };
 

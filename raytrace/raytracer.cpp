@@ -11,6 +11,8 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
@@ -47,11 +49,7 @@ public:
     // teapot) enter as that surface (user geometry); all others, and every
     // object otherwise, as their triangles.
     EmbreeScene(const Scene& scene, bool exact, int threads) {
-        std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
-        device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
-        if (!device_)
-            throw Error(ExitCode::RenderFailure, "raytrace: cannot create the Embree device: " +
-                                                     errorName(rtcGetDeviceError(nullptr)));
+        device_ = keptDevice(threads);
         rtcSetDeviceErrorFunction(device_, &EmbreeScene::onError, this);
         scene_ = rtcNewScene(device_);
         // Robust traversal: no ray slips through a shared edge (watertight),
@@ -80,7 +78,10 @@ public:
     }
     ~EmbreeScene() {
         if (scene_) rtcReleaseScene(scene_);
-        if (device_) rtcReleaseDevice(device_);
+        if (device_) {
+            rtcSetDeviceErrorFunction(device_, nullptr, nullptr);
+            rtcReleaseDevice(device_);
+        }
     }
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -100,6 +101,34 @@ public:
     }
 
 private:
+    // This thread's Embree device for `threads` (0: all cores), retained for
+    // the caller: made once per thread and thread count and kept until the
+    // thread ends, so a suite or a sweep does not pay for a device (and its
+    // TBB arena) per render. One thread uses it at a time, so the error
+    // function can name the scene being built.
+    static RTCDevice keptDevice(int threads) {
+        struct Kept {
+            std::vector<std::pair<int, RTCDevice>> devices;
+            ~Kept() {
+                for (auto& [n, d] : devices) rtcReleaseDevice(d);
+            }
+        };
+        thread_local Kept kept;
+        for (auto& [n, d] : kept.devices)
+            if (n == threads) {
+                rtcRetainDevice(d);
+                return d;
+            }
+        const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
+        RTCDevice d = rtcNewDevice(config.empty() ? nullptr : config.c_str());
+        if (!d)
+            throw Error(ExitCode::RenderFailure, "raytrace: cannot create the Embree device: " +
+                                                     errorName(rtcGetDeviceError(nullptr)));
+        kept.devices.emplace_back(threads, d);
+        rtcRetainDevice(d);
+        return d;
+    }
+
     static std::string errorName(RTCError e) {
         switch (e) {
             case RTC_ERROR_NONE:

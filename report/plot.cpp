@@ -27,29 +27,6 @@ namespace {
 const char* const kPalette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
                                 "#E69F00", "#56B4E9", "#F0E442", "#000000"};
 
-std::string escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        switch (c) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            default:
-                out += c;
-        }
-    }
-    return out;
-}
-
 std::string fmt(double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.2f", v);
@@ -168,7 +145,7 @@ std::string toSvg(const Plot& plot) {
       << "\" font-family=\"DejaVu Sans, sans-serif\" font-size=\"12\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << "<text x=\"" << fmt(W / 2 - right / 2 + left / 2) << "\" y=\"24\" text-anchor=\"middle\" "
-      << "font-size=\"15\" font-weight=\"bold\">" << escape(plot.title) << "</text>\n";
+      << "font-size=\"15\" font-weight=\"bold\">" << xmlEscape(plot.title) << "</text>\n";
 
     // Grid, ticks, axis labels.
     o << "<g stroke=\"#dddddd\" stroke-width=\"1\">\n";
@@ -189,9 +166,9 @@ std::string toSvg(const Plot& plot) {
         o << "<text x=\"" << fmt(left - 6) << "\" y=\"" << fmt(ay.map(v) + 4)
           << "\" text-anchor=\"end\">" << tickLabel(v) << "</text>\n";
     o << "<text x=\"" << fmt((left + W - right) / 2) << "\" y=\"" << fmt(H - 18)
-      << "\" text-anchor=\"middle\">" << escape(plot.xLabel) << "</text>\n"
+      << "\" text-anchor=\"middle\">" << xmlEscape(plot.xLabel) << "</text>\n"
       << "<text transform=\"translate(18 " << fmt((top + H - bottom) / 2)
-      << ") rotate(-90)\" text-anchor=\"middle\">" << escape(plot.yLabel) << "</text>\n";
+      << ") rotate(-90)\" text-anchor=\"middle\">" << xmlEscape(plot.yLabel) << "</text>\n";
 
     // Series, clipped to the plot area.
     o << "<defs><clipPath id=\"area\"><rect x=\"" << fmt(left) << "\" y=\"" << fmt(top)
@@ -222,7 +199,7 @@ std::string toSvg(const Plot& plot) {
                   << "\" fill-opacity=\"0.85\" stroke=\"white\" stroke-width=\"0.8\"/>\n";
             if (!p->label.empty())
                 o << "<text x=\"" << fmt(x + 6) << "\" y=\"" << fmt(y - 6)
-                  << "\" font-size=\"10\" fill=\"#444444\">" << escape(p->label) << "</text>\n";
+                  << "\" font-size=\"10\" fill=\"#444444\">" << xmlEscape(p->label) << "</text>\n";
         }
     }
     o << "</g>\n";
@@ -239,7 +216,7 @@ std::string toSvg(const Plot& plot) {
         if (s.markers)
             o << "<circle cx=\"" << fmt(lx + 11) << "\" cy=\"" << fmt(ly) << "\" r=\"4\" fill=\""
               << colours[i] << "\"/>\n";
-        o << "<text x=\"" << fmt(lx + 30) << "\" y=\"" << fmt(ly + 4) << "\">" << escape(s.name)
+        o << "<text x=\"" << fmt(lx + 30) << "\" y=\"" << fmt(ly + 4) << "\">" << xmlEscape(s.name)
           << "</text>\n";
         ly += 20;
     }
@@ -249,7 +226,7 @@ std::string toSvg(const Plot& plot) {
     ly += 8;
     for (const std::string& n : notes) {
         o << "<text x=\"" << fmt(lx) << "\" y=\"" << fmt(ly)
-          << "\" font-size=\"11\" fill=\"#333333\">" << escape(n) << "</text>\n";
+          << "\" font-size=\"11\" fill=\"#333333\">" << xmlEscape(n) << "</text>\n";
         ly += 16;
     }
     o << "</svg>\n";
@@ -325,6 +302,33 @@ compare::LogLogFit fitLogLog(const std::vector<Point>& points) {
     std::vector<glm::dvec2> xy;
     for (const Point& p : points) xy.emplace_back(p.x, p.y);
     return compare::fitLogLog(xy);
+}
+
+std::string xmlEscape(const std::string& s) {
+    std::string out;
+    for (unsigned char ch : s) {
+        switch (ch) {
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\n':
+                out += "&#10;";
+                break;
+            default:
+                // XML 1.0 has no other control characters.
+                if (ch >= 0x20 || ch == '\t') out += char(ch);
+        }
+    }
+    return out;
 }
 
 }  // namespace shadediff::plot

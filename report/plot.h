@@ -10,6 +10,10 @@
 
 namespace shadediff::plot {
 
+// `s` as XML text or an attribute value (SVG, JUnit): & < > " escaped, a
+// newline as &#10;, other control characters (not allowed in XML 1.0) dropped.
+std::string xmlEscape(const std::string& s);
+
 struct Point {
     double x = 0, y = 0;
     std::string label;  // drawn beside the marker; empty for none

@@ -7,6 +7,7 @@
 
 #include <kainjow/mustache.hpp>
 
+#include "report/plot.h"
 #include "src/embedded.h"
 #include "src/error.h"
 #include "src/files.h"
@@ -21,11 +22,12 @@ namespace report {
 namespace {
 
 using json = nlohmann::ordered_json;
+using kainjow::mustache::data;
 using pipeline::CaseResult;
 using pipeline::CaseStatus;
 using pipeline::SuiteCase;
 using pipeline::SuiteResult;
-using kainjow::mustache::data;
+using plot::xmlEscape;
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 double numberOf(const nlohmann::json& j, const char* key) {
@@ -45,6 +47,28 @@ std::string hex(std::uint64_t v) {
     return b;
 }
 
+// Each figure and timing by its suite.json key: one list for writing and reading.
+using pipeline::CaseFigures;
+using pipeline::CaseTimings;
+constexpr std::pair<const char*, double CaseFigures::*> kFigureDoubles[] = {
+    {"percent_over", &CaseFigures::percentOver},
+    {"max", &CaseFigures::max},
+    {"rms", &CaseFigures::rms},
+    {"mean", &CaseFigures::mean},
+    {"all_max", &CaseFigures::allMax},
+    {"all_rms", &CaseFigures::allRms},
+    {"psnr", &CaseFigures::psnr},
+    {"interior_max", &CaseFigures::interiorMax}};
+constexpr std::pair<const char*, std::uint64_t CaseFigures::*> kFigureCounts[] = {
+    {"pixels", &CaseFigures::pixels}, {"over", &CaseFigures::over}};
+constexpr std::pair<const char*, int CaseFigures::*> kFigurePixels[] = {
+    {"max_x", &CaseFigures::maxX}, {"max_y", &CaseFigures::maxY}};
+constexpr std::pair<const char*, double CaseTimings::*> kTimings[] = {
+    {"scene", &CaseTimings::sceneSeconds},         {"setup", &CaseTimings::setupSeconds},
+    {"context", &CaseTimings::contextSeconds},     {"render", &CaseTimings::renderSeconds},
+    {"reference", &CaseTimings::referenceSeconds}, {"compare", &CaseTimings::compareSeconds},
+    {"write", &CaseTimings::writeSeconds},         {"total", &CaseTimings::totalSeconds}};
+
 json caseJson(const CaseResult& c) {
     const SuiteCase& s = c.spec;
     json j;
@@ -52,44 +76,38 @@ json caseJson(const CaseResult& c) {
     j["status"] = pipeline::toString(c.status);
     j["message"] = c.message;
     j["error_code"] = c.errorCode;
-    j["case"] = {{"line", s.line},
-                 {"scene", s.scene},
-                 {"scene_file", s.sceneFile},
-                 {"renderer", pipeline::toString(s.renderer)},
-                 {"shading", toString(s.shading)},
-                 {"reflection", s.reflectionSet ? json(toString(s.reflection)) : json(nullptr)},
-                 {"width", s.width},
-                 {"height", s.height},
-                 {"msaa", s.msaa},
-                 {"spp", s.spp},
-                 {"against", pipeline::toString(s.against)},
-                 {"golden", s.against == pipeline::Against::Golden ? json(s.golden) : json(nullptr)},
-                 {"fail", s.fail},
-                 {"fail_percent", s.failPercent},
-                 {"metric", pipeline::toString(s.metric)},
-                 {"mask", pipeline::toString(s.mask)}};
+    j["case"] = {
+        {"line", s.line},
+        {"scene", s.scene},
+        {"scene_file", s.sceneFile},
+        {"renderer", pipeline::toString(s.renderer)},
+        {"shading", toString(s.shading)},
+        {"reflection", s.reflectionSet ? json(toString(s.reflection)) : json(nullptr)},
+        {"width", s.width},
+        {"height", s.height},
+        {"msaa", s.msaa},
+        {"spp", s.spp},
+        {"against", pipeline::toString(s.against)},
+        {"golden", s.against == pipeline::Against::Golden ? json(s.golden) : json(nullptr)},
+        {"fail", s.fail},
+        {"fail_percent", s.failPercent},
+        {"metric", pipeline::toString(s.metric)},
+        {"mask", pipeline::toString(s.mask)}};
     j["reference"] = c.referenceKind;
-    const pipeline::CaseFigures& f = c.figures;
-    j["figures"] = {{"pixels", f.pixels},          {"over", f.over},
-                    {"percent_over", f.percentOver}, {"max", f.max},
-                    {"rms", f.rms},                {"mean", f.mean},
-                    {"max_x", f.maxX},             {"max_y", f.maxY},
-                    {"all_max", f.allMax},         {"all_rms", f.allRms},
-                    {"psnr", number(f.psnr)},      {"interior_max", f.interiorMax}};
-    const pipeline::CaseTimings& t = c.timings;
-    j["seconds"] = {{"scene", t.sceneSeconds},         {"setup", t.setupSeconds},
-                    {"context", t.contextSeconds},
-                    {"render", t.renderSeconds},       {"reference", t.referenceSeconds},
-                    {"compare", t.compareSeconds},     {"write", t.writeSeconds},
-                    {"total", t.totalSeconds}};
+    json& f = j["figures"];
+    for (const auto& [key, field] : kFigureCounts) f[key] = c.figures.*field;
+    for (const auto& [key, field] : kFigurePixels) f[key] = c.figures.*field;
+    for (const auto& [key, field] : kFigureDoubles) f[key] = number(c.figures.*field);
+    json& t = j["seconds"];
+    for (const auto& [key, field] : kTimings) t[key] = c.timings.*field;
     j["threads"] = c.threads;
     if (!c.update.action.empty())
         j["update"] = {{"action", c.update.action},
                        {"max", number(c.update.max)},
                        {"rms", c.update.rms},
                        {"differing", c.update.differing}};
-    j["files"] = {{"test", c.test}, {"reference", c.reference}, {"heatmap", c.heatmap},
-                  {"compare", c.json}};
+    j["files"] = {
+        {"test", c.test}, {"reference", c.reference}, {"heatmap", c.heatmap}, {"compare", c.json}};
     return j;
 }
 
@@ -105,7 +123,7 @@ CaseResult caseFromJson(const nlohmann::json& j) {
     SuiteCase& s = c.spec;
     s.name = j.at("name").get<std::string>();
     const std::string status = j.at("status").get<std::string>();
-    c.status = status == "pass" ? CaseStatus::Pass
+    c.status = status == "pass"   ? CaseStatus::Pass
                : status == "fail" ? CaseStatus::Fail
                                   : CaseStatus::Error;
     c.message = j.at("message").get<std::string>();
@@ -130,27 +148,12 @@ CaseResult caseFromJson(const nlohmann::json& j) {
     s.mask = enumOf(k, "mask", pipeline::kSuiteMasks);
     c.referenceKind = j.at("reference").get<std::string>();
     const nlohmann::json& f = j.at("figures");
-    c.figures.pixels = f.at("pixels").get<std::uint64_t>();
-    c.figures.over = f.at("over").get<std::uint64_t>();
-    c.figures.percentOver = f.at("percent_over").get<double>();
-    c.figures.max = f.at("max").get<double>();
-    c.figures.rms = f.at("rms").get<double>();
-    c.figures.mean = f.at("mean").get<double>();
-    c.figures.maxX = f.at("max_x").get<int>();
-    c.figures.maxY = f.at("max_y").get<int>();
-    c.figures.allMax = f.at("all_max").get<double>();
-    c.figures.allRms = f.at("all_rms").get<double>();
-    c.figures.psnr = numberOf(f, "psnr");
-    c.figures.interiorMax = f.at("interior_max").get<double>();
+    for (const auto& [key, field] : kFigureCounts)
+        c.figures.*field = f.at(key).get<std::uint64_t>();
+    for (const auto& [key, field] : kFigurePixels) c.figures.*field = f.at(key).get<int>();
+    for (const auto& [key, field] : kFigureDoubles) c.figures.*field = numberOf(f, key);
     const nlohmann::json& t = j.at("seconds");
-    c.timings.sceneSeconds = t.at("scene").get<double>();
-    c.timings.setupSeconds = t.at("setup").get<double>();
-    c.timings.contextSeconds = t.at("context").get<double>();
-    c.timings.renderSeconds = t.at("render").get<double>();
-    c.timings.referenceSeconds = t.at("reference").get<double>();
-    c.timings.compareSeconds = t.at("compare").get<double>();
-    c.timings.writeSeconds = t.at("write").get<double>();
-    c.timings.totalSeconds = t.at("total").get<double>();
+    for (const auto& [key, field] : kTimings) c.timings.*field = t.at(key).get<double>();
     c.threads = j.at("threads").get<int>();
     if (j.contains("update")) {
         const nlohmann::json& u = j["update"];
@@ -173,27 +176,8 @@ struct Counts {
 Counts count(const SuiteResult& r) {
     Counts n;
     for (const CaseResult& c : r.cases)
-        (c.status == CaseStatus::Pass   ? n.pass
-         : c.status == CaseStatus::Fail ? n.fail
-                                        : n.error)++;
+        (c.status == CaseStatus::Pass ? n.pass : c.status == CaseStatus::Fail ? n.fail : n.error)++;
     return n;
-}
-
-std::string xmlEscape(const std::string& s) {
-    std::string out;
-    for (unsigned char ch : s) {
-        switch (ch) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\n': out += "&#10;"; break;
-            default:
-                // XML 1.0 has no other control characters.
-                if (ch >= 0x20 || ch == '\t') out += char(ch);
-        }
-    }
-    return out;
 }
 
 // The cases in the summary's order: failing and erring first, then by the
@@ -229,8 +213,8 @@ json suiteJson(const SuiteResult& r, const std::string& commandLine) {
     j["wall_seconds"] = r.wallSeconds;
     j["scenes"] = {{"loaded", r.scenes}, {"seconds", r.sceneSeconds}};
     const Counts n = count(r);
-    j["counts"] = {{"cases", r.cases.size()}, {"pass", n.pass}, {"fail", n.fail},
-                   {"error", n.error}};
+    j["counts"] = {
+        {"cases", r.cases.size()}, {"pass", n.pass}, {"fail", n.fail}, {"error", n.error}};
     j["exit_code"] = pipeline::suiteExitCode(r);
     if (!r.shards.empty()) j["merged"] = r.shards;
     j["cases"] = json::array();
@@ -284,16 +268,16 @@ std::string junitXml(const SuiteResult& r) {
          std::to_string(r.shardCount) + "\"/>\n    </properties>\n";
     for (const CaseResult& c : r.cases) {
         const SuiteCase& s = c.spec;
-        const std::string classname =
-            suiteName + "." + (s.scene.find('/') == std::string::npos
-                                   ? s.scene
-                                   : std::filesystem::path(s.scene).stem().string());
+        const std::string classname = suiteName + "." +
+                                      (s.scene.find('/') == std::string::npos
+                                           ? s.scene
+                                           : std::filesystem::path(s.scene).stem().string());
         x += "    <testcase name=\"" + xmlEscape(s.name) + "\" classname=\"" +
              xmlEscape(classname) + "\" time=\"" + fmt("%.3f", c.timings.totalSeconds) + "\">\n";
         x += "      <properties>\n";
         auto prop = [&](const std::string& name, const std::string& value) {
-            x += "        <property name=\"" + xmlEscape(name) + "\" value=\"" +
-                 xmlEscape(value) + "\"/>\n";
+            x += "        <property name=\"" + xmlEscape(name) + "\" value=\"" + xmlEscape(value) +
+                 "\"/>\n";
         };
         prop("case", pipeline::describeCase(s));
         prop("reference", c.referenceKind);
@@ -361,9 +345,8 @@ std::string suiteHtml(const SuiteResult& r, const std::string& commandLine) {
     return page.render(view);
 }
 
-void writeSuiteReport(const SuiteResult& r, const std::string& dir,
-                      const std::string& commandLine, const std::string& jsonPath,
-                      const std::string& junitPath) {
+void writeSuiteReport(const SuiteResult& r, const std::string& dir, const std::string& commandLine,
+                      const std::string& jsonPath, const std::string& junitPath) {
     const std::string jsonText = suiteJson(r, commandLine).dump(2) + "\n";
     const std::string junit = junitXml(r);
     writeFileAtomically(dir + "/suite.json", jsonText);
@@ -378,8 +361,7 @@ std::string suiteSummary(const SuiteResult& r) {
     for (const CaseResult& c : r.cases) {
         std::string status = pipeline::toString(c.status);
         std::transform(status.begin(), status.end(), status.begin(), ::toupper);
-        out += status + std::string(6 - status.size(), ' ') +
-               c.spec.name;
+        out += status + std::string(6 - status.size(), ' ') + c.spec.name;
         if (c.status == CaseStatus::Error)
             out += ": " + c.message;
         else
@@ -388,19 +370,17 @@ std::string suiteSummary(const SuiteResult& r) {
         if (!c.update.action.empty()) {
             out += "  golden " + c.update.action;
             if (c.update.action == "changed")
-                out += ": max " + fmt("%.4g", c.update.max) + ", rms " +
-                       fmt("%.4g", c.update.rms) + ", " + std::to_string(c.update.differing) +
-                       " pixels differ";
+                out += ": max " + fmt("%.4g", c.update.max) + ", rms " + fmt("%.4g", c.update.rms) +
+                       ", " + std::to_string(c.update.differing) + " pixels differ";
         }
         out += "\n";
     }
     const Counts n = count(r);
-    out += std::to_string(r.cases.size()) + " cases (shard " + std::to_string(r.shardIndex) +
-           "/" + std::to_string(r.shardCount) + " of " + std::to_string(r.manifestCases) +
+    out += std::to_string(r.cases.size()) + " cases (shard " + std::to_string(r.shardIndex) + "/" +
+           std::to_string(r.shardCount) + " of " + std::to_string(r.manifestCases) +
            "): " + std::to_string(n.pass) + " pass, " + std::to_string(n.fail) + " fail, " +
            std::to_string(n.error) + " error; " + fmt("%.1f", r.wallSeconds) + " s with " +
-           std::to_string(r.jobs) + " job(s) x " + std::to_string(r.threadsPerJob) +
-           " thread(s)\n";
+           std::to_string(r.jobs) + " job(s) x " + std::to_string(r.threadsPerJob) + " thread(s)\n";
     return out;
 }
 

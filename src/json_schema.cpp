@@ -213,7 +213,8 @@ std::string describeSchemaError(const JsonSchema::Impl& schema, const std::strin
     }
     const json* value = nullptr;
     if (json::json_pointer ptr(pointer); doc.contains(ptr)) value = &doc[ptr];
-    throwBadInput(where.value(pointer), display + ": " + describeSchemaError(schema, d, pointer, value));
+    throwBadInput(where.value(pointer),
+                  display + ": " + describeSchemaError(schema, d, pointer, value));
 }
 
 }  // namespace

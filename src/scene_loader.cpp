@@ -39,7 +39,8 @@ const JsonSchema& sceneSchema() {
          {"/camera/frame", "\"all\" or a non-empty array of object names"}},
         [](const std::string& pointer, const std::vector<std::string>& matches) {
             for (const std::string& m : matches)
-                if ((pointer.rfind("/lights/", 0) == 0) == (m.find("\"spot\"") != std::string::npos))
+                if ((pointer.rfind("/lights/", 0) == 0) ==
+                    (m.find("\"spot\"") != std::string::npos))
                     return m;
             return matches.front();
         });

@@ -127,7 +127,8 @@ TEST_F(SuiteTest, ErrorsNameFileLineAndColumn) {
     EXPECT_NE(error("{\"version\": 1, \"cases\": [\n  {\"name\": \"a\" \"scene\": 1}]}")
                   .find("suite.json:2:22: invalid JSON"),
               std::string::npos);
-    const std::string dup = error(R"({"version": 1, "defaults": {"scene": "sphere-point", "against": "twin"},
+    const std::string dup =
+        error(R"({"version": 1, "defaults": {"scene": "sphere-point", "against": "twin"},
       "cases": [
         {"name": "a"},
         {"name": "a"}]})");
@@ -156,7 +157,8 @@ TEST_F(SuiteTest, ShardsPartitionTheCasesAndIgnoreOtherCases) {
     std::string cases;
     for (int i = 0; i < 40; ++i)
         cases += std::string(i ? "," : "") + "{\"name\": \"c" + std::to_string(i) + "\"}";
-    const std::string head = R"({"version": 1, "defaults": {"scene": "sphere-point", "against": "twin"}, "cases": [)";
+    const std::string head =
+        R"({"version": 1, "defaults": {"scene": "sphere-point", "against": "twin"}, "cases": [)";
     const Manifest m = load(head + cases + "]}");
     std::multiset<std::string> all;
     std::map<std::string, int> shardOfCase;
@@ -174,7 +176,8 @@ TEST_F(SuiteTest, ShardsPartitionTheCasesAndIgnoreOtherCases) {
     EXPECT_EQ(all.size(), 40u);
     EXPECT_EQ(std::set<std::string>(all.begin(), all.end()).size(), 40u);
     // Adding cases elsewhere moves none of these.
-    const Manifest more = load(head + "{\"name\": \"new1\"}, {\"name\": \"new2\"}, " + cases + "]}");
+    const Manifest more =
+        load(head + "{\"name\": \"new1\"}, {\"name\": \"new2\"}, " + cases + "]}");
     for (int i = 1; i <= 3; ++i) {
         pipeline::SuiteOptions o;
         o.shardIndex = i;
@@ -229,8 +232,7 @@ TEST_F(SuiteTest, RunJudgesEachCaseAndJobsChangeNothing) {
     EXPECT_GT(g.max, 1e-3);  // Gouraud misses the highlight
     EXPECT_GT(g.over, 0u);
     EXPECT_LT(g.pixels, 40u * 30u);  // the interior only
-    EXPECT_NE(one.cases[1].message.find("interior shading error against exact"),
-              std::string::npos);
+    EXPECT_NE(one.cases[1].message.find("interior shading error against exact"), std::string::npos);
     EXPECT_LE(one.cases[0].figures.max, 1e-3);
     EXPECT_EQ(one.cases[2].figures.pixels, 40u * 30u);
     for (const auto& c : one.cases)
@@ -256,7 +258,8 @@ TEST_F(SuiteTest, RunJudgesEachCaseAndJobsChangeNothing) {
 }
 
 TEST_F(SuiteTest, UpdateCreatesKeepsAndReportsChangedGoldens) {
-    const std::string text = R"({"version": 1, "defaults": {"scene": "sphere-point", "size": "32x24",
+    const std::string text =
+        R"({"version": 1, "defaults": {"scene": "sphere-point", "size": "32x24",
         "against": "golden", "golden": "goldens/{name}.exr"},
       "cases": [{"name": "g", "shading": "SHADING"}]})";
     auto manifest = [&](const std::string& shading) {
