@@ -416,6 +416,8 @@ SuiteResult mergeSuites(const std::vector<SuiteResult>& shards) {
     m.shards.clear();
     m.wallSeconds = 0;
     m.filtered = 0;
+    m.scenes = 0;
+    m.sceneSeconds = 0;
     m.shardIndex = 1;
     m.shardCount = 1;
     std::map<std::string, std::string> seen;  // case -> the folder it came from
@@ -427,6 +429,8 @@ SuiteResult mergeSuites(const std::vector<SuiteResult>& shards) {
         m.shards.push_back(s.dir);
         m.wallSeconds = std::max(m.wallSeconds, s.wallSeconds);
         m.filtered += s.filtered;
+        m.scenes += s.scenes;  // loaded once per shard
+        m.sceneSeconds += s.sceneSeconds;
         for (CaseResult c : s.cases) {
             if (const auto [it, fresh] = seen.emplace(c.spec.name, s.dir); !fresh)
                 throw Error(ExitCode::BadInput, "suite merge: case \"" + c.spec.name +

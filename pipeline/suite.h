@@ -52,7 +52,8 @@ struct CaseFigures {
 };
 
 struct CaseTimings {
-    double sceneSeconds = 0;      // loading the scene (0 when another case loaded it)
+    double sceneSeconds = 0;      // loading the scene: 0, scenes load before the cases
+                                  // (SuiteResult::sceneSeconds)
     double setupSeconds = 0;      // the test render's setup (GL context, program, BVH)
     double contextSeconds = 0;    // of which making the GL context (~0 when the thread's kept one
                                   // was reused; raster only)
