@@ -1,6 +1,6 @@
-# shadediff::pipeline — the jobs: render dispatch, run, sweep, validate.
-# Composes the renderers and compare; plain structs in and out, progress as a
-# callback, nothing printed.
+# shadediff::pipeline — the jobs: render dispatch, run, sweep, validate,
+# suite. Composes the renderers and compare; plain structs in and out,
+# progress as a callback, nothing printed.
 set(validate_files_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_validate.cpp)
 shadediff_embed_files(OUTPUT ${validate_files_cpp} NAMESPACE shadediff::validate_files
                       BASE ${CMAKE_CURRENT_SOURCE_DIR}
@@ -8,8 +8,13 @@ shadediff_embed_files(OUTPUT ${validate_files_cpp} NAMESPACE shadediff::validate
                             ${CMAKE_CURRENT_SOURCE_DIR}/shaders/template.frag
                             ${CMAKE_CURRENT_SOURCE_DIR}/shaders/template_gouraud.vert
                             ${CMAKE_CURRENT_SOURCE_DIR}/shaders/template_gouraud.frag)
-add_library(shadediff_pipeline STATIC render.cpp run.cpp sweep.cpp validate.cpp
-            ${validate_files_cpp})
+set(embedded_manifest_schema_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_manifest_schema.cpp)
+shadediff_embed_files(OUTPUT ${embedded_manifest_schema_cpp}
+                      NAMESPACE shadediff::pipeline::manifest_schema
+                      BASE ${CMAKE_CURRENT_SOURCE_DIR}
+                      FILES ${CMAKE_CURRENT_SOURCE_DIR}/manifest.schema.json)
+add_library(shadediff_pipeline STATIC render.cpp run.cpp sweep.cpp validate.cpp manifest.cpp
+            suite.cpp ${validate_files_cpp} ${embedded_manifest_schema_cpp})
 add_library(shadediff::pipeline ALIAS shadediff_pipeline)
 shadediff_export_folder(shadediff_pipeline pipeline)
 target_link_libraries(shadediff_pipeline
