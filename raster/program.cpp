@@ -163,15 +163,48 @@ void sdWriteAovs(vec3 P, vec3 N) {
 
 // Flat and gouraud fragments: the front or back colour; on a textured
 // material, the texel multiplies its kd part (rest + texel * (full - rest)).
-const char* kSplitColour = R"(    vec3 colour = gl_FrontFacing ? v_front : v_back;
+const char* kSplitColour =
+    R"(    vec3 colour = gl_FrontFacing ? SD_COLOUR(v_front) : SD_COLOUR(v_back);
 #if SD_TEXTURED
     int t = sdMaterialTexture(SD_TRIANGLE_MATERIAL(gl_PrimitiveID));
     if (t >= 0) {
-        vec3 rest = gl_FrontFacing ? v_frontRest : v_backRest;
-        colour = texturedColour(rest, colour, sdTexel(t, v_texcoord));
+        vec3 rest = gl_FrontFacing ? SD_COLOUR(v_frontRest) : SD_COLOUR(v_backRest);
+        colour = texturedColour(rest, colour, sdTexel(t, SD_AT_SAMPLE(v_texcoord)));
     }
 #endif
     o_colour = vec4(colour, SD_ALPHA);)";
+
+// Per-sample interpolation under MSAA (docs/msaa.md). With sample shading,
+// llvmpipe (Mesa 22.3) interpolates a perspective-correct input as the
+// numerator a/w at the sample position divided by 1/w at the pixel centre,
+// so every input is off by the factor W(sample) / W(centre) (W = 1/w, linear
+// in the window): up to tens of pixels' worth of position on a floor seen at
+// a grazing angle, while gl_FragCoord and noperspective inputs sit exactly
+// at the sample. The remedy: one more perspective-correct input, v_one,
+// written as 1 at every vertex, comes out as exactly that factor, and the
+// fragment divides the others by it. Where the GL interpolates correctly,
+// v_one is 1 and the division changes nothing. The 1 is computed from the
+// vertex position (1 for any position above -FLT_MAX) so the linker cannot
+// fold the input into a constant. Single-sample programs leave it out.
+struct SampleFix {
+    std::string lastStage;   // the stage feeding the fragment: declares and writes v_one
+    std::string otherStage;  // the vertex stage ahead of a geometry stage: nothing
+    std::string fragment;    // reads v_one; SD_AT_SAMPLE(v) = v at the sample
+};
+
+SampleFix sampleFix(const RenderSettings& settings) {
+    SampleFix f;
+    f.otherStage = "#define SD_ONE_OUT\n#define SD_ONE_WRITE(x)\n";
+    if (settings.msaa <= 1) {
+        f.lastStage = f.otherStage;
+        f.fragment = "#define SD_ONE_IN\n#define SD_AT_SAMPLE(v) (v)\n";
+        return f;
+    }
+    f.lastStage =
+        "#define SD_ONE_OUT out float v_one;\n#define SD_ONE_WRITE(x) v_one = step(-3.4e38, x);\n";
+    f.fragment = "#define SD_ONE_IN in float v_one;\n#define SD_AT_SAMPLE(v) ((v) / v_one)\n";
+    return f;
+}
 
 std::string fnv1a(const std::string& text) {
     std::uint64_t h = 1469598103934665603ull;
@@ -259,6 +292,7 @@ flat out vec3 v_back;
 flat out vec3 v_frontRest;
 flat out vec3 v_backRest;
 flat out vec3 v_face;
+SD_ONE_OUT
 void main() {
     vec3 a = g_position[0], b = g_position[1], c = g_position[2];
     vec3 centre = (a + b + c) / 3.0;  // ("centroid" is a GLSL keyword)
@@ -286,6 +320,7 @@ void main() {
         v_frontRest = frontRest;
         v_backRest = backRest;
         v_face = n;
+        SD_ONE_WRITE(g_position[i].x)
         EmitVertex();
     }
     EndPrimitive();
@@ -299,9 +334,10 @@ flat in vec3 v_back;
 flat in vec3 v_frontRest;
 flat in vec3 v_backRest;
 flat in vec3 v_face;
+SD_ONE_IN
 void main() {
 )" + kSplitColour + R"(
-    sdWriteAovs(v_position, facingNormal(v_face, !gl_FrontFacing, SD_TWO_SIDED));
+    sdWriteAovs(SD_AT_SAMPLE(v_position), facingNormal(v_face, !gl_FrontFacing, SD_TWO_SIDED));
 }
 )";
             break;
@@ -312,7 +348,8 @@ void main() {
             p.vertex = commonSource(scene, settings, true) + kVertexInputs +
                        "out vec3 v_position;\nout vec3 v_normal;\nout vec2 v_texcoord;\n" + interp +
                        "out vec3 v_front;\n" + interp + "out vec3 v_back;\n" + interp +
-                       "out vec3 v_frontRest;\n" + interp + "out vec3 v_backRest;\n" + R"(
+                       "out vec3 v_frontRest;\n" + interp + "out vec3 v_backRest;\nSD_ONE_OUT\n" +
+                       R"(
 void main() {
     ShadingMaterial m = sdMaterial(a_material);
     v_front = sdShade(a_position, facingNormal(a_normal, false, SD_TWO_SIDED), m);
@@ -330,18 +367,21 @@ void main() {
     v_position = a_position;
     v_normal = a_normal;
     v_texcoord = a_texcoord;
+    SD_ONE_WRITE(a_position.x)
     gl_Position = u_clipFromWorld * vec4(a_position, 1.0);
 }
 )";
             p.fragment = commonSource(scene, settings, fragmentMaterials) + kFragmentOutputs +
                          "in vec3 v_position;\nin vec3 v_normal;\nin vec2 v_texcoord;\n" + interp +
                          "in vec3 v_front;\n" + interp + "in vec3 v_back;\n" + interp +
-                         "in vec3 v_frontRest;\n" + interp + "in vec3 v_backRest;\n" + R"(
+                         "in vec3 v_frontRest;\n" + interp + "in vec3 v_backRest;\nSD_ONE_IN\n" +
+                         R"(
 void main() {
 )" + kSplitColour + R"(
-    vec3 face = safeNormalize(cross(dFdx(v_position), dFdy(v_position)), vec3(0.0, 1.0, 0.0));
-    sdWriteAovs(v_position,
-                facingNormal(safeNormalize(v_normal, face), !gl_FrontFacing, SD_TWO_SIDED));
+    vec3 position = SD_AT_SAMPLE(v_position);
+    vec3 face = safeNormalize(cross(dFdx(position), dFdy(position)), vec3(0.0, 1.0, 0.0));
+    sdWriteAovs(position, facingNormal(safeNormalize(SD_AT_SAMPLE(v_normal), face),
+                                       !gl_FrontFacing, SD_TWO_SIDED));
 }
 )";
             break;
@@ -352,10 +392,12 @@ void main() {
 out vec3 v_position;
 out vec3 v_normal;
 out vec2 v_texcoord;
+SD_ONE_OUT
 void main() {
     v_position = a_position;
     v_normal = a_normal;
     v_texcoord = a_texcoord;
+    SD_ONE_WRITE(a_position.x)
     gl_Position = u_clipFromWorld * vec4(a_position, 1.0);
 }
 )";
@@ -363,16 +405,19 @@ void main() {
 in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_texcoord;
+SD_ONE_IN
 void main() {
-    vec3 face = safeNormalize(cross(dFdx(v_position), dFdy(v_position)), vec3(0.0, 1.0, 0.0));
-    vec3 N = facingNormal(safeNormalize(v_normal, face), !gl_FrontFacing, SD_TWO_SIDED);
+    vec3 position = SD_AT_SAMPLE(v_position);
+    vec3 face = safeNormalize(cross(dFdx(position), dFdy(position)), vec3(0.0, 1.0, 0.0));
+    vec3 N = facingNormal(safeNormalize(SD_AT_SAMPLE(v_normal), face), !gl_FrontFacing,
+                          SD_TWO_SIDED);
     uint material = SD_TRIANGLE_MATERIAL(gl_PrimitiveID);
     ShadingMaterial m = sdMaterial(material);
 #if SD_TEXTURED
-    m.kd *= sdTexel(sdMaterialTexture(material), v_texcoord);
+    m.kd *= sdTexel(sdMaterialTexture(material), SD_AT_SAMPLE(v_texcoord));
 #endif
-    o_colour = vec4(sdShade(v_position, N, m), SD_ALPHA);
-    sdWriteAovs(v_position, N);
+    o_colour = vec4(sdShade(position, N, m), SD_ALPHA);
+    sdWriteAovs(position, N);
 }
 )";
             break;
@@ -380,9 +425,13 @@ void main() {
     // Compile-time switches, defined ahead of every stage's body.
     const std::string defines = std::string("#define SD_TEXTURED ") + (textured ? "1" : "0") +
                                 "\n#define SD_ALPHA " + alpha + "\n";
-    p.vertex = defines + p.vertex;
-    if (!p.geometry.empty()) p.geometry = defines + p.geometry;
-    p.fragment = defines + p.fragment;
+    const SampleFix fix = sampleFix(settings);
+    const bool gouraudColours =
+        settings.shading == Shading::Gouraud && settings.interpolation != Interpolation::Screen;
+    p.vertex = defines + (p.geometry.empty() ? fix.lastStage : fix.otherStage) + p.vertex;
+    if (!p.geometry.empty()) p.geometry = defines + fix.lastStage + p.geometry;
+    p.fragment = defines + fix.fragment + "#define SD_COLOUR(v) " +
+                 (gouraudColours ? "SD_AT_SAMPLE(v)" : "(v)") + "\n" + p.fragment;
     p.key = fnv1a(p.vertex + "\x1f" + p.geometry + "\x1f" + p.fragment);
     return p;
 }

@@ -125,48 +125,106 @@ INSTANTIATE_TEST_SUITE_P(
         return n;
     });
 
-TEST(Raster, MsaaMatchesTheRayTracerAtTheSameSamplePositions) {
-    Scene scene = loadScene("builtin:sphere-point.json");
-    raster::Options ro = rasterOptions(scene, Shading::Phong, 96);
-    ro.render.msaa = 4;
+// MSAA against its ray-traced twin at the GL's own sample positions
+// (docs/msaa.md). Two rules, each asserted:
+// - interior pixels (the agree() neighbourhood test) match to float noise,
+//   as without MSAA: every sample is shaded at its own position. Before the
+//   per-sample fix in raster/program.cpp (v_one), llvmpipe's perspective
+//   division at the pixel centre put the teapot's table off by up to 0.08
+//   and the Cornell ceiling by 1.2%; measured after it, 2026-12-15: at most
+//   9.7e-6 (Cornell, phong), 5.1e-6 (teapot).
+// - every other pixel that differs does so because a sample near an edge
+//   went to the other side: the GL snaps vertices to 1/2^GL_SUBPIXEL_BITS
+//   of a pixel (1/256 on llvmpipe) and applies its fill rule, the ray tracer
+//   does neither. The allowance of a pixel is the mean over its samples of
+//   the largest change in the ray tracer's colour when that sample moves by
+//   kSnap (two subpixel steps) along x or y. Measured: all 378 differing
+//   Cornell pixels and 9 of 11 teapot ones are within it; the others (2
+//   here, 3 on sphere-point) are silhouette samples the snap does not
+//   reach, at most kUnexplained per 10,000 pixels.
+class MsaaMatchesItsTwin : public testing::TestWithParam<std::tuple<std::string, int>> {};
+
+TEST_P(MsaaMatchesItsTwin, InteriorToFloatNoiseEdgesWithinOneSnap) {
+    const auto& [name, msaa] = GetParam();
+    constexpr float kSnap = 2.0f / 256.0f;
+    constexpr double kUnexplained = 1e-4;
+    Scene scene = loadScene("builtin:" + name + ".json");
+    raster::Options ro = rasterOptions(scene, Shading::Phong);
+    ro.render.msaa = msaa;
     std::vector<glm::vec2> positions;
     Frame raster;
+    int samples = 0;
     try {
         raster::Rasterizer r(scene, ro);
         positions = r.samplePositions();
         raster = r.draw();
-        EXPECT_EQ(r.timings().samples, 4);
+        samples = r.timings().samples;
     } catch (const Error& e) {
         if (std::string(e.what()).find("cannot create") != std::string::npos)
             GTEST_SKIP() << e.what();
         throw;
     }
-    ASSERT_EQ(positions.size(), 4u);
+    // The GL may round the request up (llvmpipe gives 4 for 2); the twin
+    // uses what it reports, whatever the count.
+    EXPECT_GE(samples, msaa);
+    ASSERT_EQ(positions.size(), std::size_t(samples));
     raytrace::Options to;
     to.render = ro.render;
-    to.width = to.height = 96;
     to.samplePositions = positions;
     Frame ref = raytrace::render(scene, to);
-    // With the same four positions, per-sample shading agrees with the
-    // supersampled reference to float noise away from primitive edges. On
-    // edge pixels llvmpipe and Embree assign a few samples differently:
-    // measured 2026-12-13, 274 of ~9000 pixels over 1e-4, all on an edge,
-    // the largest 5.9e-3 (about a quarter of a sample's colour difference
-    // near a silhouette is ~0.1, so it is not a whole sample flipping).
     Agreement interior = agree(raster, ref);
-    EXPECT_GT(interior.compared, 1000u);
+    EXPECT_GT(interior.compared, raster.pixelCount() / 4);
     EXPECT_LE(interior.maxDiff, 1e-4);
-    double worstEdge = 0;
-    for (std::size_t i = 0; i < ref.pixelCount(); ++i) {
-        for (int c = 0; c < 3; ++c)
-            worstEdge = std::max(worstEdge, double(std::abs(raster.rgba[i][c] - ref.rgba[i][c])) /
-                                                std::max(1.0, double(std::abs(ref.rgba[i][c]))));
+    EXPECT_LE(interior.p999, 3e-5);
+    EXPECT_EQ(interior.coverageMismatch, 0u);  // AOVs: both from the pixel centre
+
+    std::vector<double> allowance(ref.pixelCount(), 0.0);
+    for (glm::vec2 p : positions) {
+        raytrace::Options one = to;
+        one.samplePositions = {p};
+        const Frame at = raytrace::render(scene, one);
+        std::vector<double> change(ref.pixelCount(), 0.0);
+        for (glm::vec2 d : {glm::vec2(kSnap, 0), glm::vec2(-kSnap, 0), glm::vec2(0, kSnap),
+                            glm::vec2(0, -kSnap)}) {
+            one.samplePositions = {p + d};
+            const Frame moved = raytrace::render(scene, one);
+            for (std::size_t i = 0; i < ref.pixelCount(); ++i)
+                for (int c = 0; c < 3; ++c)
+                    change[i] =
+                        std::max(change[i], double(std::abs(moved.rgba[i][c] - at.rgba[i][c])));
+        }
+        for (std::size_t i = 0; i < ref.pixelCount(); ++i)
+            allowance[i] += change[i] / double(positions.size());
     }
-    EXPECT_LT(worstEdge, 1e-2) << "largest difference on an edge pixel";
-    // (Without per-sample shading, or with the positions mirrored, edge
-    // pixels differ by 0.10 and 0.16: measured when choosing both.)
-    EXPECT_EQ(raster.objectId, ref.objectId);  // AOVs: both from the pixel centre
+    std::size_t differing = 0, unexplained = 0;
+    double worst = 0;
+    for (std::size_t i = 0; i < ref.pixelCount(); ++i) {
+        double d = 0, scale = 1;
+        for (int c = 0; c < 3; ++c) {
+            d = std::max(d, double(std::abs(raster.rgba[i][c] - ref.rgba[i][c])));
+            scale = std::max(scale, double(std::abs(ref.rgba[i][c])));
+        }
+        worst = std::max(worst, d / scale);
+        if (d <= 1e-4 * scale) continue;
+        ++differing;
+        if (d > allowance[i] + 1e-4 * scale) ++unexplained;
+    }
+    std::printf(
+        "%s msaa %d (%d samples): interior max %.3g; %zu pixels differ (max %.3g), %zu "
+        "beyond one snap\n",
+        name.c_str(), msaa, samples, interior.maxDiff, differing, worst, unexplained);
+    EXPECT_LE(double(unexplained), kUnexplained * double(ref.pixelCount()));
 }
+
+INSTANTIATE_TEST_SUITE_P(BuiltinScenes, MsaaMatchesItsTwin,
+                         testing::Combine(testing::Values("teapot", "cornell-box", "sphere-point"),
+                                          testing::Values(2, 4)),
+                         [](const testing::TestParamInfo<std::tuple<std::string, int>>& info) {
+                             std::string n = std::get<0>(info.param) + "_msaa" +
+                                             std::to_string(std::get<1>(info.param));
+                             std::replace(n.begin(), n.end(), '-', '_');
+                             return n;
+                         });
 
 TEST(Raster, OnePixelAndTheLargestDefaultImageAgreeWithTheRayTracer) {
     // Image size extremes (issue 7): a 1x1 image, and 4096x4096 (256 MiB of
