@@ -28,10 +28,10 @@ void printTimings(const pipeline::RenderJob& job, const pipeline::RenderTimings&
         const raster::Timings& r = t.raster;
         std::printf(
             "%s\ncontext  %.3f s\nsetup    %.3f s  (program %.3f s%s)\n"
-            "draw     %.3f s  (%d samples per pixel)\nreadback %.3f s\n",
+            "draw     %.3f s  (%d sample%s per pixel)\nreadback %.3f s\n",
             r.renderer.c_str(), r.contextSeconds, r.setupSeconds, r.compileSeconds,
             r.programFromCache ? ", from the cache" : ", compiled", r.drawSeconds, r.samples,
-            r.readbackSeconds);
+            r.samples == 1 ? "" : "s", r.readbackSeconds);
     } else {
         std::printf("scene build %.3f s\nrender      %.3f s  (%zu rays, %.2f Mrays/s)\n",
                     t.setupSeconds, t.renderSeconds, t.rays,

@@ -179,6 +179,18 @@ TEST(CliRender, RasterWritesAnExrAndReportsSetupDrawReadback) {
     std::filesystem::remove(out);
 }
 
+TEST(CliRender, RasterTimingsSayOneSampleInTheSingular) {
+    std::filesystem::path out = std::filesystem::temp_directory_path() /
+                                ("shadediff_cli_raster1_" + std::to_string(getpid()) + ".png");
+    CliRun r = run("render teapot --renderer raster --size 40x30 --time -o " + out.string());
+    if (r.code == 5 && r.out.find("cannot create") != std::string::npos)
+        GTEST_SKIP() << "no GL context: " << r.out;
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("(1 sample per pixel)\nreadback"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("1 samples"), std::string::npos) << r.out;
+    std::filesystem::remove(out);
+}
+
 TEST(CliRender, RasterRejectsAnUnknownBackend) {
     EXPECT_EQ(run("render teapot --renderer raster --gl-backend glx -o /tmp/x.png").code, 64);
 }
