@@ -524,8 +524,10 @@ void writeImage(const RgbImage& image, const std::string& path) {
     // No PNG row filter (PNG_FILTER_NONE): heatmaps and maps are large flat
     // or smooth areas, where filtering gains nothing. On a 4096x4096 heatmap
     // that encodes 2.4 times faster than libpng's adaptive filters, and the
-    // file is no larger (1.0 MB either way, zlib level 6).
+    // file is no larger (1.0 MB either way, zlib level 6). zlib level 1:
+    // run writes ~26 of these (README Performance).
     spec.attribute("png:filter", 0x08);
+    spec.attribute("png:compressionLevel", 1);
     std::vector<unsigned char> encoded;
     std::string reason;
     {

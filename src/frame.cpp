@@ -227,6 +227,7 @@ void writeFrame(const Frame& frame, const std::string& path, const FrameInfo& in
         spec = ImageSpec(frame.width, frame.height, nch, OIIO::TypeUInt8);
         spec.attribute("oiio:ColorSpace", "sRGB");
         spec.attribute("oiio:UnassociatedAlpha", 1);
+        spec.attribute("png:compressionLevel", 1);  // zlib level 1, as the EXRs
         bytes.resize(n * nch);
         for (std::size_t i = 0; i < n; ++i) {
             for (int c = 0; c < 3; ++c) bytes[i * nch + c] = encodeByte(frame.rgba[i][c]);
@@ -237,7 +238,7 @@ void writeFrame(const Frame& frame, const std::string& path, const FrameInfo& in
         spec = ImageSpec(frame.width, frame.height, nch, OIIO::TypeFloat);
         spec.attribute("oiio:ColorSpace", "linear");
         spec.attribute("oiio:UnassociatedAlpha", 1);
-        spec.attribute("compression", "zip");
+        spec.attribute("compression", "zip:1");  // as frame_exr.cpp
         floats.resize(n * nch);
         for (std::size_t i = 0; i < n; ++i)
             for (int c = 0; c < nch; ++c) floats[i * nch + c] = frame.rgba[i][c];
