@@ -166,9 +166,9 @@ ExrImage exrImage(const Frame& frame, const FrameInfo& info) {
     if (std::any_of(ch.formats.begin(), ch.formats.end(),
                     [](TypeDesc t) { return t != OIIO::TypeFloat; }))
         out.spec.channelformats = ch.formats;
-    // zip (lossless, per 16 scanlines) at zlib level 1: run writes a dozen
+    // zip (lossless, per 16 scanlines) at zlib level 1: run writes eight
     // of these, and level 1 took ~0.5 s of CPU off `run teapot` (with PNGs
-    // at level 1 too, README Performance) for files 4% larger.
+    // at level 1 too, README Performance) for a run folder 7% larger.
     out.spec.attribute("compression", "zip:1");
     addAttributes(info, out.spec);
     if (frame.hasDepth()) out.spec.attribute(kBackgroundDepthAttribute, kExrBackgroundDepth);
