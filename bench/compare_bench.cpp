@@ -9,6 +9,10 @@
 // silhouettes half a pixel larger), so the difference has both interior and
 // edge errors. Written with writeFrame (EXR, zip, float32 RGBA).
 //
+// A second pair is noise (issue 17's case): every channel of every pixel
+// uniform in [0, 1), independently in both files, so nothing compresses
+// (EXR, PNG) and every pixel differs: the worst case for the heatmap's PNG.
+//
 // Usage: compare_bench [ROUNDS]   (default 5; the median of each is reported)
 // Prints a table and, as its last line, one JSON object for bench/run.
 #include <fcntl.h>
@@ -89,6 +93,25 @@ shadediff::Frame makeFrame(bool exact) {
     return f;
 }
 
+// Uniform noise in every channel, alpha included, from a seed.
+shadediff::Frame makeNoise(unsigned seed) {
+    shadediff::Frame f(kSize, kSize);
+    std::uint64_t state = 0x9E3779B97F4A7C15ull * (seed + 1);
+    auto next = [&state] {  // splitmix64: fast and good enough for noise
+        std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    };
+    for (glm::vec4& v : f.rgba) {
+        const std::uint64_t a = next(), b = next();
+        v = glm::vec4(float(a & 0xFFFFFF), float((a >> 32) & 0xFFFFFF), float(b & 0xFFFFFF),
+                      float((b >> 32) & 0xFFFFFF)) /
+            16777216.0f;
+    }
+    return f;
+}
+
 struct Run {
     double seconds = 0;
     double maxRssMiB = 0;
@@ -126,6 +149,62 @@ double median(std::vector<double> v) {
     return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+struct PairResult {
+    double ours = 0, peer = 0, oursMin = 0, oursMax = 0, peerMin = 0, peerMax = 0;
+    double oursRss = 0, peerRss = 0;
+    double sizeA = 0, sizeB = 0;  // MB
+    bool ran = false;
+};
+
+// Both commands on files a and b, one warm-up each, then `rounds` alternating.
+PairResult measure(const fs::path& dir, const std::string& a, const std::string& b, int rounds) {
+    const std::string json = (dir / "compare.json").string(), heat = (dir / "heatmap.png").string();
+    const std::vector<std::string> ours = {SHADEDIFF_CLI, "compare", a,           b,
+                                           "--json",      json,      "--heatmap", heat};
+    const std::vector<std::string> peer = {"idiff", a, b};
+    const Run warmOurs = runProcess(ours), warmPeer = runProcess(peer);
+    const bool wrote = fs::exists(json) && fs::exists(heat);
+    std::vector<double> oursTimes, peerTimes, oursRss, peerRss;
+    for (int i = 0; i < rounds; ++i) {
+        const Run o = runProcess(ours), p = runProcess(peer);
+        oursTimes.push_back(o.seconds);
+        peerTimes.push_back(p.seconds);
+        oursRss.push_back(o.maxRssMiB);
+        peerRss.push_back(p.maxRssMiB);
+    }
+    PairResult r;
+    r.ours = median(oursTimes);
+    r.peer = median(peerTimes);
+    r.oursMin = *std::min_element(oursTimes.begin(), oursTimes.end());
+    r.oursMax = *std::max_element(oursTimes.begin(), oursTimes.end());
+    r.peerMin = *std::min_element(peerTimes.begin(), peerTimes.end());
+    r.peerMax = *std::max_element(peerTimes.begin(), peerTimes.end());
+    r.oursRss = median(oursRss);
+    r.peerRss = median(peerRss);
+    r.sizeA = fs::file_size(a) / 1e6;
+    r.sizeB = fs::file_size(b) / 1e6;
+    // Both exit 2 (FAIL at the default 1e-6 thresholds) and the outputs
+    // exist: anything else means a command did not run properly.
+    r.ran = warmOurs.exitCode == 2 && warmPeer.exitCode == 2 && wrote;
+    return r;
+}
+
+void print(const char* what, const PairResult& r, int rounds) {
+    std::printf("compare, %s: two %dx%d RGBA float EXR (zip, %.0f + %.0f MB), %d rounds, median\n",
+                what, kSize, kSize, r.sizeA, r.sizeB, rounds);
+    std::printf(
+        "  shadediff compare A B --json J --heatmap H.png: %.3f s (min %.3f, max %.3f), "
+        "peak %.0f MiB\n",
+        r.ours, r.oursMin, r.oursMax, r.oursRss);
+    std::printf(
+        "  idiff A B:                                       %.3f s (min %.3f, max %.3f), "
+        "peak %.0f MiB\n",
+        r.peer, r.peerMin, r.peerMax, r.peerRss);
+    std::printf(
+        "  ratio shadediff / idiff: %.3f (goal <= 1.0)%s\n", r.ours / r.peer,
+        r.ran ? "" : "  [a command did not exit 2 or wrote nothing: check the installation]");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -137,55 +216,29 @@ int main(int argc, char** argv) {
     }
     const fs::path dir(dirTemplate);
     const std::string a = (dir / "reference.exr").string(), b = (dir / "test.exr").string();
-    const std::string json = (dir / "compare.json").string(), heat = (dir / "heatmap.png").string();
+    const std::string na = (dir / "noise-a.exr").string(), nb = (dir / "noise-b.exr").string();
     try {
         shadediff::writeFrame(makeFrame(true), a);
         shadediff::writeFrame(makeFrame(false), b);
+        shadediff::writeFrame(makeNoise(1), na);
+        shadediff::writeFrame(makeNoise(2), nb);
     } catch (const shadediff::Error& e) {
         std::fprintf(stderr, "compare_bench: %s\n", e.what());
         fs::remove_all(dir);
         return int(e.code());
     }
-    const std::vector<std::string> ours = {SHADEDIFF_CLI, "compare", a,           b,
-                                           "--json",      json,      "--heatmap", heat};
-    const std::vector<std::string> peer = {"idiff", a, b};
-
-    // One warm-up each (page cache, dynamic linking), then alternate.
-    const Run warmOurs = runProcess(ours), warmPeer = runProcess(peer);
-    const bool wrote = fs::exists(json) && fs::exists(heat);
-    std::vector<double> oursTimes, peerTimes, oursRss, peerRss;
-    for (int i = 0; i < rounds; ++i) {
-        const Run o = runProcess(ours), p = runProcess(peer);
-        oursTimes.push_back(o.seconds);
-        peerTimes.push_back(p.seconds);
-        oursRss.push_back(o.maxRssMiB);
-        peerRss.push_back(p.maxRssMiB);
-    }
-    const std::uintmax_t sizeA = fs::file_size(a), sizeB = fs::file_size(b);
+    const PairResult render = measure(dir, a, b, rounds);
+    const PairResult noise = measure(dir, na, nb, rounds);
     fs::remove_all(dir);
-
-    // Both exit 2 (FAIL at the default 1e-6 thresholds) and the outputs
-    // exist: anything else means a command did not run properly.
-    const bool ran = warmOurs.exitCode == 2 && warmPeer.exitCode == 2 && wrote;
-    const double o = median(oursTimes), p = median(peerTimes);
-    std::printf("compare: two %dx%d RGBA float EXR (zip, %.0f + %.0f MB), %d rounds, median\n",
-                kSize, kSize, sizeA / 1e6, sizeB / 1e6, rounds);
-    std::printf(
-        "  shadediff compare A B --json J --heatmap H.png: %.3f s (min %.3f, max %.3f), "
-        "peak %.0f MiB\n",
-        o, *std::min_element(oursTimes.begin(), oursTimes.end()),
-        *std::max_element(oursTimes.begin(), oursTimes.end()), median(oursRss));
-    std::printf(
-        "  idiff A B:                                       %.3f s (min %.3f, max %.3f), "
-        "peak %.0f MiB\n",
-        p, *std::min_element(peerTimes.begin(), peerTimes.end()),
-        *std::max_element(peerTimes.begin(), peerTimes.end()), median(peerRss));
-    std::printf("  ratio shadediff / idiff: %.3f (goal <= 1.0)%s\n", o / p,
-                ran ? "" : "  [a command did not exit 2 or wrote nothing: check the installation]");
+    print("render-like pair", render, rounds);
+    print("noise pair", noise, rounds);
     std::printf(
         "{\"benchmark\": \"compare_exr_4096\", \"shadediff_s\": %.3f, \"idiff_s\": %.3f, "
         "\"ratio_vs_idiff\": %.3f, \"shadediff_peak_mib\": %.0f, \"idiff_peak_mib\": %.0f, "
+        "\"noise_shadediff_s\": %.3f, \"noise_idiff_s\": %.3f, \"noise_ratio_vs_idiff\": %.3f, "
         "\"rounds\": %d, \"ok\": %s}\n",
-        o, p, o / p, median(oursRss), median(peerRss), rounds, ran ? "true" : "false");
-    return ran ? 0 : 1;
+        render.ours, render.peer, render.ours / render.peer, render.oursRss, render.peerRss,
+        noise.ours, noise.peer, noise.ours / noise.peer, rounds,
+        render.ran && noise.ran ? "true" : "false");
+    return render.ran && noise.ran ? 0 : 1;
 }

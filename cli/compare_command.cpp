@@ -1,17 +1,29 @@
 #include "cli/compare_command.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <future>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "compare/compare.h"
+#include "compare/diff_image.h"
 #include "compare/images.h"
 #include "compare/json.h"
+#include "compare/perceptual.h"
 #include "compare/read.h"
+#include "compare/select.h"
 #include "src/error.h"
+#include "src/files.h"
 
 namespace shadediff::cli {
 namespace {
@@ -19,14 +31,20 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct CompareArgs {
-    std::string reference, test;
+    std::string reference;
+    std::vector<std::string> tests;
     double warn = 1e-6, fail = 1e-6;  // idiff's defaults
     double warnPercent = 0, failPercent = 0;
     double hardWarn = kInf, hardFail = kInf;
-    std::string heatmap, sideBySide, attribution, json;
+    std::string heatmap, scaleBar, sideBySide, attribution, json, diff, idiffDiff;
+    bool heatmapBar = false;
     std::string colormap = "magma";
     bool signedMap = false;
     double heatmapMax = 0;
+    bool absolute = false, nonzeroOnly = false;
+    float scale = 1.0f;
+    std::string channels, mask;
+    bool perceptual = false, quiet = false, verbose = false;
     int threads = 0;
 };
 
@@ -45,7 +63,10 @@ void printSet(const char* name, const compare::SetStats& s) {
 void printResult(const compare::CompareResult& r) {
     std::printf("compare %s %s: %dx%d, channels", r.referenceLabel.c_str(), r.testLabel.c_str(),
                 r.width, r.height);
-    for (int c = 0; c < r.channels; ++c) std::printf(" %s", kChannels[c]);
+    for (int c = 0; c < 4; ++c)
+        if (r.channelMask & (1u << c)) std::printf(" %s", kChannels[c]);
+    if (r.maskedOut > 0)
+        std::printf(", %llu pixels outside the mask", static_cast<unsigned long long>(r.maskedOut));
     std::printf("\n");
     std::printf("  mean error  %.6g\n", r.meanError);
     std::printf("  RMS error   %.6g\n", r.rmsError);
@@ -96,25 +117,35 @@ compare::Colormap parseColormap(const std::string& s) {
     return compare::Colormap::Magma;
 }
 
-int run(const CompareArgs& a) {
-    // Fail on a bad output path before reading anything.
-    for (const std::string* p : {&a.heatmap, &a.sideBySide, &a.attribution})
-        if (!p->empty()) compare::checkImagePath(*p);
-    if (!a.json.empty()) compare::checkJsonPath(a.json);
+// With several TEST images, each gets its own outputs: NAME.EXT becomes
+// NAME-1.EXT, NAME-2.EXT, ... (by TEST's position); "-" stays "-".
+std::string outputFor(const std::string& path, std::size_t index, std::size_t count) {
+    if (path.empty() || path == "-" || count == 1) return path;
+    const std::filesystem::path p(path);
+    return (p.parent_path() /
+            (p.stem().string() + "-" + std::to_string(index + 1) + p.extension().string()))
+        .string();
+}
 
-    // The two files are decoded at the same time.
+// Reads REF and the first TEST at the same time; the reference's error first.
+std::pair<compare::ImageFile, compare::ImageFile> readPair(const std::string& reference,
+                                                           const std::string& test) {
     std::future<compare::ImageFile> refFuture =
-        std::async(std::launch::async, compare::readImageFile, a.reference);
-    compare::ImageFile test;
+        std::async(std::launch::async, compare::readImageFile, reference);
+    compare::ImageFile t;
     std::exception_ptr testFailure;
     try {
-        test = compare::readImageFile(a.test);
+        t = compare::readImageFile(test);
     } catch (...) {
         testFailure = std::current_exception();
     }
-    compare::ImageFile ref = refFuture.get();  // the reference's error first
+    compare::ImageFile ref = refFuture.get();
     if (testFailure) std::rethrow_exception(testFailure);
+    return {std::move(ref), std::move(t)};
+}
 
+compare::CompareOptions compareOptions(const CompareArgs& a, const compare::ImageFile& ref,
+                                       const compare::ImageFile& test, unsigned channelMask) {
     compare::CompareOptions options;
     options.warnThreshold = a.warn;
     options.failThreshold = a.fail;
@@ -122,48 +153,162 @@ int run(const CompareArgs& a) {
     options.failPercent = a.failPercent;
     options.hardWarn = a.hardWarn;
     options.hardFail = a.hardFail;
-    options.channels = compare::comparedChannels(ref, test);
+    options.channels =
+        channelMask ? compare::loopChannels(channelMask) : compare::comparedChannels(ref, test);
+    options.channelMask = channelMask;
     options.threads = a.threads;
     options.referenceLabel = a.reference;
-    options.testLabel = a.test;
-    const compare::CompareResult result = compare::compareFrames(ref.frame, test.frame, options);
-    printResult(result);
+    return options;
+}
 
+void checkOutputs(const CompareArgs& a) {
+    for (std::size_t t = 0; t < a.tests.size(); ++t) {
+        const std::size_t n = a.tests.size();
+        for (const std::string* p : {&a.heatmap, &a.scaleBar, &a.sideBySide, &a.attribution})
+            if (!p->empty()) compare::checkImagePath(outputFor(*p, t, n));
+        for (const std::string* p : {&a.diff, &a.idiffDiff})
+            if (!p->empty()) compare::checkDifferenceImagePath(outputFor(*p, t, n));
+    }
+    if (!a.json.empty()) compare::checkJsonPath(a.json);
+}
+
+// The pictures and difference images of one comparison; returns what was written.
+compare::OutputFiles writeOutputs(const CompareArgs& a, std::size_t t,
+                                  const compare::ImageFile& ref, const compare::ImageFile& test,
+                                  const compare::CompareResult& result,
+                                  const compare::CompareOptions& options,
+                                  std::span<const std::uint8_t> mask) {
+    const std::size_t n = a.tests.size();
+    auto say = [&a](const std::string& what) {
+        if (!a.quiet) std::printf("wrote %s\n", what.c_str());
+    };
     compare::HeatmapOptions heat;
     heat.colormap = parseColormap(a.colormap);
     heat.signedMap = a.signedMap;
     heat.scale = a.heatmapMax;
     heat.threads = a.threads;
+    heat.mask = mask;
     compare::OutputFiles outputs;
+    outputs.colormap = a.signedMap ? "cool-warm" : a.colormap;
+    outputs.signedHeatmap = a.signedMap;
+    outputs.heatmapScale = compare::heatmapScale(result, heat);
+    char scale[64];
+    std::snprintf(scale, sizeof scale, " (%s, scale %g)", outputs.colormap.c_str(),
+                  outputs.heatmapScale);
     if (!a.heatmap.empty()) {
-        compare::writeImage(compare::renderHeatmap(ref.frame, test.frame, result, heat), a.heatmap);
-        outputs.heatmap = a.heatmap;
-        outputs.colormap = a.signedMap ? "cool-warm" : a.colormap;
-        outputs.signedHeatmap = a.signedMap;
-        outputs.heatmapScale = compare::heatmapScale(result, heat);
-        std::printf("wrote %s (%s, scale %g)\n", a.heatmap.c_str(), outputs.colormap.c_str(),
-                    outputs.heatmapScale);
+        outputs.heatmap = outputFor(a.heatmap, t, n);
+        compare::writeImage(a.heatmapBar
+                                ? compare::renderHeatmap(ref.frame, test.frame, result, heat)
+                                : compare::renderErrorMap(ref.frame, test.frame, result, heat),
+                            outputs.heatmap);
+        say(outputs.heatmap + scale);
+    }
+    if (!a.scaleBar.empty()) {
+        outputs.scaleBar = outputFor(a.scaleBar, t, n);
+        compare::writeImage(compare::renderScaleBar(result, heat, ref.frame.width),
+                            outputs.scaleBar);
+        say(outputs.scaleBar + scale);
     }
     if (!a.sideBySide.empty()) {
+        outputs.sideBySide = outputFor(a.sideBySide, t, n);
         compare::writeImage(compare::renderSideBySide(ref.frame, test.frame, result, heat),
-                            a.sideBySide);
-        outputs.sideBySide = a.sideBySide;
-        std::printf("wrote %s\n", a.sideBySide.c_str());
+                            outputs.sideBySide);
+        say(outputs.sideBySide);
     }
     if (!a.attribution.empty()) {
+        outputs.attribution = outputFor(a.attribution, t, n);
         compare::writeImage(compare::renderAttributionMap(ref.frame, test.frame, result, options),
-                            a.attribution);
-        outputs.attribution = a.attribution;
-        std::printf("wrote %s\n", a.attribution.c_str());
+                            outputs.attribution);
+        say(outputs.attribution);
+    }
+    if (!a.diff.empty()) {
+        compare::DifferenceImageOptions d;
+        d.channels = options.channels;
+        d.mask = mask;
+        outputs.difference = outputFor(a.diff, t, n);
+        compare::writeDifferenceImage(ref.frame, test.frame, d, outputs.difference);
+        say(outputs.difference);
+    }
+    // idiff's -o: REF - TEST (its first image minus its second), -abs, -scale,
+    // not written with -od when nothing differs.
+    if (!a.idiffDiff.empty() && (result.max.value != 0 || !a.nonzeroOnly)) {
+        compare::DifferenceImageOptions d;
+        d.absolute = a.absolute;
+        d.scale = a.scale;
+        d.channels = options.channels;
+        d.luminance = false;
+        d.mask = mask;
+        const std::string path = outputFor(a.idiffDiff, t, n);
+        compare::writeDifferenceImage(ref.frame, test.frame, d, path);
+        if (outputs.difference.empty()) outputs.difference = path;
+        say(path);
+    }
+    return outputs;
+}
+
+int run(const CompareArgs& a) {
+    // Fail on a bad output path or option before reading anything.
+    const unsigned channelMask = a.channels.empty() ? 0u : compare::parseChannelList(a.channels);
+    checkOutputs(a);
+
+    auto [ref, firstTest] = readPair(a.reference, a.tests.front());
+    if (channelMask) compare::clearUnselectedChannels(ref.frame, channelMask);
+    std::vector<std::uint8_t> mask;
+    if (!a.mask.empty()) mask = compare::readMaskFile(a.mask, ref.frame.width, ref.frame.height);
+
+    nlohmann::ordered_json documents = nlohmann::ordered_json::array();
+    int exitCode = 0;
+    for (std::size_t t = 0; t < a.tests.size(); ++t) {
+        compare::ImageFile test =
+            t == 0 ? std::move(firstTest) : compare::readImageFile(a.tests[t]);
+        if (channelMask) compare::clearUnselectedChannels(test.frame, channelMask);
+        compare::CompareOptions options = compareOptions(a, ref, test, channelMask);
+        options.testLabel = a.tests[t];
+        options.mask = mask;
+        compare::CompareResult result = compare::compareFrames(ref.frame, test.frame, options);
+        std::optional<compare::PerceptualResult> perceptual;
+        if (a.perceptual) {
+            compare::PerceptualOptions p;
+            p.mask = mask;
+            p.threads = a.threads;
+            perceptual = compare::perceptualCompare(ref.frame, test.frame, p);
+            // idiff's rule: more failures than -failpercent allows fail.
+            if (double(perceptual->failures) > a.failPercent / 100.0 * double(result.pixels))
+                result.verdict = compare::Verdict::Fail;
+        }
+        if (!a.quiet) {
+            printResult(result);
+            if (perceptual)
+                std::printf("  %llu pixels (%.3g%%) failed the perceptual test\n",
+                            static_cast<unsigned long long>(perceptual->failures),
+                            perceptual->percent);
+        }
+        const compare::OutputFiles outputs = writeOutputs(a, t, ref, test, result, options, mask);
+        if (!a.json.empty()) {
+            nlohmann::ordered_json doc = compare::toJson(result, outputs);
+            if (perceptual) {
+                doc["perceptual"] = {{"failures", perceptual->failures},
+                                     {"percent", perceptual->percent},
+                                     {"luminance", compare::PerceptualOptions{}.luminance},
+                                     {"fov_deg", compare::PerceptualOptions{}.fieldOfView}};
+                doc["verdict"] = compare::toString(result.verdict);
+                doc["exit_code"] = int(result.verdict);
+            }
+            documents.push_back(std::move(doc));
+        }
+        if (!a.quiet)
+            std::printf("%s\n", result.verdict == compare::Verdict::Pass   ? "PASS"
+                                : result.verdict == compare::Verdict::Warn ? "WARN"
+                                                                           : "FAIL");
+        exitCode = std::max(exitCode, int(result.verdict));
     }
     if (!a.json.empty()) {
-        compare::writeJson(result, outputs, a.json);
-        std::printf("wrote %s\n", a.json.c_str());
+        // One TEST: its document; several: an array of them, in TEST order.
+        const nlohmann::ordered_json& out = a.tests.size() == 1 ? documents[0] : documents;
+        writeOutput(a.json, out.dump(2) + "\n", OutputKind::Text);
+        if (!a.quiet && a.json != "-") std::printf("wrote %s\n", a.json.c_str());
     }
-    std::printf("%s\n", result.verdict == compare::Verdict::Pass   ? "PASS"
-                        : result.verdict == compare::Verdict::Warn ? "WARN"
-                                                                   : "FAIL");
-    return int(result.verdict);
+    return exitCode;
 }
 
 }  // namespace
@@ -176,24 +321,49 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
         "attribution when both carry shadediff's ids; exit 0 pass, 1 warn, 2 fail, 3 sizes "
         "differ, 4 unreadable");
     cmd->add_option("REF", a->reference, "Reference image")->required();
-    cmd->add_option("TEST", a->test, "Test image")->required();
-    cmd->add_option("--warn", a->warn, "Warn threshold on a pixel's max channel error (linear)")
+    cmd->add_option("TEST", a->tests,
+                    "Test image(s); several are each compared against REF (JSON: an array)")
+        ->required();
+    cmd->add_option("--warn", a->warn,
+                    "Warn threshold on a pixel's max channel error (linear; idiff -warn)")
         ->check(CLI::NonNegativeNumber)
         ->default_str("1e-06");
-    cmd->add_option("--fail", a->fail, "Fail threshold on a pixel's max channel error (linear)")
+    cmd->add_option("--fail", a->fail,
+                    "Fail threshold on a pixel's max channel error (linear; idiff -fail)")
         ->check(CLI::NonNegativeNumber)
         ->default_str("1e-06");
-    cmd->add_option("--warn-percent", a->warnPercent, "Percentage of pixels allowed over --warn")
+    cmd->add_option("--warn-percent", a->warnPercent,
+                    "Percentage of pixels allowed over --warn (idiff -warnpercent)")
         ->check(CLI::Range(0.0, 100.0))
         ->default_str("0");
-    cmd->add_option("--fail-percent", a->failPercent, "Percentage of pixels allowed over --fail")
+    cmd->add_option("--fail-percent", a->failPercent,
+                    "Percentage of pixels allowed over --fail, and failing the perceptual test "
+                    "(idiff -failpercent)")
         ->check(CLI::Range(0.0, 100.0))
         ->default_str("0");
-    cmd->add_option("--hard-warn", a->hardWarn, "Warn if any channel error exceeds this")
+    cmd->add_option("--hard-warn", a->hardWarn,
+                    "Warn if any channel error exceeds this (idiff -hardwarn)")
         ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--hard-fail", a->hardFail, "Fail if any channel error exceeds this")
+    cmd->add_option("--hard-fail", a->hardFail,
+                    "Fail if any channel error exceeds this (idiff -hardfail)")
         ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--heatmap", a->heatmap, "Write the error heatmap with its scale bar (.png)");
+    cmd->add_option("--channels", a->channels,
+                    "Compare only these channels, e.g. RGB, A, R,G (default: RGBA when either "
+                    "file has alpha, else RGB)");
+    cmd->add_option("--mask", a->mask,
+                    "Compare only the pixels where this image (REF's size) is non-zero in R, G "
+                    "or B");
+    cmd->add_flag("-p,--perceptual", a->perceptual,
+                  "Also count the pixels Yee's perceptual metric finds visible (OIIO "
+                  "compare_Yee, as idiff -p); more than --fail-percent of them fail");
+    cmd->add_flag("-q,--quiet", a->quiet, "Print nothing; the exit code is the verdict");
+    cmd->add_flag("-v,--verbose", a->verbose,
+                  "Accepted for idiff's sake: every figure is always printed");
+    cmd->add_option("--heatmap", a->heatmap, "Write the error heatmap at the images' size (.png)");
+    cmd->add_flag("--heatmap-bar", a->heatmapBar,
+                  "Put the scale bar and caption under the heatmap (the image gets taller)");
+    cmd->add_option("--scale-bar", a->scaleBar,
+                    "Write the heatmap's scale bar and caption as their own image (.png)");
     cmd->add_flag("--signed", a->signedMap,
                   "Heatmap of the signed luminance error (blue: test darker, red: brighter)");
     cmd->add_option("--colormap", a->colormap, "Colour map of the unsigned heatmap")
@@ -202,11 +372,23 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
     cmd->add_option("--heatmap-max", a->heatmapMax,
                     "Error at the top of the heatmap scale (default: p99.9, rounded up)")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--diff", a->diff,
+                    "Write |TEST - REF| per compared channel plus Y, the luminance difference, "
+                    "as float at the images' size (.exr)");
+    cmd->add_option("-o", a->idiffDiff,
+                    "idiff's difference image: REF - TEST per compared channel (-abs: "
+                    "absolute, -scale: times a factor), float (.exr, .tif)");
+    cmd->add_flag("--abs", a->absolute, "-o writes |REF - TEST| (idiff -abs)");
+    cmd->add_option("--scale", a->scale, "-o multiplies the difference by this (idiff -scale)")
+        ->default_str("1");
+    cmd->add_flag("--diff-nonzero-only", a->nonzeroOnly,
+                  "-o writes nothing when the images are equal (idiff -od)");
     cmd->add_option("--side-by-side", a->sideBySide,
                     "Write reference | test | heatmap with captions (.png)");
     cmd->add_option("--attribution", a->attribution,
                     "Write the attribution map: the cause of each pixel's difference (.png)");
-    cmd->add_option("--json", a->json, "Write every figure as JSON (schema shadediff-compare/1)");
+    cmd->add_option("--json", a->json,
+                    "Write every figure as JSON (schema shadediff-compare/1; - is stdout)");
     cmd->add_option("--threads", a->threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     return {{cmd, [a] { return run(*a); }}};

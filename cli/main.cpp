@@ -1,12 +1,16 @@
 // shadediff: the command line. Parses, calls the modules, prints. The only
 // catch of shadediff::Error is here; it maps the error's kind to the exit code.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "cli/idiff_flags.h"
 #include "src/error.h"
 
 int main(int argc, char** argv) {
@@ -14,13 +18,17 @@ int main(int argc, char** argv) {
     CLI::App app{
         "shadediff: render a scene by ray casting and by rasterization with the same "
         "Phong / Blinn-Phong model, and show where and why they differ."};
+    app.name("shadediff");  // argv[0] is not handed to parse below
     app.require_subcommand(1);
     app.set_version_flag("--version", "shadediff 0.1.0");
     cli::registerCommands(app);
     cli::setCommandLine(argc, argv);
     try {
         try {
-            app.parse(argc, argv);
+            // CLI11 takes the arguments last first.
+            std::vector<std::string> args = cli::translateIdiffFlags(argc, argv);
+            std::reverse(args.begin(), args.end());
+            app.parse(args);
         } catch (const CLI::Success& e) {
             return app.exit(e);
         } catch (const CLI::ParseError& e) {

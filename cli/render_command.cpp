@@ -39,8 +39,25 @@ void printTimings(const pipeline::RenderJob& job, const pipeline::RenderTimings&
     }
 }
 
+// A flag the chosen renderer ignores is named on stderr: the image would
+// otherwise silently be what the user did not ask for.
+void warnIgnoredFlags(const RenderArgs& a) {
+    if (a.job.renderer == pipeline::Renderer::Raytrace && a.msaa->count())
+        std::fprintf(stderr,
+                     "shadediff: warning: --msaa does nothing for --renderer raytrace (it sets "
+                     "the rasterizer's samples; the ray tracer's are --spp)\n");
+    if (a.job.renderer == pipeline::Renderer::Raster && a.spp->count())
+        std::fprintf(stderr,
+                     "shadediff: warning: --spp does nothing for --renderer raster (it sets the "
+                     "ray tracer's samples; the rasterizer's are --msaa)\n");
+    if (a.job.renderer == pipeline::Renderer::Raytrace && a.job.backend != raster::Backend::OSMesa)
+        std::fprintf(stderr,
+                     "shadediff: warning: --gl-backend does nothing for --renderer raytrace\n");
+}
+
 int render(const RenderArgs& a) {
     checkOutputPath(a.output);
+    warnIgnoredFlags(a);
     Scene scene = loadSceneArgument(a.scene);
     pipeline::RenderJob job = a.job;
     const RenderSettings given = job.render;
@@ -76,7 +93,10 @@ std::vector<Command> registerRenderCommands(CLI::App& app) {
     CLI::App* cmd =
         app.add_subcommand("render", "Render a scene into an image (EXR with AOVs, or PNG)");
     cmd->add_option("SCENE", a->scene, "Scene file or built-in scene name")->required();
-    cmd->add_option("-o,--output", a->output, "Output image: .exr (float + AOVs) or .png (sRGB)")
+    cmd->add_option("-o,--output", a->output,
+                    "Output image by extension: .exr (float, AOVs, metadata), .png/.bmp (8-bit "
+                    "sRGB RGBA), .jpg/.jpeg (8-bit sRGB RGB), .tif/.tiff (float RGBA), .hdr "
+                    "(RGBE RGB); anything else is a usage error")
         ->required();
     addEnumOption(cmd, "--renderer", j.renderer, pipeline::kRenderers, "Renderer")
         ->default_str("raytrace");

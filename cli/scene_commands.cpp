@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/scene_json.h"
 #include "src/error.h"
 #include "src/files.h"
 #include "src/model_loader.h"
@@ -48,7 +49,14 @@ std::string wrap(const std::string& text, std::size_t indent, std::size_t column
     return out + line;
 }
 
-int listScenes() {
+// JSON text on stdout; exit 4 when stdout cannot take it.
+int printJson(const nlohmann::ordered_json& j) {
+    std::fputs((j.dump(2) + "\n").c_str(), stdout);
+    return std::fflush(stdout) == 0 ? 0 : 4;
+}
+
+int listScenes(bool asJson) {
+    if (asJson) return printJson(builtinScenesJson());
     std::size_t width = 0;
     std::vector<std::pair<std::string, std::string>> rows;
     for (const BuiltinScene& s : builtinScenes()) {
@@ -67,8 +75,9 @@ const char* lightName(LightType t) {
     return t == LightType::Point ? "point" : t == LightType::Directional ? "directional" : "spot";
 }
 
-int checkScene(const std::string& arg) {
+int checkScene(const std::string& arg, bool asJson) {
     Scene s = loadSceneArgument(arg);
+    if (asJson) return printJson(checkJson(s));
     std::printf("scene %s (%s)\n", s.name.c_str(), s.file.c_str());
     if (!s.description.empty()) std::printf("  %s\n", s.description.c_str());
     const Camera& c = s.camera;
@@ -136,14 +145,19 @@ int sceneFrom(const std::string& model, bool recipe) {
 std::vector<Command> registerSceneCommands(CLI::App& app) {
     std::vector<Command> out;
     CLI::App* scenes = app.add_subcommand("scenes", "List the built-in scenes");
-    out.emplace_back(scenes, listScenes);
+    auto scenesJson = std::make_shared<bool>(false);
+    scenes->add_flag("--json", *scenesJson, "As JSON: [{name, description, path}]");
+    out.emplace_back(scenes, [scenesJson] { return listScenes(*scenesJson); });
 
     CLI::App* check = app.add_subcommand("check",
                                          "Validate a scene; print its objects, "
                                          "triangles, lights and materials");
     auto scene = std::make_shared<std::string>();
     check->add_option("SCENE", *scene, "Scene file, model file or built-in scene name")->required();
-    out.emplace_back(check, [scene] { return checkScene(*scene); });
+    auto checkAsJson = std::make_shared<bool>(false);
+    check->add_flag("--json", *checkAsJson,
+                    "As JSON (schema shadediff-check/1); loader warnings still go to stderr");
+    out.emplace_back(check, [scene, checkAsJson] { return checkScene(*scene, *checkAsJson); });
 
     CLI::App* sceneCmd = app.add_subcommand("scene", "Scene files from other things");
     sceneCmd->require_subcommand(1);
@@ -155,7 +169,18 @@ std::vector<Command> registerSceneCommands(CLI::App& app) {
     from->add_flag("--recipe", *recipe,
                    "Write \"camera\": {\"frame\": \"all\"} and \"lights\": \"rig\" instead of "
                    "the computed camera and lights");
-    out.emplace_back(sceneCmd, [model, recipe] { return sceneFrom(*model, *recipe); });
+    CLI::App* show = sceneCmd->add_subcommand(
+        "show", "Print a built-in scene's JSON, a template to start a scene file from");
+    auto shown = std::make_shared<std::string>();
+    show->add_option("NAME", *shown, "Built-in scene name (shadediff scenes lists them)")
+        ->required();
+    out.emplace_back(sceneCmd, [model, recipe, show, shown] {
+        if (show->parsed()) {
+            std::fputs(builtinSceneText(*shown).c_str(), stdout);
+            return std::fflush(stdout) == 0 ? 0 : 4;
+        }
+        return sceneFrom(*model, *recipe);
+    });
     return out;
 }
 

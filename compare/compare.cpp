@@ -320,6 +320,14 @@ void checkInputs(const Frame& ref, const Frame& test, const CompareOptions& opti
     if (options.channels != 3 && options.channels != 4)
         throw Error(ExitCode::Usage, "compare: channels must be 3 (RGB) or 4 (RGBA), got " +
                                          std::to_string(options.channels));
+    if (options.channelMask > 0xF || (options.channelMask >> options.channels) != 0)
+        throw Error(ExitCode::Usage, "compare: the channel selection " +
+                                         std::to_string(options.channelMask) +
+                                         " does not fit in the compared channels");
+    if (!options.mask.empty() && options.mask.size() != ref.pixelCount())
+        throw Error(ExitCode::SizeMismatch,
+                    "compare: the mask has " + std::to_string(options.mask.size()) +
+                        " pixels, the images " + std::to_string(ref.pixelCount()));
     auto nonNegative = [](double v, const char* what) {
         if (!(v >= 0.0))
             throw Error(ExitCode::Usage, std::string("compare: ") + what + " must be >= 0, got " +
@@ -402,6 +410,7 @@ struct ScanInputs {
     const Frame& test;
     float warnThreshold, failThreshold;  // compared as float, as idiff does
     const std::vector<bool>& transparentObjects;
+    const std::uint8_t* mask;  // nullptr: every pixel
 };
 
 // Pass 1 over rows [y0, y1): C compared channels, with or without ids. The
@@ -427,9 +436,11 @@ void scanRows(const ScanInputs& in, int y0, int y1, ChunkResult& r, WorkerHistog
     std::uint32_t lastObject = kNoHit;
     std::size_t lastSlot = std::size_t(-1);
 
+    const std::uint8_t* mask = in.mask;
     for (int y = y0; y < y1; ++y) {
         for (int x = 0; x < width; ++x) {
             const std::size_t i = std::size_t(y) * width + x;
+            if (mask && !mask[i]) continue;
             const glm::vec4 a = ref.rgba[i];
             const glm::vec4 b = test.rgba[i];
             PixelSample s{};
@@ -534,11 +545,12 @@ struct RefineTargets {
 // Pass 2 over pixels [begin, end): the low 16 bits of the values that fall in
 // a wanted coarse bin, counted per slot.
 template <int C>
-void refineRows(const Frame& ref, const Frame& test, std::size_t begin, std::size_t end,
-                const RefineTargets& t, std::vector<std::uint32_t>* fine) {
+void refineRows(const Frame& ref, const Frame& test, const std::uint8_t* mask, std::size_t begin,
+                std::size_t end, const RefineTargets& t, std::vector<std::uint32_t>* fine) {
     const std::uint32_t lo0 = t.lo[0], span0 = t.hi[0] - t.lo[0];
     const std::uint32_t lo1 = t.lo[1], span1 = t.hi[1] - t.lo[1];
     for (std::size_t i = begin; i < end; ++i) {
+        if (mask && !mask[i]) continue;
         const glm::vec4 a = ref.rgba[i];
         const glm::vec4 b = test.rgba[i];
         bool finite = true;
@@ -577,6 +589,10 @@ PixelDifference pixelDifference(const glm::vec4& ref, const glm::vec4& test, int
     return d;
 }
 
+unsigned comparedChannelMask(const CompareOptions& options) {
+    return options.channelMask ? options.channelMask : (1u << options.channels) - 1u;
+}
+
 Verdict applyPassRule(const CompareResult& r, const CompareOptions& o) {
     const double n = double(r.pixels);
     const double m = double(r.nonFinite.mismatched);
@@ -599,6 +615,7 @@ std::vector<Cause> attributePixels(const Frame& ref, const Frame& test,
         for (int y = chunk * kChunkRows; y < y1; ++y)
             for (int x = 0; x < ref.width; ++x) {
                 const std::size_t i = ref.index(x, y);
+                if (!options.mask.empty() && !options.mask[i]) continue;  // Cause::None
                 const PixelDifference d = pixelDifference(ref.rgba[i], test.rgba[i], channels);
                 const Region region = hasIds ? regionOf(ref, test, x, y) : Region::Background;
                 causes[i] = causeOf(
@@ -621,8 +638,13 @@ CompareResult compareFrames(const Frame& ref, const Frame& test, const CompareOp
     std::vector<WorkerHistograms> histograms(workers);
 
     // Pass 1: everything but the exact percentiles.
-    const ScanInputs in{ref, test, float(options.warnThreshold), float(options.failThreshold),
-                        options.transparentObjects};
+    const std::uint8_t* mask = options.mask.empty() ? nullptr : options.mask.data();
+    const ScanInputs in{ref,
+                        test,
+                        float(options.warnThreshold),
+                        float(options.failThreshold),
+                        options.transparentObjects,
+                        mask};
     forEachChunk(chunks, workers, [&](int chunk, int worker) {
         const int y0 = chunk * kChunkRows, y1 = std::min(height, y0 + kChunkRows);
         ChunkResult& r = results[chunk];
@@ -640,7 +662,8 @@ CompareResult compareFrames(const Frame& ref, const Frame& test, const CompareOp
     out.width = width;
     out.height = height;
     out.channels = channels;
-    out.pixels = std::uint64_t(width) * std::uint64_t(height);
+    out.channelMask = comparedChannelMask(options);
+    const int counted = std::popcount(out.channelMask);  // the means' channel count
     out.hasIds = hasIds;
     SetAccumulator all;
     std::array<SetAccumulator, kRegionCount> regions{};
@@ -669,7 +692,9 @@ CompareResult compareFrames(const Frame& ref, const Frame& test, const CompareOp
         for (int k = 0; k < kCauseCount; ++k) out.causes[k] += r.causes[k];
     }
 
-    const SetStats allStats = all.finish(channels);
+    out.pixels = all.pixels;
+    out.maskedOut = std::uint64_t(width) * std::uint64_t(height) - all.pixels;
+    const SetStats allStats = all.finish(counted);
     out.meanError = allStats.meanError;
     out.rmsError = allStats.rmsError;
     out.psnr = out.rmsError > 0 ? 20.0 * std::log10(out.peak / out.rmsError)
@@ -688,7 +713,7 @@ CompareResult compareFrames(const Frame& ref, const Frame& test, const CompareOp
     out.verdict = applyPassRule(out, options);
 
     if (hasIds) {
-        for (int k = 0; k < kRegionCount; ++k) out.regions[k] = regions[k].finish(channels);
+        for (int k = 0; k < kRegionCount; ++k) out.regions[k] = regions[k].finish(counted);
         std::map<std::string, SetAccumulator> materials;
         auto label = [](const std::vector<std::string>& v, std::uint32_t id) {
             return id < v.size() ? v[id] : std::string();
@@ -696,14 +721,14 @@ CompareResult compareFrames(const Frame& ref, const Frame& test, const CompareOp
         for (const auto& [id, acc] : objects) {
             if (id == kNoHit) continue;
             ObjectStats o{id, label(options.objectNames, id), label(options.objectMaterials, id),
-                          acc.finish(channels)};
+                          acc.finish(counted)};
             if (!options.objectMaterials.empty()) materials[o.material].merge(acc);
             out.objects.push_back(std::move(o));
         }
         if (auto it = objects.find(kNoHit); it != objects.end())
-            out.objects.push_back({kNoHit, "background", "", it->second.finish(channels)});
+            out.objects.push_back({kNoHit, "background", "", it->second.finish(counted)});
         for (const auto& [name, acc] : materials)
-            out.materials.push_back({name, acc.finish(channels)});
+            out.materials.push_back({name, acc.finish(counted)});
     }
 
     // Percentiles. Up to kSortLimit finite pixels: by selection on the values
@@ -714,6 +739,7 @@ CompareResult compareFrames(const Frame& ref, const Frame& test, const CompareOp
         pixelErrors.reserve(finite);
         luminanceErrors.reserve(finite);
         for (std::size_t i = 0; i < ref.pixelCount(); ++i) {
+            if (mask && !mask[i]) continue;
             const PixelDifference d = pixelDifference(ref.rgba[i], test.rgba[i], channels);
             if (!d.finite) continue;
             pixelErrors.push_back(d.pixelError);
@@ -764,9 +790,9 @@ CompareResult compareFrames(const Frame& ref, const Frame& test, const CompareOp
             const std::size_t begin = std::size_t(chunk) * kChunkRows * width;
             const std::size_t end = std::size_t(std::min(height, (chunk + 1) * kChunkRows)) * width;
             if (channels == 4)
-                refineRows<4>(ref, test, begin, end, targets, mine);
+                refineRows<4>(ref, test, mask, begin, end, targets, mine);
             else
-                refineRows<3>(ref, test, begin, end, targets, mine);
+                refineRows<3>(ref, test, mask, begin, end, targets, mine);
         });
     }
     auto resolve = [&](const PercentileTarget& t, int slot) -> double {

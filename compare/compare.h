@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -71,7 +72,16 @@ struct CompareOptions {
     double hardWarn = std::numeric_limits<double>::infinity();  // warn if max error exceeds it
     double hardFail = std::numeric_limits<double>::infinity();  // fail if max error exceeds it
     int channels = 4;  // compared channels: 3 = RGB, 4 = RGBA
-    int threads = 0;   // worker threads; 0 = all cores. Results do not depend on it.
+    // A subset of the channels (bit c: channel c of R G B A), or 0 for the
+    // first `channels`. The frames must already hold 0 in the channels left
+    // out (selectChannels, compare/select.h) and `channels` must reach the
+    // highest one selected; means and RMS then divide by the selected count.
+    unsigned channelMask = 0;
+    // Empty, or one byte per pixel (row-major): 0 = not compared. Pixels
+    // outside the mask enter no figure, no count and no cause; `pixels`
+    // counts those inside. The bytes must outlive the call.
+    std::span<const std::uint8_t> mask;
+    int threads = 0;  // worker threads; 0 = all cores. Results do not depend on it.
     // Optional labels, copied into the result (paths when comparing files).
     std::string referenceLabel, testLabel;
     // Optional, indexed by object id: a name and a material name per object.
@@ -143,7 +153,9 @@ struct CompareResult {
     std::string referenceLabel, testLabel;  // from CompareOptions
     int width = 0, height = 0;              // pixels (the same in both frames)
     int channels = 4;                       // compared channels (3: RGB, 4: RGBA)
-    std::uint64_t pixels = 0;               // width * height
+    unsigned channelMask = 0xF;             // the compared channels, bit c: R G B A
+    std::uint64_t pixels = 0;               // width * height, less maskedOut
+    std::uint64_t maskedOut = 0;            // pixels outside CompareOptions::mask
     NonFiniteCounts nonFinite;
 
     // Per channel, like idiff (OIIO ImageBufAlgo::compare), over finite pixels:
@@ -205,6 +217,9 @@ PixelDifference pixelDifference(const glm::vec4& ref, const glm::vec4& test, int
 // attribution map. Same size rules and errors as compareFrames.
 std::vector<Cause> attributePixels(const Frame& ref, const Frame& test,
                                    const CompareOptions& options);
+
+// The compared channels of `options` as a bit set (bit c: R G B A).
+unsigned comparedChannelMask(const CompareOptions& options);
 
 // Rec. 709 luminance of linear RGB.
 inline float luminance(const glm::vec4& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }

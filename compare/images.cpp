@@ -58,6 +58,7 @@ constexpr std::uint8_t kHeatmapBackground = 24;      // grey level around the he
 constexpr std::uint8_t kAttributionBackground = 48;  // lighter: the "none" swatch is black
 constexpr int kMinHeatmapWidth = 320;
 constexpr int kMinAttributionWidth = 420;
+constexpr int kPngCompressionLevel = 1;
 
 // Moreland's "cool to warm" diverging map (Diverging Color Maps for
 // Scientific Visualization, 2009), sRGB 8-bit, at 0, 1/8, ..., 1.
@@ -264,7 +265,13 @@ RgbImage renderErrorPixels(const Frame& ref, const Frame& test, const CompareRes
             std::uint8_t* out = &image.pixels[std::size_t(y) * canvasWidth * 3];
             const glm::vec4* a = &ref.rgba[std::size_t(y) * width];
             const glm::vec4* b = &test.rgba[std::size_t(y) * width];
+            const std::uint8_t* mask =
+                options.mask.empty() ? nullptr : &options.mask[std::size_t(y) * width];
             for (int x = 0; x < width; ++x, out += 3) {
+                if (mask && !mask[x]) {
+                    std::copy(kMaskedColour.begin(), kMaskedColour.end(), out);
+                    continue;
+                }
                 bool finite = true;
                 float e = 0.0f;
                 for (int c = 0; c < channels; ++c) {
@@ -302,7 +309,7 @@ const OutputFormat& imageFormat(const std::string& path) {
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     for (const OutputFormat& f : kImageFormats)
         if (ext == f.extension) return f;
-    throw Error(ExitCode::BadInput,
+    throw Error(ExitCode::Usage,  // what was asked for does not exist: usage (64)
                 "cannot write " + path + ": " +
                     (ext.empty() ? std::string("no file extension")
                                  : "unknown image format \"" +
@@ -376,6 +383,23 @@ RgbImage renderHeatmap(const Frame& ref, const Frame& test, const CompareResult&
     const int margin = std::max(6, l.fontSize / 2);
     drawScaleBar(buf, l.barX, l.barY, l.barWidth, l.fontSize, margin, options, scale,
                  heatmapCaption(result, options));
+    return image;
+}
+
+RgbImage renderErrorMap(const Frame& ref, const Frame& test, const CompareResult& result,
+                        const HeatmapOptions& options) {
+    return renderErrorPixels(ref, test, result, options, heatmapScale(result, options), ref.width,
+                             ref.height);
+}
+
+RgbImage renderScaleBar(const CompareResult& result, const HeatmapOptions& options, int width) {
+    // The layout of a heatmap `width` wide, less the map above the bar.
+    const HeatmapLayout l = heatmapLayout(width, 0);
+    RgbImage image = blank(l.width, l.height, kHeatmapBackground);
+    ImageBuf buf = wrap(image);
+    const int margin = std::max(6, l.fontSize / 2);
+    drawScaleBar(buf, l.barX, l.barY, l.barWidth, l.fontSize, margin, options,
+                 heatmapScale(result, options), heatmapCaption(result, options));
     return image;
 }
 
@@ -526,6 +550,10 @@ void writeImage(const RgbImage& image, const std::string& path) {
     // that encodes 2.4 times faster than libpng's adaptive filters, and the
     // file is no larger (1.0 MB either way, zlib level 6).
     spec.attribute("png:filter", 0x08);
+    // zlib level 1 (libpng's default is 6): a heatmap of noise does not
+    // compress at any level, and level 1 deflates it several times faster;
+    // smooth maps grow by a few percent (figures in bench/compare_bench.cpp).
+    spec.attribute("png:compressionLevel", kPngCompressionLevel);
     std::vector<unsigned char> encoded;
     std::string reason;
     {

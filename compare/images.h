@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct HeatmapOptions {
     // map), linear units; larger errors saturate. 0: automatic, see heatmapScale.
     double scale = 0;
     int threads = 0;  // 0: all cores
+    // Empty, or one byte per pixel: where 0 (not compared), the heatmap
+    // shows kMaskedColour.
+    std::span<const std::uint8_t> mask;
 };
 
 // The scale a heatmap uses: options.scale when > 0; else the p99.9 of the
@@ -54,6 +58,7 @@ double heatmapScale(const CompareResult& result, const HeatmapOptions& options);
 // kNonFiniteColour.
 RgbImage::Colour heatmapColour(const HeatmapOptions& options, double t);
 inline constexpr RgbImage::Colour kNonFiniteColour = {0, 255, 255};
+inline constexpr RgbImage::Colour kMaskedColour = {24, 24, 24};  // the heatmap's grey
 
 // Where renderHeatmap puts things, for a frame of `width` x `height`.
 struct HeatmapLayout {
@@ -71,6 +76,15 @@ HeatmapLayout heatmapLayout(int width, int height);
 // compareFrames' result for the same frames.
 RgbImage renderHeatmap(const Frame& ref, const Frame& test, const CompareResult& result,
                        const HeatmapOptions& options);
+
+// The colour-mapped error alone, at the frames' size (compare --heatmap):
+// pixel (x, y) is the error of pixel (x, y).
+RgbImage renderErrorMap(const Frame& ref, const Frame& test, const CompareResult& result,
+                        const HeatmapOptions& options);
+
+// renderHeatmap's scale bar, labels and caption alone, `width` pixels wide
+// (at least 320), for renderErrorMap's picture (compare --scale-bar).
+RgbImage renderScaleBar(const CompareResult& result, const HeatmapOptions& options, int width);
 
 struct SideBySideOptions {
     int maxPanelWidth = 1024;  // panels wider than this are scaled down (OIIO resize)

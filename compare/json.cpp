@@ -50,7 +50,8 @@ json path(const std::string& p) { return p.empty() ? json(nullptr) : json({{"pat
 
 nlohmann::ordered_json toJson(const CompareResult& r, const OutputFiles& outputs) {
     json channels = json::array();
-    for (int c = 0; c < r.channels; ++c) channels.push_back(kChannelNames[c]);
+    for (int c = 0; c < 4; ++c)
+        if (r.channelMask & (1u << c)) channels.push_back(kChannelNames[c]);
     json attribution = json::object();
     for (int k = 0; k < kCauseCount; ++k) attribution[toString(Cause(k))] = r.causes[k];
 
@@ -85,6 +86,7 @@ nlohmann::ordered_json toJson(const CompareResult& r, const OutputFiles& outputs
         {"height", r.height},
         {"channels", channels},
         {"pixels", r.pixels},
+        {"masked_out", r.maskedOut},
         {"verdict", toString(r.verdict)},
         {"exit_code", int(r.verdict)},
         {"rule",
@@ -128,6 +130,8 @@ nlohmann::ordered_json toJson(const CompareResult& r, const OutputFiles& outputs
         {"materials", materials},
         {"outputs",
          {{"heatmap", heatmap},
+          {"scale_bar", path(outputs.scaleBar)},
+          {"difference", path(outputs.difference)},
           {"side_by_side", path(outputs.sideBySide)},
           {"attribution_map", path(outputs.attribution)}}},
     };

@@ -20,6 +20,8 @@ struct OutputFiles {
     std::string colormap;  // the heatmap's map: "magma", "viridis", "turbo", "cool-warm"
     bool signedHeatmap = false;
     double heatmapScale = 0;  // linear error at the top of the heatmap's scale
+    std::string scaleBar;     // the heatmap's scale bar as its own image: path or empty
+    std::string difference;   // the float difference image (--diff, -o): path or empty
     std::string sideBySide;   // path or empty
     std::string attribution;  // path or empty
 };

@@ -174,9 +174,12 @@ const OutputFormat& outputFormat(const std::string& path) {
     const std::string extension = lowerCase(fs::path(path).extension().string());
     for (const OutputFormat& f : kOutputFormats)
         if (extension == f.extension) return f;
-    if (extension.empty()) throw writeError(path, "no file extension (use .exr or .png)");
-    throw writeError(path, "unknown image format \"" + fs::path(path).extension().string() +
-                               "\" (use .exr or .png)");
+    // Not a file problem: what was asked for does not exist (DESIGN.md: usage, 64).
+    if (extension.empty())
+        throw Error(ExitCode::Usage,
+                    "cannot write " + path + ": no file extension (use .exr or .png)");
+    throw Error(ExitCode::Usage, "cannot write " + path + ": unknown image format \"" +
+                                     fs::path(path).extension().string() + "\" (use .exr or .png)");
 }
 
 // The bytes to hand to writeOutput.

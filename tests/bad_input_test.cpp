@@ -137,6 +137,27 @@ const BadInput kCorpus[] = {
     {"CompareSizesDiffer",
      "compare CORPUS/img-8x8.png CORPUS/img-8x9.png --json OUT/j.json --heatmap OUT/h.png", 3,
      "compare: image sizes differ: reference 8x8, test 8x9"},
+    {"CompareMaskTruncated",
+     "compare CORPUS/img-8x8.png CORPUS/img-8x8.png --mask CORPUS/img-truncated.png --json "
+     "OUT/j.json",
+     4, "cannot read CORPUS/img-truncated.png"},
+    {"CompareMaskSizeDiffers",
+     "compare CORPUS/img-8x8.png CORPUS/img-8x8.png --mask CORPUS/img-8x9.png --json OUT/j.json", 3,
+     "compare: mask CORPUS/img-8x9.png is 8x9, the images are 8x8"},
+    {"CompareUnknownChannel",
+     "compare CORPUS/img-8x8.png CORPUS/img-8x8.png --channels RGBZ --json OUT/j.json", 64,
+     "compare: --channels RGBZ: unknown channel 'Z' (use R, G, B, A)"},
+    {"CompareDiffUnknownFormat",
+     "compare CORPUS/img-8x8.png CORPUS/img-8x8.png --diff OUT/d.xyz --json OUT/j.json", 64,
+     "d.xyz: unknown image format \".xyz\" (use .exr)"},
+    {"RenderUnknownOutputFormat", "render sphere-point -o OUT/x.tga", 64,
+     "x.tga: unknown image format \".tga\" (use .exr or .png)"},
+    {"RenderNoOutputExtension", "render sphere-point -o OUT/x", 64, "x: no file extension"},
+    {"SceneShowUnknown", "scene show no-such-scene", 4,
+     "scene show: no built-in scene \"no-such-scene\" (shadediff scenes lists them)"},
+    {"CompareSecondTestSizeDiffers",
+     "compare CORPUS/img-8x8.png CORPUS/img-8x8.png CORPUS/img-8x9.png --json OUT/j.json", 3,
+     "compare: image sizes differ: reference 8x8, test 8x9"},
 };
 
 std::string replaceAll(std::string s, const std::string& from, const std::string& to) {

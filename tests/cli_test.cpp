@@ -145,7 +145,7 @@ TEST(CliRender, BadOutputFailsBeforeRendering) {
     EXPECT_NE(r.out.find("cannot write /tmp/shadediff-no-such-dir/x.exr"), std::string::npos)
         << r.out;
     r = run("render sphere-point -o /tmp/x.tga", true);
-    EXPECT_EQ(r.code, 4);
+    EXPECT_EQ(r.code, 64);  // an unknown output format is a usage error
     EXPECT_NE(r.out.find("unknown image format \".tga\""), std::string::npos) << r.out;
 }
 

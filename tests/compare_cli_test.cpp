@@ -136,7 +136,8 @@ TEST(CliCompare, WritesEveryOutputAndNoTemporaries) {
     }
     OIIO::ImageBuf heat(dir.file("h.png"));
     ASSERT_TRUE(heat.read());
-    EXPECT_EQ(heat.spec().width, 320);  // 16 wide, widened for the scale bar's labels
+    EXPECT_EQ(heat.spec().width, 16);  // the input's size: the scale bar is --scale-bar's
+    EXPECT_EQ(heat.spec().height, 8);
     std::ifstream in(dir.file("r.json"));
     const nlohmann::json j = nlohmann::json::parse(in);
     EXPECT_EQ(j["schema"], "shadediff-compare/1");
@@ -182,7 +183,7 @@ TEST(CliCompare, BadOutputPathFailsBeforeReadingTheInputs) {
               std::string::npos)
         << r.out;
     r = compare("a.exr b.exr --side-by-side " + dir.file("s.tga"), true);
-    EXPECT_EQ(r.code, 4);
+    EXPECT_EQ(r.code, 64);  // an unknown output format is a usage error
     EXPECT_NE(r.out.find("unknown image format \".tga\""), std::string::npos) << r.out;
     r = compare("a.exr b.exr --json " + dir.file("none/r.json"), true);
     EXPECT_EQ(r.code, 4);

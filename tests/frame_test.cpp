@@ -413,10 +413,22 @@ TEST(FrameIo, UnknownExtensionIsRejected) {
     FrameTempDir dir;
     const Frame f(2, 2);
     const std::string path = dir.file("out.xyz");
-    expectBadInput([&] { writeFrame(f, path); }, "",
-                   "cannot write " + path + ": unknown image format \".xyz\" (use .exr or .png)");
-    expectBadInput([&] { writeFrame(f, dir.file("noext")); },
-                   "cannot write " + dir.file("noext") + ": ");
+    // A usage error (64): the format asked for does not exist.
+    for (const std::string& p : {path, dir.file("noext")}) {
+        try {
+            writeFrame(f, p);
+            ADD_FAILURE() << p << ": no Error thrown";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.code(), ExitCode::Usage) << p;
+            EXPECT_EQ(e.message().rfind("cannot write " + p + ": ", 0), 0u) << e.message();
+        }
+    }
+    try {
+        writeFrame(f, path);
+    } catch (const Error& e) {
+        EXPECT_EQ(e.message(),
+                  "cannot write " + path + ": unknown image format \".xyz\" (use .exr or .png)");
+    }
     EXPECT_TRUE(dir.entries().empty());
 }
 

@@ -1,0 +1,26 @@
+// Scenes as JSON for scripts: `scenes --json`, `check --json`, and
+// `scene show NAME` (a built-in scene's file, as a template to start from).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "src/scene.h"
+
+namespace shadediff::cli {
+
+// [{"name", "description", "path"}] of every built-in scene, by name.
+nlohmann::ordered_json builtinScenesJson();
+
+// What `check` prints, as one object (schema "shadediff-check/1"): the scene,
+// its image, camera, render settings, lights, materials, objects with their
+// triangle and vertex counts, bounds, fingerprint and loader warnings.
+nlohmann::ordered_json checkJson(const Scene& scene);
+
+// The text of the built-in scene NAME (with or without ".json"). Throws
+// Error(BadInput) "scene show: no built-in scene \"NAME\" (shadediff scenes
+// lists them)".
+std::string builtinSceneText(const std::string& name);
+
+}  // namespace shadediff::cli

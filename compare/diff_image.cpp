@@ -1,0 +1,129 @@
+#include "compare/diff_image.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "compare/compare.h"
+#include "compare/parallel.h"
+#include "src/error.h"
+#include "src/files.h"
+
+namespace shadediff::compare {
+namespace {
+
+std::string extensionOf(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+// The OIIO format name for the path; throws Error(Usage) when OIIO has no
+// writer for it.
+std::string formatFor(const std::string& path) {
+    const std::string ext = extensionOf(path);
+    if (ext.size() < 2)
+        throw Error(ExitCode::Usage, "cannot write " + path + ": no file extension (use .exr)");
+    std::unique_ptr<OIIO::ImageOutput> probe = OIIO::ImageOutput::create(ext.substr(1));
+    if (!probe) {
+        OIIO::geterror();  // clear OIIO's per-thread error
+        throw Error(ExitCode::Usage, "cannot write " + path + ": unknown image format \"" +
+                                         std::filesystem::path(path).extension().string() +
+                                         "\" (use .exr)");
+    }
+    return ext.substr(1);
+}
+
+}  // namespace
+
+void checkDifferenceImagePath(const std::string& path) {
+    formatFor(path);
+    resolveOutput(path, OutputKind::Binary);
+}
+
+void writeDifferenceImage(const Frame& ref, const Frame& test,
+                          const DifferenceImageOptions& options, const std::string& path) {
+    const std::string format = formatFor(path);
+    if (ref.width != test.width || ref.height != test.height)
+        throw Error(ExitCode::SizeMismatch,
+                    "compare: image sizes differ: reference " + std::to_string(ref.width) + "x" +
+                        std::to_string(ref.height) + ", test " + std::to_string(test.width) + "x" +
+                        std::to_string(test.height));
+    if (ref.width <= 0 || ref.height <= 0)
+        throw Error(ExitCode::BadInput, "cannot write " + path + ": empty image");
+    if (options.channels != 3 && options.channels != 4)
+        throw Error(ExitCode::Usage, "compare: difference image channels must be 3 or 4");
+    const std::size_t n = ref.pixelCount();
+    const bool masked = !options.mask.empty();
+    if (masked && options.mask.size() != n)
+        throw Error(ExitCode::SizeMismatch, "compare: the mask does not have the images' size");
+
+    const int colour = options.channels;
+    const int nch = colour + (options.luminance ? 1 : 0);
+    std::vector<float> pixels(n * nch);
+    const bool absolute = options.absolute;
+    const float scale = options.scale;
+    const int chunks = detail::chunkCount(ref.height);
+    detail::forEachChunk(chunks, detail::workerCount(0, chunks), [&](int chunk, int) {
+        const std::size_t begin = std::size_t(chunk) * detail::kChunkRows * ref.width;
+        const std::size_t end =
+            std::size_t(std::min(ref.height, (chunk + 1) * detail::kChunkRows)) * ref.width;
+        for (std::size_t i = begin; i < end; ++i) {
+            float* out = &pixels[i * nch];
+            if (masked && !options.mask[i]) {
+                std::fill(out, out + nch, 0.0f);
+                continue;
+            }
+            const glm::vec4 a = ref.rgba[i], b = test.rgba[i];
+            for (int c = 0; c < colour; ++c)
+                out[c] = scale * (absolute ? std::abs(b[c] - a[c]) : a[c] - b[c]);
+            if (options.luminance) {
+                const float dy = luminance(a) - luminance(b);
+                out[colour] = scale * (absolute ? std::abs(dy) : dy);
+            }
+        }
+    });
+
+    OIIO::ImageSpec spec(ref.width, ref.height, nch, OIIO::TypeFloat);
+    spec.channelnames = {"R", "G", "B"};
+    if (colour == 4) spec.channelnames.push_back("A");
+    if (options.luminance) spec.channelnames.push_back("Y");
+    // The difference is no colour: the alpha channel is data like the others.
+    spec.alpha_channel = -1;
+    spec.attribute("oiio:ColorSpace", "linear");
+    spec.attribute("compression", "zip");
+    spec.attribute("Software", softwareName());
+    spec.attribute("ImageDescription",
+                   std::string(absolute ? "|test - ref|" : "ref - test") + " per channel" +
+                       (options.luminance ? ", Y: luminance difference" : "") +
+                       (scale != 1.0f ? ", scaled by " + std::to_string(scale) : ""));
+    std::vector<unsigned char> encoded;
+    std::string reason;
+    {
+        OIIO::Filesystem::IOVecOutput memory(encoded);  // outlives `out`
+        std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(format);
+        if (!out) {
+            reason = OIIO::geterror();
+        } else if (!out->set_ioproxy(&memory)) {
+            reason = "cannot encode in memory";
+        } else if (!out->open("image." + format, spec)) {
+            reason = out->geterror();
+        } else {
+            bool ok = out->write_image(OIIO::TypeFloat, pixels.data());
+            ok = out->close() && ok;
+            const std::string err = out->geterror();
+            if (!ok) reason = err.empty() ? "encoding failed" : err;
+        }
+    }
+    if (!reason.empty()) throw Error(ExitCode::BadInput, "cannot write " + path + ": " + reason);
+    writeOutput(path,
+                std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
+                OutputKind::Binary);
+}
+
+}  // namespace shadediff::compare
