@@ -33,6 +33,7 @@ add_subdirectory(compare)
 add_subdirectory(pipeline)
 add_subdirectory(report)
 add_subdirectory(cli)
+include(cmake/install.cmake)
 
 if(SHADEDIFF_BUILD_BENCH)
     add_subdirectory(bench)

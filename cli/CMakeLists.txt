@@ -3,7 +3,6 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(shadediff ${cli_sources})
 shadediff_export_folder(shadediff cli)
-target_include_directories(shadediff SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(shadediff PRIVATE shadediff::core shadediff::raytrace shadediff::raster
+target_link_libraries(shadediff PRIVATE CLI11::CLI11 shadediff::core shadediff::raytrace shadediff::raster
                       shadediff::compare shadediff::pipeline shadediff::report
                       shadediff::warnings nlohmann_json::nlohmann_json)

@@ -12,6 +12,7 @@
 #include "cli/common.h"
 #include "cli/idiff_flags.h"
 #include "src/error.h"
+#include "src/frame.h"
 
 int main(int argc, char** argv) {
     using namespace shadediff;
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
         "Phong / Blinn-Phong model, and show where and why they differ."};
     app.name("shadediff");  // argv[0] is not handed to parse below
     app.require_subcommand(1);
-    app.set_version_flag("--version", "shadediff 0.1.0");
+    app.set_version_flag("--version", softwareName());  // the CMake project version
     cli::registerCommands(app);
     cli::setCommandLine(argc, argv);
     try {

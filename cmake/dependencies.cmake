@@ -6,7 +6,11 @@ find_package(tinyobjloader REQUIRED)
 find_package(OpenImageIO REQUIRED)
 # PLY, STL and glTF models (src/model_loader.cpp); Debian's libassimp-dev.
 find_package(assimp REQUIRED)
-find_package(CLI11 QUIET)  # header-only; Debian ships no config for 2.1
+# CLI11 through the CMake package Debian ships (/usr/share/cmake/CLI11):
+# CLI11::CLI11. valijson's (/usr/share/cmake/valijson) is not used: its target
+# defines VALIJSON_USE_EXCEPTIONS=1, which changes how the scene validator
+# reports errors; the header path below keeps valijson's default.
+find_package(CLI11 CONFIG REQUIRED)
 
 # OIIO 2.4's exported target lists /usr/include/opencv4, which Debian does not
 # ship unless OpenCV is installed: point it at /usr/include only.
@@ -20,11 +24,13 @@ endforeach()
 
 # Header-only libraries without (usable) CMake configs.
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
-find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 find_path(KAINJOW_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
 
 # librsvg renders the plots' SVG to PNG (src/plot.cpp).
 find_package(PkgConfig REQUIRED)
+# The rasterizer's headless GL (raster/): Mesa's OSMesa and libglvnd's EGL.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 # pangocairo and fontconfig: only to release their caches at exit under
 # AddressSanitizer (src/plot.cpp).
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo pangocairo fontconfig)

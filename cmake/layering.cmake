@@ -21,6 +21,8 @@ function(shadediff_export_folder target folder)
     if(type STREQUAL "EXECUTABLE")
         target_include_directories(${target} PRIVATE ${root})
     else()
-        target_include_directories(${target} PUBLIC ${root})
+        # Installed, the headers are include/shadediff/<folder>/ (cmake/install.cmake).
+        target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}>
+                                                    $<INSTALL_INTERFACE:include/shadediff>)
     endif()
 endfunction()

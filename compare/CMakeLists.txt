@@ -7,5 +7,5 @@ add_library(shadediff::compare ALIAS shadediff_compare)
 shadediff_export_folder(shadediff_compare compare)
 target_link_libraries(shadediff_compare
     PUBLIC shadediff::core nlohmann_json::nlohmann_json
-    PRIVATE shadediff::warnings OpenImageIO::OpenImageIO
+    PRIVATE $<BUILD_INTERFACE:shadediff::warnings> OpenImageIO::OpenImageIO
             Threads::Threads)

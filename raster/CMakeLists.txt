@@ -16,17 +16,12 @@ add_library(shadediff_glad STATIC ${glad_dir}/src/gl.c)
 target_include_directories(shadediff_glad SYSTEM PUBLIC ${glad_dir}/include)
 set_target_properties(shadediff_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-find_library(OSMESA_LIBRARY OSMesa REQUIRED)
-find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
-find_library(EGL_LIBRARY EGL REQUIRED)
-find_path(EGL_INCLUDE_DIR EGL/egl.h REQUIRED)
-
 add_library(shadediff_raster STATIC
     gl_context.cpp osmesa_context.cpp egl_context.cpp gl_check.cpp program.cpp rasterizer.cpp
     model_eval.cpp)
 add_library(shadediff::raster ALIAS shadediff_raster)
 shadediff_export_folder(shadediff_raster raster)
-target_include_directories(shadediff_raster SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR} ${EGL_INCLUDE_DIR})
 target_link_libraries(shadediff_raster
     PUBLIC shadediff::core
-    PRIVATE shadediff::warnings shadediff_glad ${OSMESA_LIBRARY} ${EGL_LIBRARY} ${CMAKE_DL_LIBS})
+    PRIVATE shadediff::warnings shadediff_glad PkgConfig::OSMESA PkgConfig::EGL
+            ${CMAKE_DL_LIBS})

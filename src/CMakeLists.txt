@@ -29,7 +29,7 @@ shadediff_export_folder(shadediff_core src)
 target_include_directories(shadediff_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
 target_link_libraries(shadediff_core
     PUBLIC glm::glm
-    PRIVATE shadediff::warnings nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
+    PRIVATE $<BUILD_INTERFACE:shadediff::warnings> nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
             assimp::assimp OpenImageIO::OpenImageIO PkgConfig::MURMURHASH)
 # "shadediff VERSION" (src/version.h): the EXR Software attribute.
 target_compile_definitions(shadediff_core PRIVATE SHADEDIFF_VERSION="${PROJECT_VERSION}")

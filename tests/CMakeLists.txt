@@ -63,3 +63,14 @@ endforeach()
 add_test(NAME layering.sources
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
+
+# Packaging (cmake/install.cmake): install into the build tree, then a
+# separate project finds and links shadediff::compare (tests/package).
+add_test(NAME package_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
+set_tests_properties(package_consumer PROPERTIES TIMEOUT 300)
+add_test(NAME bash_completion
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/completion_test.sh
+                 $<TARGET_FILE:shadediff> ${PROJECT_SOURCE_DIR}/cli/completion.bash)

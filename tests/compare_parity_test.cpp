@@ -156,12 +156,16 @@ TEST(ComparePeer, IdiffSpellingsHaveIdiffsMeanings) {
     EXPECT_EQ(compare(p + " -warn 0.01 -fail 0.05 -failpercent 2 -hardfail 0.2").code, 2);
     EXPECT_EQ(compare(p + " -warn 0.01 -warnpercent 2 -fail 0.5").code, 0);
     EXPECT_EQ(compare(p + " -warn 0.01 -warnpercent 2 -hardwarn 0.2 -fail 0.5").code, 1);
-    // The same exit codes as idiff's own on those flags.
-    if (fs::exists(kIdiff))
-        for (const char* flags : {" -warn 0.01 -fail 0.5", " -warn 0.01 -fail 0.05 -failpercent 2",
-                                  " -warn 0.01 -warnpercent 2 -hardwarn 0.2 -fail 0.5"})
-            EXPECT_EQ(compare(p + flags).code, shell(std::string(kIdiff) + " " + p + flags).code)
-                << flags;
+    // The same exit codes as idiff's own where some pixel is over -fail.
+    // (Where none is, idiff 2.4.7 passes: its -allowfailures check, default
+    // 0, comes first, so its warnings are unreachable; docs/compare.md.)
+    ASSERT_TRUE(fs::exists(kIdiff)) << kIdiff << " is missing: scripts/setup installs it";
+    for (const char* flags :
+         {" -warn 0.01 -fail 0.05", " -warn 0.01 -fail 0.05 -failpercent 2",
+          " -warn 0.01 -fail 0.05 -failpercent 2 -hardfail 0.2", " -warn 0.3 -fail 0.3"}) {
+        EXPECT_EQ(compare(p + flags).code, shell(std::string(kIdiff) + " " + p + flags).code)
+            << flags;
+    }
     // -od: no difference image when the files are equal.
     EXPECT_EQ(compare(dir.file("ref.exr") + " " + dir.file("ref.exr") + " -o " +
                       dir.file("same.exr") + " -od")
@@ -199,12 +203,12 @@ TEST(ComparePeer, ChannelsSelectWhatIsCompared) {
     writePair(dir);
     const std::string p = pair(dir) + " --json " + dir.file("r.json");
     // R, G, B: only the G difference; the alpha one is not looked at.
-    EXPECT_EQ(compare(p + " --channels RGB --fail 0.2").code, 0);
+    EXPECT_EQ(compare(p + " --channels RGB --warn 0.2 --fail 0.2").code, 0);
     nlohmann::json j = readJson(dir.file("r.json"));
     EXPECT_EQ(j["channels"], nlohmann::json({"R", "G", "B"}));
     EXPECT_NEAR(double(j["error"]["max"]["value"]), 0.1, 1e-6);
     // A alone: the mean is over one channel.
-    EXPECT_EQ(compare(p + " --channels A --fail 0.2").code, 2);
+    EXPECT_EQ(compare(p + " --channels A --warn 0.2 --fail 0.2").code, 2);
     j = readJson(dir.file("r.json"));
     EXPECT_EQ(j["channels"], nlohmann::json({"A"}));
     EXPECT_NEAR(double(j["error"]["mean"]), 0.25 / 128, 1e-9);
@@ -267,27 +271,28 @@ TEST(ComparePeer, QuietPrintsNothing) {
 long long idiffPerceptualFailures(const std::string& a, const std::string& b) {
     const Process p = shell(std::string(kIdiff) + " -v -p " + a + " " + b);
     std::smatch m;
-    if (!std::regex_search(p.out, m, std::regex(R"((\d+) pixels \([^)]*\) failed the perceptual)")))
+    if (!std::regex_search(p.out, m,
+                           std::regex(R"((\d+) pixels \([^)]*\) failed the perceptual)"))) {
+        ADD_FAILURE() << "idiff -p printed no perceptual count:\n" << p.out;
         return -1;
+    }
     return std::stoll(m[1]);
 }
 
 TEST(ComparePeer, PerceptualAgreesWithIdiffP) {
     ASSERT_TRUE(fs::exists(kIdiff)) << kIdiff << " is missing: scripts/setup installs it";
     TempDir dir;
-    // A smooth gradient; the test has a visible bright square and invisible
-    // noise elsewhere.
+    // A smooth gradient; the test has a visible grey square. (The square
+    // drawn as +0.3 over the gradient instead passes OIIO's metric, in idiff
+    // as in shadediff: a count of 0 cannot show agreement.)
     const int w = 96, h = 64;
     Frame ref(w, h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
             ref.at(x, y) = glm::vec4(0.2f + 0.5f * x / w, 0.3f, 0.6f - 0.4f * y / h, 1.0f);
     Frame test = ref;
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-    for (glm::vec4& v : test.rgba) v += glm::vec4(1e-4f * u(rng), 1e-4f * u(rng), 0, 0);
     for (int y = 20; y < 36; ++y)
-        for (int x = 40; x < 60; ++x) test.at(x, y) += glm::vec4(0.3f, 0.3f, 0.3f, 0.0f);
+        for (int x = 40; x < 60; ++x) test.at(x, y) = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
     writeFrame(ref, dir.file("ref.exr"));
     writeFrame(test, dir.file("test.exr"));
     const long long theirs = idiffPerceptualFailures(dir.file("ref.exr"), dir.file("test.exr"));

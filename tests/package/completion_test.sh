@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# ctest bash_completion: cli/completion.bash completes subcommands and a
+# subcommand's flags from the binary's --help. Usage: completion_test.sh SHADEDIFF COMPLETION
+set -euo pipefail
+binary=$1
+completion=$2
+if [ ! -f /usr/share/bash-completion/bash_completion ]; then
+    echo "bash-completion is not installed (scripts/setup installs it)" >&2
+    exit 1
+fi
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+ln -s "$binary" "$dir/shadediff"
+export PATH="$dir:$PATH"
+# shellcheck disable=SC1091
+source /usr/share/bash-completion/bash_completion
+# shellcheck disable=SC1090
+source "$completion"
+complete_words() {  # the words as typed, the last one being completed
+    COMP_WORDS=("$@")
+    COMP_CWORD=$(($# - 1))
+    COMP_LINE="$*"
+    COMP_POINT=${#COMP_LINE}
+    COMPREPLY=()
+    _shadediff
+    printf '%s\n' "${COMPREPLY[@]}"
+}
+expect() {  # WORD must be among the completions of the rest
+    local want=$1
+    shift
+    if ! complete_words "$@" | grep -qx -- "$want"; then
+        echo "completing '$*': no '$want' in: $(complete_words "$@" | tr '\n' ' ')" >&2
+        exit 1
+    fi
+}
+expect compare shadediff com
+expect scenes shadediff sce
+expect --heatmap shadediff compare a.exr --hea
+expect --perceptual shadediff compare --perc
+expect --renderer shadediff render --rend
+expect sphere-point shadediff render sphere-p
+if complete_words shadediff compare --hea | grep -qx -- --renderer; then
+    echo "compare offers render's --renderer" >&2
+    exit 1
+fi
+echo "bash completion: subcommands, flags and scene names complete"
