@@ -92,7 +92,7 @@ std::vector<Command> registerRenderCommands(CLI::App& app) {
     pipeline::RenderJob& j = a->job;
     CLI::App* cmd =
         app.add_subcommand("render", "Render a scene into an image (EXR with AOVs, or PNG)");
-    cmd->add_option("SCENE", a->scene, "Scene file or built-in scene name")->required();
+    cmd->add_option("SCENE", a->scene, kSceneArgumentHelp)->required();
     cmd->add_option("-o,--output", a->output,
                     "Output image by extension: .exr (float, AOVs, metadata), .png/.bmp (8-bit "
                     "sRGB RGBA), .jpg/.jpeg (8-bit sRGB RGB), .tif/.tiff (float RGBA), .hdr "

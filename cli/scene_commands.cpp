@@ -153,7 +153,7 @@ std::vector<Command> registerSceneCommands(CLI::App& app) {
                                          "Validate a scene; print its objects, "
                                          "triangles, lights and materials");
     auto scene = std::make_shared<std::string>();
-    check->add_option("SCENE", *scene, "Scene file, model file or built-in scene name")->required();
+    check->add_option("SCENE", *scene, kSceneArgumentHelp)->required();
     auto checkAsJson = std::make_shared<bool>(false);
     check->add_flag("--json", *checkAsJson,
                     "As JSON (schema shadediff-check/1); loader warnings still go to stderr");
