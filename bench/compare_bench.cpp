@@ -217,15 +217,29 @@ int main(int argc, char** argv) {
     const fs::path dir(dirTemplate);
     const std::string a = (dir / "reference.exr").string(), b = (dir / "test.exr").string();
     const std::string na = (dir / "noise-a.exr").string(), nb = (dir / "noise-b.exr").string();
-    try {
-        shadediff::writeFrame(makeFrame(true), a);
-        shadediff::writeFrame(makeFrame(false), b);
-        shadediff::writeFrame(makeNoise(1), na);
-        shadediff::writeFrame(makeNoise(2), nb);
-    } catch (const shadediff::Error& e) {
-        std::fprintf(stderr, "compare_bench: %s\n", e.what());
+    // The files are made in a child process: posix_spawn's child shares
+    // this process's memory until exec, and Linux records that memory's
+    // high-water mark into the child's ru_maxrss at exec, so a bench that had
+    // held the frames would report its own peak as each command's.
+    const pid_t maker = fork();
+    if (maker == 0) {
+        try {
+            shadediff::writeFrame(makeFrame(true), a);
+            shadediff::writeFrame(makeFrame(false), b);
+            shadediff::writeFrame(makeNoise(1), na);
+            shadediff::writeFrame(makeNoise(2), nb);
+        } catch (const shadediff::Error& e) {
+            std::fprintf(stderr, "compare_bench: %s\n", e.what());
+            _exit(int(e.code()));
+        }
+        _exit(0);
+    }
+    int made = -1;
+    if (maker < 0 || waitpid(maker, &made, 0) != maker || !WIFEXITED(made) ||
+        WEXITSTATUS(made) != 0) {
+        std::fprintf(stderr, "compare_bench: could not write the input files\n");
         fs::remove_all(dir);
-        return int(e.code());
+        return 4;
     }
     const PairResult render = measure(dir, a, b, rounds);
     const PairResult noise = measure(dir, na, nb, rounds);

@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +17,7 @@
 
 #include "src/frame.h"
 #include "tests/shell.h"
+#include "tests/temp_dir.h"
 
 namespace shadediff {
 namespace {
@@ -32,20 +32,9 @@ Process compare(const std::string& args) {
     return shell(std::string(SHADEDIFF_CLI) + " compare " + args);
 }
 
-class TempDir {
-public:
-    TempDir() {
-        static std::atomic<int> counter{0};
-        path_ = fs::temp_directory_path() / ("shadediff-parity-" + std::to_string(::getpid()) +
-                                             "-" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() { fs::remove_all(path_); }
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-    fs::path path_;
+// A fresh folder under the system's temp folder, removed with its contents.
+struct TempDir : testing::TempDir {
+    TempDir() : testing::TempDir("parity") {}
 };
 
 nlohmann::json readJson(const std::string& path) {
