@@ -28,8 +28,10 @@ complete_words() {  # the words as typed, the last one being completed
 expect() {  # WORD must be among the completions of the rest
     local want=$1
     shift
-    if ! complete_words "$@" | grep -qx -- "$want"; then
-        echo "completing '$*': no '$want' in: $(complete_words "$@" | tr '\n' ' ')" >&2
+    local got
+    got=$(complete_words "$@")  # not piped into grep -q: its early exit is a SIGPIPE
+    if ! grep -qx -- "$want" <<<"$got"; then
+        echo "completing '$*': no '$want' in: $(tr '\n' ' ' <<<"$got")" >&2
         exit 1
     fi
 }
@@ -39,7 +41,7 @@ expect --heatmap shadediff compare a.exr --hea
 expect --perceptual shadediff compare --perc
 expect --renderer shadediff render --rend
 expect sphere-point shadediff render sphere-p
-if complete_words shadediff compare --hea | grep -qx -- --renderer; then
+if grep -qx -- --renderer <<<"$(complete_words shadediff compare --hea)"; then
     echo "compare offers render's --renderer" >&2
     exit 1
 fi
