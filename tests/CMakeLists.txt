@@ -12,7 +12,8 @@ target_include_directories(shadediff_tests SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR
 target_compile_definitions(shadediff_tests PRIVATE
     SHADEDIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models"
-    SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
+    SHADEDIFF_CLI="$<TARGET_FILE:shadediff>"
+    $<$<BOOL:${SHADEDIFF_SANITIZE}>:SHADEDIFF_SANITIZED=1>)
 add_dependencies(shadediff_tests shadediff)
 # A test that calls GTEST_SKIP (no GL context on the machine) is reported by
 # ctest as skipped, never as passed.
@@ -85,12 +86,17 @@ if(SHADEDIFF_SANITIZE)
                          PROPERTIES ENVIRONMENT "${SHADEDIFF_SANITIZER_ENVIRONMENT}")
 endif()
 # Packaging (cmake/install.cmake): install into the build tree, then a
-# separate project finds and links shadediff::compare (tests/package).
-add_test(NAME package_consumer
-         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
-                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
-set_tests_properties(package_consumer PROPERTIES TIMEOUT 300)
+# separate project finds and links shadediff::compare (tests/package). Not in
+# a sanitizer build: its installed libraries carry ASan + UBSan calls that a
+# consumer built without the same flags cannot link; the plain build tests
+# the package.
+if(NOT SHADEDIFF_SANITIZE)
+    add_test(NAME package_consumer
+             COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
+    set_tests_properties(package_consumer PROPERTIES TIMEOUT 300)
+endif()
 add_test(NAME bash_completion
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/completion_test.sh
                  $<TARGET_FILE:shadediff> ${PROJECT_SOURCE_DIR}/cli/completion.bash)

@@ -216,9 +216,16 @@ TEST_P(MsaaMatchesItsTwin, InteriorToFloatNoiseEdgesWithinOneSnap) {
     EXPECT_LE(double(unexplained), kUnexplained * double(ref.pixelCount()));
 }
 
+// A sanitizer build checks MSAA 4 only: llvmpipe draws MSAA 2 with 4 samples,
+// so the second would repeat the first's work at ASan's cost (CI's time).
+#ifdef SHADEDIFF_SANITIZED
+#define SHADEDIFF_MSAA_COUNTS 4
+#else
+#define SHADEDIFF_MSAA_COUNTS 2, 4
+#endif
 INSTANTIATE_TEST_SUITE_P(BuiltinScenes, MsaaMatchesItsTwin,
                          testing::Combine(testing::Values("teapot", "cornell-box", "sphere-point"),
-                                          testing::Values(2, 4)),
+                                          testing::Values(SHADEDIFF_MSAA_COUNTS)),
                          [](const testing::TestParamInfo<std::tuple<std::string, int>>& info) {
                              std::string n = std::get<0>(info.param) + "_msaa" +
                                              std::to_string(std::get<1>(info.param));
