@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "compare/compare.h"
+#include "compare/encode.h"
 #include "compare/parallel.h"
 #include "src/error.h"
 #include "src/files.h"
@@ -102,28 +103,7 @@ void writeDifferenceImage(const Frame& ref, const Frame& test,
                    std::string(absolute ? "|test - ref|" : "ref - test") + " per channel" +
                        (options.luminance ? ", Y: luminance difference" : "") +
                        (scale != 1.0f ? ", scaled by " + std::to_string(scale) : ""));
-    std::vector<unsigned char> encoded;
-    std::string reason;
-    {
-        OIIO::Filesystem::IOVecOutput memory(encoded);  // outlives `out`
-        std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(format);
-        if (!out) {
-            reason = OIIO::geterror();
-        } else if (!out->set_ioproxy(&memory)) {
-            reason = "cannot encode in memory";
-        } else if (!out->open("image." + format, spec)) {
-            reason = out->geterror();
-        } else {
-            bool ok = out->write_image(OIIO::TypeFloat, pixels.data());
-            ok = out->close() && ok;
-            const std::string err = out->geterror();
-            if (!ok) reason = err.empty() ? "encoding failed" : err;
-        }
-    }
-    if (!reason.empty()) throw Error(ExitCode::BadInput, "cannot write " + path + ": " + reason);
-    writeOutput(path,
-                std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
-                OutputKind::Binary);
+    encodeAndWrite(path, format, "." + format, spec, pixels.data());
 }
 
 }  // namespace shadediff::compare

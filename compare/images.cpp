@@ -9,6 +9,8 @@
 // comparison spends most of its time on).
 #include "compare/images.h"
 
+#include "compare/encode.h"
+
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -533,6 +535,32 @@ RgbImage renderAttributionMap(const Frame& ref, const Frame& test, const Compare
     return canvas;
 }
 
+void encodeAndWrite(const std::string& path, const std::string& oiioFormat,
+                    const std::string& extension, const OIIO::ImageSpec& spec, const void* pixels) {
+    std::vector<unsigned char> encoded;
+    std::string reason;
+    {
+        OIIO::Filesystem::IOVecOutput memory(encoded);  // outlives `out`
+        std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(oiioFormat);
+        if (!out) {
+            reason = OIIO::geterror();
+        } else if (!out->set_ioproxy(&memory)) {
+            reason = "cannot encode in memory";
+        } else if (!out->open("image" + extension, spec)) {
+            reason = out->geterror();
+        } else {
+            bool ok = out->write_image(spec.format, pixels);
+            ok = out->close() && ok;
+            const std::string err = out->geterror();
+            if (!ok) reason = err.empty() ? "encoding failed" : err;
+        }
+    }
+    if (!reason.empty()) throw Error(ExitCode::BadInput, "cannot write " + path + ": " + reason);
+    writeOutput(path,
+                std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
+                OutputKind::Binary);
+}
+
 void checkImagePath(const std::string& path) {
     imageFormat(path);
     resolveOutput(path, OutputKind::Binary);
@@ -555,28 +583,7 @@ void writeImage(const RgbImage& image, const std::string& path) {
     // compress at any level, and level 1 deflates it several times faster;
     // smooth maps grow by a few percent (figures in bench/compare_bench.cpp).
     spec.attribute("png:compressionLevel", kPngCompressionLevel);
-    std::vector<unsigned char> encoded;
-    std::string reason;
-    {
-        OIIO::Filesystem::IOVecOutput memory(encoded);  // outlives `out`
-        std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(format.oiioFormat);
-        if (!out) {
-            reason = OIIO::geterror();
-        } else if (!out->set_ioproxy(&memory)) {
-            reason = "cannot encode in memory";
-        } else if (!out->open(std::string("image") + format.extension, spec)) {
-            reason = out->geterror();
-        } else {
-            bool ok = out->write_image(OIIO::TypeUInt8, image.pixels.data());
-            ok = out->close() && ok;
-            const std::string err = out->geterror();
-            if (!ok) reason = err.empty() ? "encoding failed" : err;
-        }
-    }
-    if (!reason.empty()) throw Error(ExitCode::BadInput, "cannot write " + path + ": " + reason);
-    writeOutput(path,
-                std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
-                OutputKind::Binary);
+    encodeAndWrite(path, format.oiioFormat, format.extension, spec, image.pixels.data());
 }
 
 }  // namespace shadediff::compare
