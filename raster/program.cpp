@@ -229,7 +229,7 @@ std::string offendingLine(const std::string& log, const std::string& source) {
 
 }  // namespace
 
-unsigned compileShader(unsigned stage, const std::string& body, const char* name) {
+unsigned tryCompileShader(unsigned stage, const std::string& body, std::string& log) {
     const std::string source = "#version 450 core\n" + body;
     GLuint shader = glCreateShader(stage);
     const char* text = source.c_str();
@@ -237,17 +237,23 @@ unsigned compileShader(unsigned stage, const std::string& body, const char* name
     glCompileShader(shader);
     GLint ok = GL_FALSE;
     glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        GLint length = 0;
-        glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
-        std::string log(std::size_t(std::max(length, 1)), '\0');
-        glGetShaderInfoLog(shader, length, nullptr, log.data());
-        glDeleteShader(shader);
-        while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
+    if (ok) return shader;
+    GLint length = 0;
+    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+    log.assign(std::size_t(std::max(length, 1)), '\0');
+    glGetShaderInfoLog(shader, length, nullptr, log.data());
+    glDeleteShader(shader);
+    while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
+    return 0;
+}
+
+unsigned compileShader(unsigned stage, const std::string& body, const char* name) {
+    std::string log;
+    const unsigned shader = tryCompileShader(stage, body, log);
+    if (!shader)
         throw Error(ExitCode::RenderFailure, std::string("raster: ") + name +
                                                  " shader failed to compile:\n" + log +
-                                                 offendingLine(log, source));
-    }
+                                                 offendingLine(log, "#version 450 core\n" + body));
     return shader;
 }
 

@@ -51,6 +51,9 @@ LinkedProgram buildProgram(const ProgramSource& source, const std::string& cache
 // Compiles one stage ("#version 450 core" is prepended to `body`). Throws
 // Error(RenderFailure) with the info log and the offending generated line;
 // `name` ("vertex", "compute", ...) names the stage in the message.
+// Compiles `body` after "#version 450 core": the shader, or 0 with the
+// compiler's log in `log` (the failed shader deleted).
+unsigned tryCompileShader(unsigned stage, const std::string& body, std::string& log);
 unsigned compileShader(unsigned stage, const std::string& body, const char* name);
 
 // The program cache folder for Options::programCache (see rasterizer.h).

@@ -1,5 +1,7 @@
 #include "raster/user_program.h"
 
+#include "raster/program.h"
+
 #include <glad/gl.h>
 
 #include <algorithm>
@@ -160,16 +162,8 @@ std::string infoLog(GLuint object, bool program) {
 
 GLuint compileUserStage(GLenum stage, const std::string& body, const char* name,
                         const UserProgram& user) {
-    const std::string source = "#version 450 core\n" + body;
-    GLuint shader = glCreateShader(stage);
-    const char* text = source.c_str();
-    glShaderSource(shader, 1, &text, nullptr);
-    glCompileShader(shader);
-    GLint ok = GL_FALSE;
-    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (ok) return shader;
-    const std::string log = infoLog(shader, false);
-    glDeleteShader(shader);
+    std::string log;
+    if (const GLuint shader = tryCompileShader(stage, body, log)) return shader;
     const LogLocation where = firstError(log);
     const std::string& file = stage == GL_VERTEX_SHADER ? user.vertexFile : user.fragmentFile;
     // One line, like a compiler's first error (the CLI's last line is its
