@@ -25,6 +25,7 @@
 #include <memory>
 
 #include "compare/parallel.h"
+#include "compare/png.h"
 #include "src/error.h"
 #include "src/files.h"
 #include "src/memory.h"
@@ -571,18 +572,24 @@ void writeImage(const RgbImage& image, const std::string& path) {
     if (image.width <= 0 || image.height <= 0 ||
         image.pixels.size() != std::size_t(image.width) * image.height * 3)
         throw Error(ExitCode::BadInput, "cannot write " + path + ": invalid image");
+    if (format.oiioFormat == std::string("png")) {
+        // Deflated on every core (compare/png.h): no row filter, as heatmaps
+        // and maps are large flat or smooth areas where filtering gains
+        // nothing; zlib level 1: a heatmap of noise does not compress at any
+        // level, and level 1 deflates it several times faster than libpng's
+        // default 6, while smooth maps grow by a few percent. run writes ~26
+        // of these (README Performance).
+        PngOptions png;
+        png.level = kPngCompressionLevel;
+        const std::vector<unsigned char> encoded =
+            encodePng(image.pixels.data(), image.width, image.height, 3, png);
+        writeOutput(path,
+                    std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
+                    OutputKind::Binary);
+        return;
+    }
     ImageSpec spec(image.width, image.height, 3, OIIO::TypeUInt8);
     spec.attribute("oiio:ColorSpace", "sRGB");
-    // No PNG row filter (PNG_FILTER_NONE): heatmaps and maps are large flat
-    // or smooth areas, where filtering gains nothing. On a 4096x4096 heatmap
-    // that encodes 2.4 times faster than libpng's adaptive filters, and the
-    // file is no larger (1.0 MB either way, zlib level 6). zlib level 1:
-    // run writes ~26 of these (README Performance).
-    spec.attribute("png:filter", 0x08);
-    // zlib level 1 (libpng's default is 6): a heatmap of noise does not
-    // compress at any level, and level 1 deflates it several times faster;
-    // smooth maps grow by a few percent (figures in bench/compare_bench.cpp).
-    spec.attribute("png:compressionLevel", kPngCompressionLevel);
     encodeAndWrite(path, format.oiioFormat, format.extension, spec, image.pixels.data());
 }
 
