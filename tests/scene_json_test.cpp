@@ -94,6 +94,18 @@ TEST(SceneJson, RenderWarnsAboutAFlagItsRendererIgnores) {
     r = cli("render sphere-point --size 16x16 -o " + out + " --spp 4", true);
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;  // raytrace uses --spp
+    r = cli("render sphere-point --size 16x16 -o " + out + " --renderer raster --spp 4", true);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("warning: --spp does nothing for --renderer raster"), std::string::npos)
+        << r.out;
+    r = cli("render sphere-point --size 16x16 -o " + out + " --renderer raster --msaa 4", true);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;  // raster uses --msaa
+    r = cli("render sphere-point --size 16x16 -o " + out + " --gl-backend egl", true);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("warning: --gl-backend does nothing for --renderer raytrace"),
+              std::string::npos)
+        << r.out;
     fs::remove_all(dir);
 }
 
