@@ -1,8 +1,10 @@
 // Rasterizer cost on the Stanford bunny (69k triangles), 1024x1024, phong
-// shading, one point light: setup (cold and with a warm program cache),
-// per-frame draw and readback, against a bare reference loop measured in the
-// same run — the same mesh, one hand-written minimal Blinn-Phong program,
-// draw + glFinish + float readback of the colour, nothing else.
+// shading, one point light: setup (cold: the first Rasterizer of the process
+// with an empty program cache; warm: a second one on the same thread), and
+// per-frame draw + readback with every AOV and with colour only, against a
+// bare reference loop measured in the same run, in turns with them — the same
+// mesh, one hand-written minimal Blinn-Phong program, draw + glFinish + float
+// readback of the colour, nothing else.
 //
 // Usage: raster_bench [MODELS_DIR]. Prints a table, then one JSON object.
 #include <glad/gl.h>
@@ -12,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -53,69 +56,77 @@ GLuint compile(GLenum type, const char* src) {
     return s;
 }
 
-struct BareResult {
-    double setup, frame;
-};
+// The bare loop: nothing but what any GL program would do, on a context of
+// its own (made current before each frame).
+struct BareLoop {
+    std::unique_ptr<shadediff::raster::GlContext> context;
+    GLuint program = 0, vao = 0, fbo = 0;
+    GLsizei indexCount = 0;
+    double setupSeconds = 0;
+    std::vector<float> pixels;
 
-// The bare loop: nothing but what any GL program would do.
-BareResult bareLoop(const shadediff::Scene& scene) {
-    const Clock::time_point start = Clock::now();
-    auto context = shadediff::raster::createContext(shadediff::raster::Backend::OSMesa);
-    const shadediff::Mesh& mesh = scene.objects[0].mesh;
-    GLuint program = glCreateProgram();
-    glAttachShader(program, compile(GL_VERTEX_SHADER, kBareVertex));
-    glAttachShader(program, compile(GL_FRAGMENT_SHADER, kBareFragment));
-    glLinkProgram(program);
-    std::vector<float> vertices;
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-        for (const glm::vec3& v : {mesh.positions[i], mesh.normals[i]})
-            vertices.insert(vertices.end(), {v.x, v.y, v.z});
-    GLuint vbo, ebo, vao, fbo, colour, depth;
-    glCreateBuffers(1, &vbo);
-    glNamedBufferStorage(vbo, GLsizeiptr(vertices.size() * 4), vertices.data(), 0);
-    glCreateBuffers(1, &ebo);
-    glNamedBufferStorage(ebo, GLsizeiptr(mesh.triangles.size() * 12), mesh.triangles.data(), 0);
-    glCreateVertexArrays(1, &vao);
-    glVertexArrayVertexBuffer(vao, 0, vbo, 0, 24);
-    glVertexArrayElementBuffer(vao, ebo);
-    for (GLuint a = 0; a < 2; ++a) {
-        glEnableVertexArrayAttrib(vao, a);
-        glVertexArrayAttribBinding(vao, a, 0);
-        glVertexArrayAttribFormat(vao, a, 3, GL_FLOAT, GL_FALSE, a * 12);
+    explicit BareLoop(const shadediff::Scene& scene) {
+        const Clock::time_point start = Clock::now();
+        context = shadediff::raster::createContext(shadediff::raster::Backend::OSMesa);
+        const shadediff::Mesh& mesh = scene.objects[0].mesh;
+        program = glCreateProgram();
+        glAttachShader(program, compile(GL_VERTEX_SHADER, kBareVertex));
+        glAttachShader(program, compile(GL_FRAGMENT_SHADER, kBareFragment));
+        glLinkProgram(program);
+        std::vector<float> vertices;
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+            for (const glm::vec3& v : {mesh.positions[i], mesh.normals[i]})
+                vertices.insert(vertices.end(), {v.x, v.y, v.z});
+        GLuint vbo, ebo, colour, depth;
+        glCreateBuffers(1, &vbo);
+        glNamedBufferStorage(vbo, GLsizeiptr(vertices.size() * 4), vertices.data(), 0);
+        glCreateBuffers(1, &ebo);
+        glNamedBufferStorage(ebo, GLsizeiptr(mesh.triangles.size() * 12), mesh.triangles.data(),
+                             0);
+        indexCount = GLsizei(mesh.triangles.size() * 3);
+        glCreateVertexArrays(1, &vao);
+        glVertexArrayVertexBuffer(vao, 0, vbo, 0, 24);
+        glVertexArrayElementBuffer(vao, ebo);
+        for (GLuint a = 0; a < 2; ++a) {
+            glEnableVertexArrayAttrib(vao, a);
+            glVertexArrayAttribBinding(vao, a, 0);
+            glVertexArrayAttribFormat(vao, a, 3, GL_FLOAT, GL_FALSE, a * 12);
+        }
+        glCreateTextures(GL_TEXTURE_2D, 1, &colour);
+        glTextureStorage2D(colour, 1, GL_RGBA32F, kSize, kSize);
+        glCreateTextures(GL_TEXTURE_2D, 1, &depth);
+        glTextureStorage2D(depth, 1, GL_DEPTH_COMPONENT32F, kSize, kSize);
+        glCreateFramebuffers(1, &fbo);
+        glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, colour, 0);
+        glNamedFramebufferTexture(fbo, GL_DEPTH_ATTACHMENT, depth, 0);
+        const shadediff::CameraModel cam = shadediff::makeCameraModel(scene.camera, kSize, kSize);
+        glProgramUniformMatrix4fv(program, glGetUniformLocation(program, "clipFromWorld"), 1,
+                                  GL_FALSE, glm::value_ptr(cam.clipFromWorld));
+        glProgramUniform3fv(program, glGetUniformLocation(program, "eye"), 1, &cam.eye.x);
+        glProgramUniform3fv(program, glGetUniformLocation(program, "lightPos"), 1,
+                            &scene.lights[0].position.x);
+        glEnable(GL_DEPTH_TEST);
+        glFinish();
+        setupSeconds = since(start);
+        pixels.resize(std::size_t(kSize) * kSize * 4);
     }
-    glCreateTextures(GL_TEXTURE_2D, 1, &colour);
-    glTextureStorage2D(colour, 1, GL_RGBA32F, kSize, kSize);
-    glCreateTextures(GL_TEXTURE_2D, 1, &depth);
-    glTextureStorage2D(depth, 1, GL_DEPTH_COMPONENT32F, kSize, kSize);
-    glCreateFramebuffers(1, &fbo);
-    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, colour, 0);
-    glNamedFramebufferTexture(fbo, GL_DEPTH_ATTACHMENT, depth, 0);
-    const shadediff::CameraModel cam = shadediff::makeCameraModel(scene.camera, kSize, kSize);
-    glProgramUniformMatrix4fv(program, glGetUniformLocation(program, "clipFromWorld"), 1, GL_FALSE,
-                              glm::value_ptr(cam.clipFromWorld));
-    glProgramUniform3fv(program, glGetUniformLocation(program, "eye"), 1, &cam.eye.x);
-    glProgramUniform3fv(program, glGetUniformLocation(program, "lightPos"), 1,
-                        &scene.lights[0].position.x);
-    glEnable(GL_DEPTH_TEST);
-    glFinish();
-    BareResult r{since(start), 0};
-    std::vector<float> pixels(std::size_t(kSize) * kSize * 4);
-    std::vector<double> frames;
-    for (int i = 0; i < kWarmup + kFrames; ++i) {
+
+    // One frame: clear, draw, glFinish, float readback of the colour (seconds).
+    double frame() {
+        context->makeCurrent();
         const Clock::time_point t = Clock::now();
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
         glViewport(0, 0, kSize, kSize);
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         glUseProgram(program);
         glBindVertexArray(vao);
-        glDrawElements(GL_TRIANGLES, GLsizei(mesh.triangles.size() * 3), GL_UNSIGNED_INT, nullptr);
+        glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
         glFinish();
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
         glReadPixels(0, 0, kSize, kSize, GL_RGBA, GL_FLOAT, pixels.data());
-        if (i >= kWarmup) frames.push_back(since(t));
+        return since(t);
     }
-    r.frame = shadediff::bench::median(frames);
-    return r;
-}
+};
 
 }  // namespace
 
@@ -133,78 +144,77 @@ int main(int argc, char** argv) {
         shadediff::raster::Options options;
         options.render = scene.render;
         options.programCache = cache.string();
-        // Cold: an empty program cache. Warm: a second Rasterizer finds it.
-        double cold = 0, warm = 0, coldContext = 0, warmContext = 0, coldProgram = 0,
-               warmProgram = 0;
-        std::vector<double> draw, readback;
-        std::string renderer;
-        {
-            shadediff::raster::Rasterizer r(scene, options);
-            cold = r.timings().setupSeconds;
-            coldProgram = r.timings().compileSeconds;
-            coldContext = r.timings().contextSeconds;
-            renderer = r.timings().renderer;
-        }
-        {
-            shadediff::raster::Rasterizer r(scene, options);
-            warm = r.timings().setupSeconds;
-            warmProgram = r.timings().compileSeconds;
-            warmContext = r.timings().contextSeconds;
-            if (!r.timings().programFromCache) std::fprintf(stderr, "raster_bench: cache missed\n");
-            shadediff::Frame frame;
-            for (int i = 0; i < kWarmup + kFrames; ++i) {
-                r.draw(frame);
-                if (i < kWarmup) continue;
-                draw.push_back(r.timings().drawSeconds);
-                readback.push_back(r.timings().readbackSeconds);
-            }
-        }
-        // The same renderer drawing colour only (Options::aovs = false).
-        std::vector<double> colourOnly;
-        {
-            shadediff::raster::Options o = options;
-            o.aovs = false;
-            shadediff::raster::Rasterizer r(scene, o);
-            shadediff::Frame frame;
-            for (int i = 0; i < kWarmup + kFrames; ++i) {
-                r.draw(frame);
-                if (i >= kWarmup)
-                    colourOnly.push_back(r.timings().drawSeconds + r.timings().readbackSeconds);
-            }
+        double load[3] = {0, 0, 0};
+        getloadavg(load, 3);
+        // Cold: the first Rasterizer of this process, on a fresh context,
+        // with an empty program cache folder. Warm: a second Rasterizer of the
+        // same scene and size on the same thread once the first is gone (what
+        // run's modes and sweep's configurations do): it takes the program and
+        // framebuffers the first one left with the thread's context.
+        shadediff::raster::Timings cold, warm;
+        { cold = shadediff::raster::Rasterizer(scene, options).timings(); }
+        { warm = shadediff::raster::Rasterizer(scene, options).timings(); }
+        // The three loops alive at once, one frame of each per round, in turns.
+        shadediff::raster::Rasterizer all(scene, options);
+        shadediff::raster::Options colourOptions = options;
+        colourOptions.aovs = false;
+        shadediff::raster::Rasterizer colourOnly(scene, colourOptions);
+        BareLoop bare(scene);
+        shadediff::Frame allFrame, colourFrame;
+        std::vector<double> allMs, drawMs, readbackMs, colourMs, bareMs;
+        for (int i = 0; i < kWarmup + kFrames; ++i) {
+            all.draw(allFrame);
+            colourOnly.draw(colourFrame);
+            const double b = bare.frame();
+            if (i < kWarmup) continue;
+            const shadediff::raster::Timings& t = all.timings();
+            allMs.push_back(1e3 * (t.drawSeconds + t.readbackSeconds));
+            drawMs.push_back(1e3 * t.drawSeconds);
+            readbackMs.push_back(1e3 * t.readbackSeconds);
+            colourMs.push_back(
+                1e3 * (colourOnly.timings().drawSeconds + colourOnly.timings().readbackSeconds));
+            bareMs.push_back(1e3 * b);
         }
         fs::remove_all(cache);
-        const BareResult bare = bareLoop(scene);
-        const double colour = shadediff::bench::median(colourOnly);
-        const double ours = shadediff::bench::median(draw) + shadediff::bench::median(readback);
+        using shadediff::bench::median;
+        const double bareFrame = median(bareMs), allFrameMs = median(allMs),
+                     colourFrameMs = median(colourMs);
+        const double setupCold = 1e3 * cold.setupSeconds, setupWarm = 1e3 * warm.setupSeconds;
         const char* lp = std::getenv("LP_NUM_THREADS");
         std::printf("raster: stanford-bunny %zu triangles, %dx%d, phong shading, one point light\n",
                     scene.triangleCount(), kSize, kSize);
-        std::printf("  %s, LP_NUM_THREADS=%s\n", renderer.c_str(),
-                    lp ? lp : "(unset: one per core)");
+        std::printf("  %s, LP_NUM_THREADS=%s, load average %.2f %.2f %.2f\n",
+                    all.timings().renderer.c_str(), lp ? lp : "(unset: one per core)", load[0],
+                    load[1], load[2]);
         std::printf(
-            "  setup: cold %.1f ms (program %.1f), warm program cache %.1f ms (program %.1f); "
-            "context %.1f / %.1f ms more\n",
-            1e3 * cold, 1e3 * coldProgram, 1e3 * warm, 1e3 * warmProgram, 1e3 * coldContext,
-            1e3 * warmContext);
+            "  frames: median of %d rounds after %d warm-up; each round one frame of each loop,\n"
+            "  in turns (all AOVs, colour only, bare)\n",
+            kFrames, kWarmup);
+        std::printf("  bare loop (draw + glFinish + float readback of colour): %.1f ms\n", bareFrame);
         std::printf(
-            "  per frame (median of %d after %d warm-up): draw %.1f ms + readback %.1f ms = %.1f "
-            "ms\n",
-            kFrames, kWarmup, 1e3 * shadediff::bench::median(draw),
-            1e3 * shadediff::bench::median(readback), 1e3 * ours);
+            "  every AOV (ids, depth, normal): %.1f ms (draw %.1f + readback %.1f) -> %.2fx bare "
+            "(goal <= 1.10)\n",
+            allFrameMs, median(drawMs), median(readbackMs), allFrameMs / bareFrame);
+        std::printf("  colour only (Options::aovs = false): %.1f ms -> %.2fx bare (goal <= 1.05)\n",
+                    colourFrameMs, colourFrameMs / bareFrame);
         std::printf(
-            "  bare loop (draw + glFinish + float readback): %.1f ms, setup %.1f ms -> ratio "
-            "ours/bare %.2f\n",
-            1e3 * bare.frame, 1e3 * bare.setup, ours / bare.frame);
-        std::printf("  colour only (Options::aovs = false): %.1f ms -> ratio ours/bare %.2f\n",
-                    1e3 * colour, colour / bare.frame);
+            "  setup warm (second Rasterizer on the thread): %.1f ms (program %.1f%s) (goal <= "
+            "50)\n",
+            setupWarm, 1e3 * warm.compileSeconds, warm.programFromCache ? ", cache" : "");
         std::printf(
-            "{\"benchmark\": \"raster_bunny_1024\", \"colour_only_ms\": %.2f, "
-            "\"colour_only_ratio_vs_bare\": %.3f, \"frame_ms\": %.2f, \"draw_ms\": %.2f, "
-            "\"readback_ms\": %.2f, \"bare_frame_ms\": %.2f, \"ratio_vs_bare\": %.3f, "
-            "\"setup_cold_ms\": %.1f, \"setup_warm_ms\": %.1f, \"lp_num_threads\": \"%s\"}\n",
-            1e3 * colour, colour / bare.frame, 1e3 * ours, 1e3 * shadediff::bench::median(draw),
-            1e3 * shadediff::bench::median(readback), 1e3 * bare.frame, ours / bare.frame,
-            1e3 * cold, 1e3 * warm, lp ? lp : "default");
+            "  setup cold (first Rasterizer in the process, empty program cache): %.1f ms "
+            "(program %.1f; context %.1f more) (goal <= 300)\n",
+            setupCold, 1e3 * cold.compileSeconds, 1e3 * cold.contextSeconds);
+        std::printf(
+            "{\"benchmark\": \"raster_bunny_1024\", \"bare_frame_ms\": %.2f, \"frame_ms\": %.2f, "
+            "\"draw_ms\": %.2f, \"readback_ms\": %.2f, \"ratio_vs_bare\": %.3f, "
+            "\"ratio_goal\": 1.10, \"colour_only_ms\": %.2f, \"colour_only_ratio_vs_bare\": %.3f, "
+            "\"colour_only_ratio_goal\": 1.05, \"setup_warm_ms\": %.1f, \"setup_warm_goal_ms\": 50, "
+            "\"setup_cold_ms\": %.1f, \"setup_cold_goal_ms\": 300, \"load_average\": %.2f, "
+            "\"lp_num_threads\": \"%s\"}\n",
+            bareFrame, allFrameMs, median(drawMs), median(readbackMs), allFrameMs / bareFrame,
+            colourFrameMs, colourFrameMs / bareFrame, setupWarm, setupCold, load[0],
+            lp ? lp : "default");
     } catch (const shadediff::Error& e) {
         std::fprintf(stderr, "raster_bench: %s\n", e.what());
         return int(e.code());
