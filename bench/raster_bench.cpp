@@ -81,8 +81,7 @@ struct BareLoop {
         glCreateBuffers(1, &vbo);
         glNamedBufferStorage(vbo, GLsizeiptr(vertices.size() * 4), vertices.data(), 0);
         glCreateBuffers(1, &ebo);
-        glNamedBufferStorage(ebo, GLsizeiptr(mesh.triangles.size() * 12), mesh.triangles.data(),
-                             0);
+        glNamedBufferStorage(ebo, GLsizeiptr(mesh.triangles.size() * 12), mesh.triangles.data(), 0);
         indexCount = GLsizei(mesh.triangles.size() * 3);
         glCreateVertexArrays(1, &vao);
         glVertexArrayVertexBuffer(vao, 0, vbo, 0, 24);
@@ -159,12 +158,16 @@ int main(int argc, char** argv) {
         shadediff::raster::Options colourOptions = options;
         colourOptions.aovs = false;
         shadediff::raster::Rasterizer colourOnly(scene, colourOptions);
+        shadediff::raster::Options noNormalOptions = options;
+        noNormalOptions.normals = false;
+        shadediff::raster::Rasterizer noNormal(scene, noNormalOptions);
         BareLoop bare(scene);
-        shadediff::Frame allFrame, colourFrame;
-        std::vector<double> allMs, drawMs, readbackMs, colourMs, bareMs;
+        shadediff::Frame allFrame, colourFrame, noNormalFrame;
+        std::vector<double> allMs, drawMs, readbackMs, colourMs, noNormalMs, bareMs;
         for (int i = 0; i < kWarmup + kFrames; ++i) {
             all.draw(allFrame);
             colourOnly.draw(colourFrame);
+            noNormal.draw(noNormalFrame);
             const double b = bare.frame();
             if (i < kWarmup) continue;
             const shadediff::raster::Timings& t = all.timings();
@@ -173,12 +176,14 @@ int main(int argc, char** argv) {
             readbackMs.push_back(1e3 * t.readbackSeconds);
             colourMs.push_back(
                 1e3 * (colourOnly.timings().drawSeconds + colourOnly.timings().readbackSeconds));
+            noNormalMs.push_back(
+                1e3 * (noNormal.timings().drawSeconds + noNormal.timings().readbackSeconds));
             bareMs.push_back(1e3 * b);
         }
         fs::remove_all(cache);
         using shadediff::bench::median;
         const double bareFrame = median(bareMs), allFrameMs = median(allMs),
-                     colourFrameMs = median(colourMs);
+                     colourFrameMs = median(colourMs), noNormalFrameMs = median(noNormalMs);
         const double setupCold = 1e3 * cold.setupSeconds, setupWarm = 1e3 * warm.setupSeconds;
         const char* lp = std::getenv("LP_NUM_THREADS");
         std::printf("raster: stanford-bunny %zu triangles, %dx%d, phong shading, one point light\n",
@@ -188,13 +193,17 @@ int main(int argc, char** argv) {
                     load[1], load[2]);
         std::printf(
             "  frames: median of %d rounds after %d warm-up; each round one frame of each loop,\n"
-            "  in turns (all AOVs, colour only, bare)\n",
+            "  in turns (all AOVs, colour only, no normal, bare)\n",
             kFrames, kWarmup);
-        std::printf("  bare loop (draw + glFinish + float readback of colour): %.1f ms\n", bareFrame);
+        std::printf("  bare loop (draw + glFinish + float readback of colour): %.1f ms\n",
+                    bareFrame);
         std::printf(
             "  every AOV (ids, depth, normal): %.1f ms (draw %.1f + readback %.1f) -> %.2fx bare "
             "(goal <= 1.10)\n",
             allFrameMs, median(drawMs), median(readbackMs), allFrameMs / bareFrame);
+        std::printf(
+            "  ids and depth, no normal (Options::normals = false): %.1f ms -> %.2fx bare\n",
+            noNormalFrameMs, noNormalFrameMs / bareFrame);
         std::printf("  colour only (Options::aovs = false): %.1f ms -> %.2fx bare (goal <= 1.05)\n",
                     colourFrameMs, colourFrameMs / bareFrame);
         std::printf(
@@ -209,12 +218,14 @@ int main(int argc, char** argv) {
             "{\"benchmark\": \"raster_bunny_1024\", \"bare_frame_ms\": %.2f, \"frame_ms\": %.2f, "
             "\"draw_ms\": %.2f, \"readback_ms\": %.2f, \"ratio_vs_bare\": %.3f, "
             "\"ratio_goal\": 1.10, \"colour_only_ms\": %.2f, \"colour_only_ratio_vs_bare\": %.3f, "
-            "\"colour_only_ratio_goal\": 1.05, \"setup_warm_ms\": %.1f, \"setup_warm_goal_ms\": 50, "
+            "\"colour_only_ratio_goal\": 1.05, \"no_normal_ms\": %.2f, "
+            "\"no_normal_ratio_vs_bare\": %.3f, "
+            "\"setup_warm_ms\": %.1f, \"setup_warm_goal_ms\": 50, "
             "\"setup_cold_ms\": %.1f, \"setup_cold_goal_ms\": 300, \"load_average\": %.2f, "
             "\"lp_num_threads\": \"%s\"}\n",
             bareFrame, allFrameMs, median(drawMs), median(readbackMs), allFrameMs / bareFrame,
-            colourFrameMs, colourFrameMs / bareFrame, setupWarm, setupCold, load[0],
-            lp ? lp : "default");
+            colourFrameMs, colourFrameMs / bareFrame, noNormalFrameMs, noNormalFrameMs / bareFrame,
+            setupWarm, setupCold, load[0], lp ? lp : "default");
     } catch (const shadediff::Error& e) {
         std::fprintf(stderr, "raster_bench: %s\n", e.what());
         return int(e.code());

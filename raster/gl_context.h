@@ -5,12 +5,52 @@
 // so one context is in use at a time.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "raster/rasterizer.h"
 
 namespace shadediff::raster {
+
+// GL objects a Rasterizer hands back to its context when it ends, for the
+// next Rasterizer on the same context (run's modes, sweep's configurations):
+// render-target textures by format and size, so the next one pays neither
+// the allocation nor the first-touch page faults (~3 ms/MiB on this VM), and
+// linked generated programs by source key, so it pays no compile and keeps
+// the machine code llvmpipe generates for a program at its first draw.
+// Idle objects are bounded (kMaxIdleBytes of textures, kMaxIdlePrograms
+// programs); the least recently handed back go first. Every call needs the
+// owning context current. The objects die with the context.
+class ContextPool {
+public:
+    static constexpr std::size_t kMaxIdleBytes = std::size_t(512) << 20;
+    static constexpr std::size_t kMaxIdlePrograms = 16;
+    // An idle texture of exactly this kind (GL internal format, pixels,
+    // samples; 1 = not multisampled), taken out of the pool; 0 if none.
+    unsigned takeTexture(unsigned format, int width, int height, int samples);
+    // `bytes`: the texture's size, for the bound.
+    void giveTexture(unsigned id, unsigned format, int width, int height, int samples,
+                     std::size_t bytes);
+    // An idle program linked from sources with this ProgramSource::key; 0 if none.
+    unsigned takeProgram(const std::string& key);
+    void giveProgram(unsigned id, const std::string& key);
+
+private:
+    struct Idle {
+        std::string key;    // "t:format:width:height:samples" or "p:" + source key
+        unsigned id;        // GL name
+        std::size_t bytes;  // textures: their size; programs: 0
+        std::uint64_t age;  // when handed back (a counter)
+    };
+    unsigned take(const std::string& key);
+    void give(Idle idle);
+    void trim();
+    std::vector<Idle> idle_;
+    std::uint64_t clock_ = 0;
+};
 
 class GlContext {
 public:
@@ -21,6 +61,8 @@ public:
     // Makes the context current on the calling thread again (after another
     // was); throws Error(RenderFailure) naming the backend.
     virtual void makeCurrent() = 0;
+    // What Rasterizers left with this context for the next one.
+    ContextPool pool;
 
 protected:
     explicit GlContext(Backend b) : backend_(b) {}

@@ -33,6 +33,19 @@ bool transparentObject(const Scene& scene, const Object& o) {
 
 namespace {
 
+// The one material every triangle of the scene uses, or -1 (several, or no
+// triangles): the program then has its values as literals (no storage
+// buffer reads; ns a literal that pow can specialise on).
+long sceneMaterial(const Scene& scene) {
+    long only = -1;
+    for (const Object& o : scene.objects)
+        for (std::uint32_t m : o.mesh.materials) {
+            if (only >= 0 && m != std::uint32_t(only)) return -1;
+            only = long(m);
+        }
+    return only < long(scene.materials.size()) ? only : -1;
+}
+
 bool anyTransparent(const Scene& scene) {
     for (const Object& o : scene.objects)
         if (transparentObject(scene, o)) return true;
@@ -119,18 +132,32 @@ layout(std430, binding = 0) readonly buffer Materials { float sd_materialData[];
 layout(std430, binding = 1) readonly buffer TriangleMaterials { uint sd_triangleMaterial[]; };
 uniform uint u_triangleBase;
 uniform uint u_objectMaterial;
-ShadingMaterial sdMaterial(uint index) {
+)";
+    if (const long only = sceneMaterial(scene); only >= 0) {
+        // One material in the whole scene: its values as literals, from the
+        // same conversion the records below (and the ray tracer) use.
+        const Material& material = scene.materials[std::size_t(only)];
+        s << "ShadingMaterial sdMaterial(uint index) {\n    ShadingMaterial m;\n"
+          << shading::glslAssignments(
+                 shading::toShadingMaterial<shading::f32::ShadingMaterial>(material), "    m")
+          << "    return m;\n}\n"
+          << "int sdMaterialTexture(uint index) { return " << material.texture << "; }\n"
+          << "float sdMaterialOpacity(uint index) { return " << shading::glslFloat(material.d)
+          << "; }\n";
+    } else {
+        s << R"(ShadingMaterial sdMaterial(uint index) {
     int b = int(index) * SD_MATERIAL_STRIDE;
     ShadingMaterial m;
 )" << shading::glslUnpackMaterial("m", "sd_materialData", "b")
-      << "    return m;\n}\n"
-      << "int sdMaterialTexture(uint index) {\n"
-         "    return int(sd_materialData[int(index) * SD_MATERIAL_STRIDE + "
-      << fields << "]);\n}\n"
-      << "float sdMaterialOpacity(uint index) {\n"
-         "    return sd_materialData[int(index) * SD_MATERIAL_STRIDE + "
-      << fields + 1 << "];\n}\n"
-      << R"(// The model at P seen from the eye: shadeSurface over the scene's lights.
+          << "    return m;\n}\n"
+          << "int sdMaterialTexture(uint index) {\n"
+             "    return int(sd_materialData[int(index) * SD_MATERIAL_STRIDE + "
+          << fields << "]);\n}\n"
+          << "float sdMaterialOpacity(uint index) {\n"
+             "    return sd_materialData[int(index) * SD_MATERIAL_STRIDE + "
+          << fields + 1 << "];\n}\n";
+    }
+    s << R"(// The model at P seen from the eye: shadeSurface over the scene's lights.
 vec3 sdShade(vec3 P, vec3 N, ShadingMaterial m) {
     return shadeSurface(P, N, viewVector(u_eye, P, N), m, sdSceneLights());
 }
@@ -146,18 +173,40 @@ layout(location = 3) in vec2 a_texcoord;
 uniform mat4 u_clipFromWorld;
 )";
 
+// SD_AOV_IDS, SD_AOV_ID_IN_ALPHA, SD_AOV_DEPTH, SD_AOV_NORMAL: defined 0 or 1
+// ahead (ProgramOutputs). sdWriteAovs comes after o_colour is written.
 const char* kFragmentOutputs = R"(layout(location = 0) out vec4 o_colour;
-layout(location = 1) out uint o_object;
-layout(location = 2) out uint o_primitive;
-layout(location = 3) out float o_depth;
-layout(location = 4) out vec4 o_normal;
-uniform uint u_objectId;
+#if SD_AOV_IDS && !SD_AOV_ID_IN_ALPHA
+layout(location = 1) out uint o_id;
+#endif
+#if SD_AOV_IDS
+uniform uint u_idBase;
+#endif
+#if SD_AOV_DEPTH && !SD_AOV_NORMAL
+layout(location = 2) out float o_depth;
+#endif
+#if SD_AOV_DEPTH
 uniform mat4 u_viewFromWorld;
+#endif
+#if SD_AOV_NORMAL
+layout(location = 3) out vec4 o_normal;
+#endif
 void sdWriteAovs(vec3 P, vec3 N) {
-    o_object = u_objectId;
-    o_primitive = uint(gl_PrimitiveID);
-    o_depth = -(u_viewFromWorld * vec4(P, 1.0)).z;
-    o_normal = vec4(N, 0.0);
+#if SD_AOV_IDS && SD_AOV_ID_IN_ALPHA
+    o_colour.a = float(u_idBase + uint(gl_PrimitiveID));  // exact below 2^24
+#elif SD_AOV_IDS
+    o_id = u_idBase + uint(gl_PrimitiveID);
+#endif
+#if SD_AOV_DEPTH
+    float depth = -(u_viewFromWorld * vec4(P, 1.0)).z;
+#else
+    float depth = 0.0;
+#endif
+#if SD_AOV_NORMAL
+    o_normal = vec4(N, depth);  // one target for both (ProgramOutputs)
+#elif SD_AOV_DEPTH
+    o_depth = depth;
+#endif
 }
 )";
 
@@ -257,7 +306,8 @@ unsigned compileShader(unsigned stage, const std::string& body, const char* name
     return shader;
 }
 
-ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings) {
+ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings,
+                              const ProgramOutputs& outputs) {
     ProgramSource p;
     // Gouraud colours: perspective-correct by default, `noperspective` for the
     // historic screen-space variant. Texture coordinates are always
@@ -430,7 +480,11 @@ void main() {
     }
     // Compile-time switches, defined ahead of every stage's body.
     const std::string defines = std::string("#define SD_TEXTURED ") + (textured ? "1" : "0") +
-                                "\n#define SD_ALPHA " + alpha + "\n";
+                                "\n#define SD_ALPHA " + alpha + "\n#define SD_AOV_IDS " +
+                                (outputs.ids ? "1" : "0") + "\n#define SD_AOV_ID_IN_ALPHA " +
+                                (outputs.ids && outputs.idInAlpha ? "1" : "0") +
+                                "\n#define SD_AOV_DEPTH " + (outputs.depth ? "1" : "0") +
+                                "\n#define SD_AOV_NORMAL " + (outputs.normal ? "1" : "0") + "\n";
     const SampleFix fix = sampleFix(settings);
     const bool gouraudColours =
         settings.shading == Shading::Gouraud && settings.interpolation != Interpolation::Screen;

@@ -4,7 +4,8 @@
 // then only what the scene needs — its lights unrolled in scene order (each
 // light calls its own type's function: no program branches on light type),
 // light count, reflection model, two-sidedness and shading mode as
-// compile-time constants.
+// compile-time constants; where every triangle of the scene has one
+// material, its values too (no storage-buffer reads per fragment).
 #pragma once
 
 #include <string>
@@ -19,16 +20,32 @@ struct ProgramSource {
     std::string key;                         // hash of everything that affects the binary
 };
 
+// Which AOVs the fragment stage writes (the colour always): a program
+// without one computes nothing for it.
+struct ProgramOutputs {
+    bool ids = true;  // location 1: u_idBase + gl_PrimitiveID (R32UI)
+    // With ids: the id in the colour's alpha instead, as an exact float (the
+    // scene under 2^24 triangles, opaque: alpha is 1 everywhere otherwise),
+    // and no location 1.
+    bool idInAlpha = false;
+    bool depth = true;   // eye-space depth: location 2 (R32F) without the normal, else
+                         // the normal's w
+    bool normal = true;  // location 3: shading normal (RGBA32F; w = depth or 0)
+};
+
 // Vertex attributes: 0 position (world), 1 normal (world), 2 material (uint),
 // 3 texture coordinates (u, v up). Storage buffers: 0 materials (vec4 ka, kd,
 // ks, (ns, illum, texture index or -1, d)), 1 per-triangle material index
 // (all objects, uniform u_triangleBase offsets into it). Uniforms:
-// u_clipFromWorld, u_viewFromWorld, u_eye, u_ambient, u_objectId,
-// u_triangleBase, u_objectMaterial, sd_texture<i> (texture unit i; lights
-// are compile-time constants). Fragment outputs: 0 colour (RGBA32F, alpha =
-// d where the scene has transparency), 1 object id, 2 primitive id (R32UI),
-// 3 eye-space depth (R32F), 4 shading normal (RGBA32F).
-ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings);
+// u_clipFromWorld, u_viewFromWorld, u_eye, u_idBase, u_triangleBase,
+// u_objectMaterial, sd_texture<i> (texture unit i; lights are compile-time
+// constants). Fragment outputs: 0 colour (RGBA32F, alpha = d where the scene
+// has transparency), then the AOVs of `outputs`: 1 the scene-wide triangle
+// id (u_idBase, the object's first, plus the primitive: the rasterizer turns
+// it back into object and primitive), 2 eye-space depth (only without the
+// normal), 3 shading normal, with the depth in w.
+ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings,
+                              const ProgramOutputs& outputs = {});
 
 // True when some triangle of `o` has a material with d < 1: the rasterizer
 // draws it blended, after the opaque objects.

@@ -23,8 +23,23 @@ double secondsSince(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-// Colour attachments of the single-sample pass (program.h's fragment outputs).
-enum Attachment { kColour = 0, kObject, kPrimitive, kDepth, kNormal, kAttachmentCount };
+// Colour attachments of the single-sample pass (program.h's fragment
+// outputs): kDepth only without the normal, which carries the depth in w.
+enum Attachment { kColour = 0, kId, kDepth, kNormal, kAttachmentCount };
+
+// GL_MESA_pack_invert (glext.h; glad loads core GL only): glReadPixels
+// writes the rows top first, so no flip is needed after it.
+constexpr GLenum kPackInvertMesa = 0x8758;
+
+bool hasExtension(const char* name) {
+    GLint n = 0;
+    glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+    for (GLint i = 0; i < n; ++i) {
+        const GLubyte* e = glGetStringi(GL_EXTENSIONS, GLuint(i));
+        if (e && std::strcmp(reinterpret_cast<const char*>(e), name) == 0) return true;
+    }
+    return false;
+}
 
 struct GpuMesh {
     GLuint vao = 0, vertexBuffer = 0, indexBuffer = 0;
@@ -32,28 +47,44 @@ struct GpuMesh {
     GLuint triangleBase = 0;  // this object's first entry in the triangle-material buffer
 };
 
-// A framebuffer with its attachments, deleted with it.
+// Bytes per sample of the render-target formats used here.
+std::size_t bytesPerSample(GLenum format) { return format == GL_RGBA32F ? 16 : 4; }
+
+// A framebuffer with its attachments; release() hands the textures back to
+// the context's pool (gl_context.h) for the next Rasterizer.
 struct Target {
+    struct Texture {
+        GLuint id;
+        GLenum format;
+        int samples;
+    };
     GLuint fbo = 0;
-    std::vector<GLuint> textures;
-    void release() {
-        if (!textures.empty()) glDeleteTextures(GLsizei(textures.size()), textures.data());
+    std::vector<Texture> textures;
+    int width = 0, height = 0;
+
+    // A texture from the pool, else a new one; attached by the caller.
+    GLuint add(ContextPool& pool, GLenum format, int samples) {
+        GLuint t = pool.takeTexture(format, width, height, samples);
+        if (!t) {
+            glCreateTextures(samples > 1 ? GL_TEXTURE_2D_MULTISAMPLE : GL_TEXTURE_2D, 1, &t);
+            if (samples > 1)
+                glTextureStorage2DMultisample(t, samples, format, width, height, GL_TRUE);
+            else
+                glTextureStorage2D(t, 1, format, width, height);
+            glCheck("glTextureStorage2D");
+        }
+        textures.push_back({t, format, samples});
+        return t;
+    }
+    void release(ContextPool& pool) {
+        for (const Texture& t : textures)
+            pool.giveTexture(t.id, t.format, width, height, t.samples,
+                             std::size_t(width) * height * t.samples * bytesPerSample(t.format));
         if (fbo) glDeleteFramebuffers(1, &fbo);
         textures.clear();
         fbo = 0;
     }
 };
-
-GLuint makeTexture(GLenum format, int width, int height, int samples) {
-    GLuint t = 0;
-    glCreateTextures(samples > 1 ? GL_TEXTURE_2D_MULTISAMPLE : GL_TEXTURE_2D, 1, &t);
-    if (samples > 1)
-        glTextureStorage2DMultisample(t, samples, format, width, height, GL_TRUE);
-    else
-        glTextureStorage2D(t, 1, format, width, height);
-    glCheck("glTextureStorage2D");
-    return t;
-}
 
 void checkComplete(GLuint fbo, const char* what) {
     GLenum status = glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER);
@@ -85,6 +116,15 @@ struct Rasterizer::Impl {
     std::vector<std::size_t> opaque, transparent;  // object indices by kind
     glm::vec3 eye{0.0f};
     GLuint materialBuffer = 0, triangleMaterialBuffer = 0;
+    // Scene-wide triangle ids (the id AOV): object i's triangles are
+    // idBase[i] .. idBase[i + 1] - 1; kNoHit is never one.
+    std::vector<std::uint32_t> idBase;
+    bool programPooled = false;  // a generated program: handed back to the pool, not deleted
+    bool packInvert = false;     // GL_MESA_pack_invert: readback writes rows top first
+    // The id AOV in the colour's alpha (ProgramOutputs::idInAlpha): no id
+    // target. Generated programs, one sample, opaque scenes under 2^24
+    // triangles; the background's alpha is cleared to -1 (no hit).
+    bool idInAlpha = false;
     Target aovTarget;      // single sample: colour + every AOV (the only pass when msaa == 1)
     Target msaaTarget;     // msaa > 1: colour + depth, multisampled
     Target resolveTarget;  // msaa > 1: the resolved colour
@@ -114,10 +154,15 @@ struct Rasterizer::Impl {
             glDeleteTextures(GLsizei(userTextures.size()), userTextures.data());
         glDeleteBuffers(1, &materialBuffer);
         glDeleteBuffers(1, &triangleMaterialBuffer);
-        aovTarget.release();
-        msaaTarget.release();
-        resolveTarget.release();
-        if (program.id) glDeleteProgram(program.id);
+        aovTarget.release(context->pool);
+        msaaTarget.release(context->pool);
+        resolveTarget.release(context->pool);
+        if (program.id) {
+            if (programPooled)
+                context->pool.giveProgram(program.id, source.key);
+            else
+                glDeleteProgram(program.id);
+        }
     }
 
     void upload() {
@@ -133,6 +178,16 @@ struct Rasterizer::Impl {
         glNamedBufferStorage(materialBuffer, GLsizeiptr(records.size() * sizeof(float)),
                              records.data(), 0);
         std::vector<std::uint32_t> triangleMaterials;
+        // 2^32 - 1 triangles would take more memory than any scene the loader
+        // accepts (src/limits); checked all the same, as kNoHit must stay free.
+        idBase.assign(1, 0);
+        for (const Object& o : scene.objects) {
+            const std::uint64_t next = std::uint64_t(idBase.back()) + o.mesh.triangles.size();
+            if (next >= kNoHit)
+                throw Error(ExitCode::RenderFailure,
+                            "raster: more than 2^32 - 2 triangles in one scene");
+            idBase.push_back(std::uint32_t(next));
+        }
         for (const Object& o : scene.objects) {
             const Mesh& mesh = o.mesh;
             GpuMesh g;
@@ -232,38 +287,45 @@ struct Rasterizer::Impl {
                                                      " exceeds this GL's "
                                                      "GL_MAX_SAMPLES (" +
                                                      std::to_string(maxSamples) + ")");
-        const GLenum formats[kAttachmentCount] = {GL_RGBA32F, GL_R32UI, GL_R32UI, GL_R32F,
-                                                  GL_RGBA32F};
-        glCreateFramebuffers(1, &aovTarget.fbo);
-        GLenum drawBuffers[kAttachmentCount];
-        const int attachments = options.aovs ? kAttachmentCount : 1;
-        for (int a = 0; a < attachments; ++a) {
-            aovTarget.textures.push_back(makeTexture(formats[a], width, height, 1));
-            glNamedFramebufferTexture(aovTarget.fbo, GL_COLOR_ATTACHMENT0 + a,
-                                      aovTarget.textures[a], 0);
-            drawBuffers[a] = GL_COLOR_ATTACHMENT0 + a;
+        const GLenum formats[kAttachmentCount] = {GL_RGBA32F, GL_R32UI, GL_R32F, GL_RGBA32F};
+        ContextPool& pool = context->pool;
+        for (Target* t : {&aovTarget, &msaaTarget, &resolveTarget}) {
+            t->width = width;
+            t->height = height;
         }
-        aovTarget.textures.push_back(makeTexture(GL_DEPTH_COMPONENT32F, width, height, 1));
-        glNamedFramebufferTexture(aovTarget.fbo, GL_DEPTH_ATTACHMENT, aovTarget.textures.back(), 0);
-        glNamedFramebufferDrawBuffers(aovTarget.fbo, attachments, drawBuffers);
-        checkComplete(aovTarget.fbo, "AOV");
+        // The single-sample pass: the only one without MSAA; with MSAA, the
+        // AOVs' pass, so none where they are not wanted.
+        if (requested == 1 || options.aovs) {
+            glCreateFramebuffers(1, &aovTarget.fbo);
+            GLenum drawBuffers[kAttachmentCount];
+            for (int a = 0; a < kAttachmentCount; ++a) {
+                drawBuffers[a] = GL_NONE;
+                if (a != kColour && !options.aovs) continue;
+                if (a == kId && idInAlpha) continue;
+                if (a == (options.normals ? kDepth : kNormal)) continue;
+                glNamedFramebufferTexture(aovTarget.fbo, GL_COLOR_ATTACHMENT0 + a,
+                                          aovTarget.add(pool, formats[a], 1), 0);
+                drawBuffers[a] = GL_COLOR_ATTACHMENT0 + a;
+            }
+            glNamedFramebufferTexture(aovTarget.fbo, GL_DEPTH_ATTACHMENT,
+                                      aovTarget.add(pool, GL_DEPTH_COMPONENT32F, 1), 0);
+            glNamedFramebufferDrawBuffers(aovTarget.fbo, options.aovs ? kAttachmentCount : 1,
+                                          drawBuffers);
+            checkComplete(aovTarget.fbo, "AOV");
+        }
         if (requested > 1) {
             glCreateFramebuffers(1, &msaaTarget.fbo);
-            msaaTarget.textures.push_back(makeTexture(GL_RGBA32F, width, height, requested));
-            msaaTarget.textures.push_back(
-                makeTexture(GL_DEPTH_COMPONENT32F, width, height, requested));
-            glNamedFramebufferTexture(msaaTarget.fbo, GL_COLOR_ATTACHMENT0, msaaTarget.textures[0],
-                                      0);
-            glNamedFramebufferTexture(msaaTarget.fbo, GL_DEPTH_ATTACHMENT, msaaTarget.textures[1],
-                                      0);
+            glNamedFramebufferTexture(msaaTarget.fbo, GL_COLOR_ATTACHMENT0,
+                                      msaaTarget.add(pool, GL_RGBA32F, requested), 0);
+            glNamedFramebufferTexture(msaaTarget.fbo, GL_DEPTH_ATTACHMENT,
+                                      msaaTarget.add(pool, GL_DEPTH_COMPONENT32F, requested), 0);
             // Only colour: the program's other outputs go nowhere in this pass.
             glNamedFramebufferDrawBuffer(msaaTarget.fbo, GL_COLOR_ATTACHMENT0);
             checkComplete(msaaTarget.fbo, "multisample");
             glGetNamedFramebufferParameteriv(msaaTarget.fbo, GL_SAMPLES, &samples);
             glCreateFramebuffers(1, &resolveTarget.fbo);
-            resolveTarget.textures.push_back(makeTexture(GL_RGBA32F, width, height, 1));
             glNamedFramebufferTexture(resolveTarget.fbo, GL_COLOR_ATTACHMENT0,
-                                      resolveTarget.textures[0], 0);
+                                      resolveTarget.add(pool, GL_RGBA32F, 1), 0);
             checkComplete(resolveTarget.fbo, "resolve");
         }
         glCheck("creating framebuffers");
@@ -272,29 +334,30 @@ struct Rasterizer::Impl {
     void drawScene(GLuint fbo, bool clearAovs) {
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
         glViewport(0, 0, width, height);
-        const glm::vec4 background(scene.image.background, 1.0f);
+        const glm::vec4 background(scene.image.background, idInAlpha && clearAovs ? -1.0f : 1.0f);
         glClearNamedFramebufferfv(fbo, GL_COLOR, kColour, &background.x);
         if (clearAovs) {
             const GLuint noHit[4] = {kNoHit, kNoHit, kNoHit, kNoHit};
             const float far[4] = {std::numeric_limits<float>::infinity(), 0, 0, 0};
-            const float zero[4] = {0, 0, 0, 0};
-            glClearNamedFramebufferuiv(fbo, GL_COLOR, kObject, noHit);
-            glClearNamedFramebufferuiv(fbo, GL_COLOR, kPrimitive, noHit);
-            glClearNamedFramebufferfv(fbo, GL_COLOR, kDepth, far);
-            glClearNamedFramebufferfv(fbo, GL_COLOR, kNormal, zero);
+            const float normalFar[4] = {0, 0, 0, far[0]};  // no normal, depth +inf
+            glClearNamedFramebufferuiv(fbo, GL_COLOR, kId, noHit);
+            if (options.normals)
+                glClearNamedFramebufferfv(fbo, GL_COLOR, kNormal, normalFar);
+            else
+                glClearNamedFramebufferfv(fbo, GL_COLOR, kDepth, far);
         }
         const float one = 1.0f;
         glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
         glUseProgram(program.id);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, materialBuffer);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, triangleMaterialBuffer);
-        const GLint objectLoc = glGetUniformLocation(program.id, "u_objectId");
+        const GLint idLoc = glGetUniformLocation(program.id, "u_idBase");
         const GLint baseLoc = glGetUniformLocation(program.id, "u_triangleBase");
         const GLint materialLoc = glGetUniformLocation(program.id, "u_objectMaterial");
         for (std::size_t i = 0; i < textures.size(); ++i) glBindTextureUnit(GLuint(i), textures[i]);
         auto drawObject = [&](std::size_t i) {
             if (meshes[i].indexCount == 0) return;
-            glProgramUniform1ui(program.id, objectLoc, GLuint(i));
+            glProgramUniform1ui(program.id, idLoc, idBase[i]);
             glProgramUniform1ui(program.id, baseLoc, meshes[i].triangleBase);
             const std::vector<std::uint32_t>& mats = scene.objects[i].mesh.materials;
             glProgramUniform1ui(program.id, materialLoc, mats.empty() ? 0u : mats.front());
@@ -342,18 +405,23 @@ struct Rasterizer::Impl {
         glCheck("glDrawElements");
     }
 
-    // Reads one attachment straight into `out` (width*height*components
-    // elements, already sized) and flips it in place: GL's row 0 is the
-    // bottom, shadediff's the top. No per-frame allocation: on this kind of
-    // machine first-touching 16 MB costs more than the readback itself.
+    // Reads one attachment (GL_DEPTH_ATTACHMENT: the depth buffer) straight
+    // into `out` (width*height*components elements, already sized), rows top
+    // first: GL's row 0 is the bottom, shadediff's the top. With
+    // GL_MESA_pack_invert the GL writes them so; else they are flipped in
+    // place. No per-frame allocation: on this kind of machine first-touching
+    // 16 MB costs more than the readback itself.
     template <typename T>
     void readFlipped(GLuint fbo, int attachment, GLenum format, GLenum type, int components,
                      T* out) {
-        glNamedFramebufferReadBuffer(fbo, GL_COLOR_ATTACHMENT0 + attachment);
+        if (attachment >= 0) glNamedFramebufferReadBuffer(fbo, GL_COLOR_ATTACHMENT0 + attachment);
         glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
         glPixelStorei(GL_PACK_ALIGNMENT, 4);
+        if (packInvert) glPixelStorei(kPackInvertMesa, GL_TRUE);
         glReadPixels(0, 0, width, height, format, type, out);
+        if (packInvert) glPixelStorei(kPackInvertMesa, GL_FALSE);
         glCheck("glReadPixels");
+        if (packInvert) return;
         const std::size_t stride = std::size_t(width) * components;
         rowScratch.resize(stride * sizeof(T));
         for (int y = 0; y < height / 2; ++y) {
@@ -364,8 +432,26 @@ struct Rasterizer::Impl {
             std::memcpy(bottom, rowScratch.data(), stride * sizeof(T));
         }
     }
+
+    // The id AOV as read (scene-wide triangle ids, in `primitive`) split into
+    // object and primitive within it.
+    void splitIds(std::uint32_t* object, std::uint32_t* primitive, std::size_t n) const {
+        std::uint32_t o = 0;  // the object of the last pixel: neighbours mostly share it
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::uint32_t id = primitive[i];
+            if (id == kNoHit) {
+                object[i] = kNoHit;
+                continue;
+            }
+            if (id < idBase[o] || id >= idBase[o + 1])
+                o = std::uint32_t(std::upper_bound(idBase.begin(), idBase.end(), id) -
+                                  idBase.begin() - 1);
+            object[i] = o;
+            primitive[i] = id - idBase[o];
+        }
+    }
     std::vector<unsigned char> rowScratch;
-    std::vector<float> normalScratch;  // RGBA normals as read, before dropping w
+    std::vector<float> normalScratch;  // the normal target as read: normal xyz, depth w
 };
 
 Rasterizer::Rasterizer(const Scene& scene, const Options& options)
@@ -377,13 +463,30 @@ Rasterizer::Rasterizer(const Scene& scene, const Options& options)
     timings_.renderer = r.context->describe();
 
     start = Clock::now();
+    ProgramOutputs outputs;
+    outputs.ids = outputs.depth = options.aovs;
+    bool opaque = true;
+    for (const Object& o : scene.objects) opaque = opaque && !transparentObject(scene, o);
+    outputs.idInAlpha = r.idInAlpha = options.aovs && !options.user && options.render.msaa <= 1 &&
+                                      opaque && scene.triangleCount() < (std::size_t(1) << 24);
+    outputs.normal = options.aovs && options.normals;
     r.source = options.user ? generateUserProgram(scene, options.render, *options.user)
-                            : generateProgram(scene, options.render);
+                            : generateProgram(scene, options.render, outputs);
     r.sources = {r.source.vertex, r.source.geometry, r.source.fragment};
-    r.program = options.user ? buildUserProgram(r.source, *options.user)
-                             : buildProgram(r.source, programCacheDir(options.programCache));
+    if (options.user) {
+        r.program = buildUserProgram(r.source, *options.user);
+    } else {
+        // A generated program's uniforms are all set below and at each
+        // draw, so one an earlier Rasterizer left with the context serves.
+        r.programPooled = true;
+        r.program.id = r.context->pool.takeProgram(r.source.key);
+        timings_.programReused = r.program.id != 0;
+        if (!r.program.id)
+            r.program = buildProgram(r.source, programCacheDir(options.programCache));
+    }
     timings_.compileSeconds = r.program.seconds;
     timings_.programFromCache = r.program.fromCache;
+    r.packInvert = hasExtension("GL_MESA_pack_invert");
     r.upload();
     r.setUniforms(makeCameraModel(scene.camera, r.width, r.height));
     r.makeTargets();
@@ -445,16 +548,17 @@ void Rasterizer::draw(Frame& frame) {
                                r.width, r.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
         glCheck("glBlitNamedFramebuffer (MSAA resolve)");
     }
-    r.drawScene(r.aovTarget.fbo, r.options.aovs);
+    if (r.aovTarget.fbo) r.drawScene(r.aovTarget.fbo, r.options.aovs);
     glFinish();
     timings_.drawSeconds = secondsSince(start);
 
     start = Clock::now();
-    const bool aovs = r.options.aovs;
+    const bool aovs = r.options.aovs, normals = aovs && r.options.normals;
     if (frame.width != r.width || frame.height != r.height || frame.hasIds() != aovs ||
-        frame.hasDepth() != aovs || frame.hasNormal() != aovs) {
+        frame.hasDepth() != aovs || frame.hasNormal() != normals) {
         frame = Frame(r.width, r.height);
         if (aovs) frame.allocateAovs();
+        if (!normals) frame.normal = {};
     }
     const GLuint colourFbo = r.resolveTarget.fbo ? r.resolveTarget.fbo : r.aovTarget.fbo;
     static_assert(sizeof(glm::vec4) == 4 * sizeof(float), "rgba is read as packed floats");
@@ -463,16 +567,29 @@ void Rasterizer::draw(Frame& frame) {
         timings_.readbackSeconds = secondsSince(start);
         return;
     }
-    r.readFlipped(r.aovTarget.fbo, kObject, GL_RED_INTEGER, GL_UNSIGNED_INT, 1,
-                  frame.objectId.data());
-    r.readFlipped(r.aovTarget.fbo, kPrimitive, GL_RED_INTEGER, GL_UNSIGNED_INT, 1,
-                  frame.primitiveId.data());
-    r.readFlipped(r.aovTarget.fbo, kDepth, GL_RED, GL_FLOAT, 1, frame.depth.data());
-    r.normalScratch.resize(frame.pixelCount() * 4);
-    r.readFlipped(r.aovTarget.fbo, kNormal, GL_RGBA, GL_FLOAT, 4, r.normalScratch.data());
-    for (std::size_t i = 0; i < frame.pixelCount(); ++i)
-        frame.normal[i] = glm::vec3(r.normalScratch[4 * i], r.normalScratch[4 * i + 1],
-                                    r.normalScratch[4 * i + 2]);
+    if (r.idInAlpha) {
+        // Alpha: the scene-wide triangle id as a float, -1 where nothing was hit.
+        for (std::size_t i = 0; i < frame.pixelCount(); ++i) {
+            const float a = frame.rgba[i].w;
+            frame.primitiveId[i] = a < 0.0f ? kNoHit : std::uint32_t(a);
+            frame.rgba[i].w = 1.0f;
+        }
+    } else {
+        r.readFlipped(r.aovTarget.fbo, kId, GL_RED_INTEGER, GL_UNSIGNED_INT, 1,
+                      frame.primitiveId.data());
+    }
+    r.splitIds(frame.objectId.data(), frame.primitiveId.data(), frame.pixelCount());
+    if (normals) {
+        r.normalScratch.resize(frame.pixelCount() * 4);
+        r.readFlipped(r.aovTarget.fbo, kNormal, GL_RGBA, GL_FLOAT, 4, r.normalScratch.data());
+        const float* n = r.normalScratch.data();
+        for (std::size_t i = 0; i < frame.pixelCount(); ++i, n += 4) {
+            frame.normal[i] = glm::vec3(n[0], n[1], n[2]);
+            frame.depth[i] = n[3];
+        }
+    } else {
+        r.readFlipped(r.aovTarget.fbo, kDepth, GL_RED, GL_FLOAT, 1, frame.depth.data());
+    }
     // The program writes alpha 1 everywhere and the background is cleared
     // with alpha 1, as in the ray tracer (coverage is in the ids).
     timings_.readbackSeconds = secondsSince(start);

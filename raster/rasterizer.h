@@ -35,6 +35,10 @@ struct Options {
     // false: colour only, no AOV targets, cleared, written or read back (for
     // timing and sweeps, where only the image is compared).
     bool aovs = true;
+    // With aovs: the normal AOV too (Frame::normal; EXRs carry it as N.X N.Y
+    // N.Z). false: object and primitive ids and depth only, Frame::normal
+    // empty, one render target fewer.
+    bool normals = true;
     // A user's shader (raster/user_program.h) in place of the generated
     // program; render.shading is then only a label.
     std::optional<UserProgram> user;
@@ -46,6 +50,7 @@ struct Timings {
                                     // uploading meshes, materials and lights, framebuffers
     double compileSeconds = 0.0;    // the program part of setupSeconds
     bool programFromCache = false;  // the linked program came from the binary cache
+    bool programReused = false;     // an earlier Rasterizer on the context left it (no compile)
     double drawSeconds = 0.0;       // clear + draw every object + MSAA resolve, to glFinish
     double readbackSeconds = 0.0;   // glReadPixels of colour and AOVs, rows flipped
     int samples = 1;                // colour samples per pixel the GL really used

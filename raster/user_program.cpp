@@ -100,11 +100,10 @@ void main() {
     sdiLoadMaterial(sdi_triangleMaterial[u_triangleBase + uint(gl_PrimitiveID)]);
     sd_colour = vec4(0.0, 0.0, 0.0, 1.0);
     sdi_user_main();
-    sdi_object = u_objectId;
-    sdi_primitive = uint(gl_PrimitiveID);
+    sdi_id = u_idBase + uint(gl_PrimitiveID);
     sdi_depth = -(u_viewFromWorld * vec4(sd_position, 1.0)).z;
     vec3 n = length(sd_normal) > 0.0 ? normalize(sd_normal) : vec3(0.0, 1.0, 0.0);
-    sdi_normal = vec4(SD_TWO_SIDED && !gl_FrontFacing ? -n : n, 0.0);
+    sdi_normal = vec4(SD_TWO_SIDED && !gl_FrontFacing ? -n : n, sdi_depth);
 }
 )";
 
@@ -213,11 +212,10 @@ void main() {
 in vec3 sd_normal;
 in vec2 sd_uv;
 layout(location = 0) out vec4 sd_colour;
-layout(location = 1) out uint sdi_object;
-layout(location = 2) out uint sdi_primitive;
-layout(location = 3) out float sdi_depth;
-layout(location = 4) out vec4 sdi_normal;
-uniform uint u_objectId;
+layout(location = 1) out uint sdi_id;
+layout(location = 2) out float sdi_depth;
+layout(location = 3) out vec4 sdi_normal;
+uniform uint u_idBase;
 uniform mat4 u_viewFromWorld;
 )" + userText(user.fragment) +
                  kFragmentWrapper;

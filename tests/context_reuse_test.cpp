@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "raster/rasterizer.h"
+#include "src/error.h"
 #include "src/files.h"
 #include "src/scene_loader.h"
 #include "tests/raster_or_skip.h"
@@ -60,6 +61,46 @@ TEST(ContextReuse, TwoRasterizersAliveAtOnceKeepTheirOwnObjects) {
     }
     // b's objects went with b; a still draws its own.
     EXPECT_TRUE(sameFrame(a.draw(), teapotAlone));
+}
+
+// What a Rasterizer leaves with the thread's context (gl_context.h,
+// ContextPool): the next one of the same program takes the program without
+// compiling and the framebuffers without allocating, and draws what a first
+// one does; one of another size or program does not take them.
+TEST(ContextReuse, ASecondRasterizerTakesWhatTheFirstLeftAndDrawsTheSame) {
+    const Scene teapot = builtin("teapot");
+    Frame first;
+    bool firstReused = true, secondReused = false, otherSizeReused = false, flatReused = true;
+    Frame second, otherSize;
+    std::thread([&] {
+        // A thread of its own: its context starts with nothing to reuse.
+        try {
+            raster::Rasterizer a(teapot, options(Shading::Phong, 1));
+            firstReused = a.timings().programReused;
+            first = a.draw();
+        } catch (const Error&) {
+            return;  // no GL here: the test below skips
+        }
+        {
+            raster::Rasterizer b(teapot, options(Shading::Phong, 1));
+            secondReused = b.timings().programReused;
+            second = b.draw();
+        }
+        raster::Options bigger = options(Shading::Phong, 1);
+        bigger.width = 64;
+        raster::Rasterizer c(teapot, bigger);
+        otherSizeReused = c.timings().programReused;  // the program fits any size
+        otherSize = c.draw();
+        raster::Rasterizer d(teapot, options(Shading::Flat, 1));
+        flatReused = d.timings().programReused;
+    }).join();
+    if (first.width == 0) GTEST_SKIP() << "no GL context";
+    EXPECT_FALSE(firstReused);
+    EXPECT_TRUE(secondReused);
+    EXPECT_TRUE(sameFrame(first, second));
+    EXPECT_TRUE(otherSizeReused);
+    EXPECT_EQ(otherSize.width, 64);
+    EXPECT_FALSE(flatReused);  // another program
 }
 
 }  // namespace

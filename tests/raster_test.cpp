@@ -283,6 +283,75 @@ TEST(Raster, BackgroundAndAovConventions) {
     EXPECT_EQ(f.normal[f.index(16, 31)], glm::vec3(0, 1, 0));
 }
 
+// The AOV pass's layouts (raster/program.h): ids in the colour's alpha (one
+// sample, opaque, under 2^24 triangles) or a target of their own (MSAA), the
+// depth in the normal's w or (Options::normals = false) a target of its own.
+// Every layout must give the same planes; falloff has twelve objects, so the
+// scene-wide ids are split back into object and primitive.
+TEST(Raster, EveryAovLayoutGivesTheSameAovs) {
+    Scene scene = loadScene("builtin:falloff.json");
+    raster::Options o = rasterOptions(scene, Shading::Phong, 64);
+    RASTER_OR_SKIP(all, scene, o);
+    ASSERT_TRUE(all.hasIds() && all.hasDepth() && all.hasNormal());
+    std::uint32_t objects = 0;
+    for (std::uint32_t id : all.objectId)
+        if (id != kNoHit) objects = std::max(objects, id + 1);
+    EXPECT_GT(objects, 2u);
+    for (const glm::vec4& c : all.rgba) ASSERT_EQ(c.w, 1.0f);  // the ids left the alpha
+    o.normals = false;
+    const Frame noNormal = raster::render(scene, o);
+    EXPECT_FALSE(noNormal.hasNormal());
+    EXPECT_EQ(noNormal.objectId, all.objectId);
+    EXPECT_EQ(noNormal.primitiveId, all.primitiveId);
+    EXPECT_EQ(noNormal.depth, all.depth);
+    EXPECT_EQ(std::memcmp(noNormal.rgba.data(), all.rgba.data(), all.rgba.size() * 16), 0);
+    // MSAA: ids from an R32UI target, the single-sample pass's; the same
+    // pixel centres, so the same ids, and depth and normal to float noise
+    // (the MSAA program divides its inputs by v_one, docs/msaa.md).
+    o.normals = true;
+    o.render.msaa = 4;
+    const Frame msaa = raster::render(scene, o);
+    EXPECT_EQ(msaa.objectId, all.objectId);
+    EXPECT_EQ(msaa.primitiveId, all.primitiveId);
+    for (std::size_t i = 0; i < all.pixelCount(); ++i) {
+        if (all.objectId[i] == kNoHit) {
+            ASSERT_TRUE(std::isinf(msaa.depth[i]) && msaa.normal[i] == glm::vec3(0.0f)) << i;
+            continue;
+        }
+        ASSERT_LE(std::abs(msaa.depth[i] - all.depth[i]), 1e-5f * all.depth[i]) << i;
+        ASSERT_LE(glm::length(msaa.normal[i] - all.normal[i]), 1e-5f) << i;
+    }
+    // Colour only: no AOV planes at all, the same colour without MSAA.
+    o.render.msaa = 1;
+    o.aovs = false;
+    const Frame colour = raster::render(scene, o);
+    EXPECT_FALSE(colour.hasIds() || colour.hasDepth() || colour.hasNormal());
+    EXPECT_EQ(std::memcmp(colour.rgba.data(), all.rgba.data(), all.rgba.size() * 16), 0);
+}
+
+// A scene whose one material is folded into the program as literals (no
+// material buffer reads) draws what the same scene with two materials does.
+TEST(Raster, OneMaterialFoldedIntoTheProgramDrawsTheSame) {
+    Scene scene = loadScene("builtin:teapot.json");
+    for (Object& o : scene.objects) std::fill(o.mesh.materials.begin(), o.mesh.materials.end(), 0u);
+    raster::Options o = rasterOptions(scene, Shading::Phong, 48);
+    RASTER_OR_SKIP(folded, scene, o);
+    Scene two = scene;
+    two.materials.push_back(two.materials[0]);
+    two.materials.back().kd = glm::vec3(0.123f);
+    Object extra = two.objects[0];
+    std::fill(extra.mesh.materials.begin(), extra.mesh.materials.end(), 1u);
+    extra.mesh.positions.assign(extra.mesh.positions.size(), glm::vec3(1e6f));  // out of view
+    two.objects.push_back(extra);
+    raster::Rasterizer r(two, o);
+    const Frame lookedUp = r.draw();
+    EXPECT_NE(r.sources()[2].find("sd_materialData[b"), std::string::npos);
+    raster::Rasterizer f(scene, o);
+    EXPECT_EQ(f.sources()[2].find("sd_materialData[b"), std::string::npos);
+    EXPECT_EQ(std::memcmp(folded.rgba.data(), lookedUp.rgba.data(), folded.rgba.size() * 16), 0);
+    EXPECT_EQ(folded.objectId, lookedUp.objectId);
+}
+
 TEST(Raster, GeneratedProgramHoldsOnlyWhatTheSceneNeeds) {
     Scene scene = loadScene("builtin:spot-plane.json");  // one spot light
     raster::Options o = rasterOptions(scene, Shading::Phong, 16);
