@@ -8,3 +8,7 @@ shadediff_export_folder(shadediff_raytrace raytrace)
 target_link_libraries(shadediff_raytrace
     PUBLIC shadediff::core
     PRIVATE shadediff::warnings embree TBB::tbb)
+# sqrt and pow need not set errno (nothing here reads it): sqrt compiles to
+# the instruction alone, without a branch to the library call.
+target_compile_options(shadediff_raytrace PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-fno-math-errno>)

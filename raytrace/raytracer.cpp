@@ -36,6 +36,16 @@ double secondsSince(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// On a function: every call inside it inlined (GCC, Clang). The shading
+// model passes its structs by value, as GLSL does; inlined whole into the
+// tracer, those copies and the calls between its small functions go away
+// (measured: docs/perf-raytrace.md).
+#if defined(__GNUC__)
+#define SHADEDIFF_FLATTEN __attribute__((flatten))
+#else
+#define SHADEDIFF_FLATTEN
+#endif
+
 // Embree wants denormals flushed on every thread that traverses.
 void setFlushToZero() {
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
@@ -211,7 +221,8 @@ public:
 
     // The model at P with unit normal N (already facing-corrected); a
     // textured material's kd is multiplied by its texel at `uv`.
-    glm::vec3 shade(glm::vec3 P, glm::vec3 N, std::uint32_t material, glm::vec2 uv) const {
+    SHADEDIFF_FLATTEN glm::vec3 shade(glm::vec3 P, glm::vec3 N, std::uint32_t material,
+                                      glm::vec2 uv) const {
         const std::size_t i = material < materials_.size() ? material : 0;
         if (!textures_[i]) return evaluate(P, N, materials_[i]);
         ShadingMaterial m = materials_[i];
