@@ -331,7 +331,7 @@ public:
 
     // Up to 16 coherent rays as one packet (primary rays from a 4x4 pixel
     // block traverse the BVH together, which is where packets pay).
-    void trace16(const glm::vec2* pixel, int count, Sample* out) const {
+    SHADEDIFF_FLATTEN void trace16(const glm::vec2* pixel, int count, Sample* out) const {
         alignas(64) RTCRayHit16 rh;
         alignas(64) int valid[16];
         Ray rays[16];
@@ -355,10 +355,12 @@ public:
         ExactContext context;
         context.embree.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
         rtcIntersect16(valid, embree_.handle(), &context.embree, &rh);
+        TriangleSetup triangle;
         for (int i = 0; i < count; ++i) {
-            out[i] =
-                shade(rays[i], {rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
-                                rh.ray.tfar[i], exactHit(context, unsigned(i), rh.hit.geomID[i])});
+            out[i] = shade(rays[i],
+                           {rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
+                            rh.ray.tfar[i], exactHit(context, unsigned(i), rh.hit.geomID[i])},
+                           triangle);
             if (out[i].hit && out[i].alpha < 1.0f) composite(rays[i], rh.ray.tfar[i], out[i]);
         }
     }
@@ -372,6 +374,23 @@ private:
         float u, v;             // Embree's barycentrics (triangles)
         float t;                // world units along the ray
         const ExactHit* exact;  // an exact surface's hit in double, or null (triangles)
+    };
+
+    // What shadeTriangle needs of one triangle that depends on the triangle
+    // alone, gathered at its first hit and reused while the next rays (of a
+    // packet: neighbouring pixels) hit the same one. Values exactly as
+    // shadeTriangle would compute them per ray.
+    struct TriangleSetup {
+        unsigned geomID = RTC_INVALID_GEOMETRY_ID, primID = 0;  // whose; invalid: none yet
+        glm::uvec3 tri{0};
+        glm::vec3 p0{0.0f}, p1{0.0f}, p2{0.0f};  // world space
+        glm::dvec3 d0{0.0}, e1{0.0}, e2{0.0};    // p0, p1 - p0, p2 - p0 in double
+        glm::dvec3 n{0.0};                       // e1 x e2
+        double nn = 0.0;                         // n.n
+        glm::vec3 ng{0.0f};       // (p1 - p0) x (p2 - p0) in float: decides the facing
+        glm::vec3 face{0.0f};     // ng / |ng|; meaningless when degenerate
+        bool degenerate = false;  // |ng| too short to have a direction
+        float opacity = 1.0f;
     };
 
     static const ExactHit* exactHit(const ExactContext& context, unsigned ray, unsigned geomID) {
@@ -407,8 +426,11 @@ private:
             if (!(rh.ray.tnear < rh.ray.tfar)) break;
             ExactContext context;
             rtcIntersect1(embree_.handle(), &context.embree, &rh);
-            const Sample next = shade(ray, {rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
-                                            rh.ray.tfar, exactHit(context, 0, rh.hit.geomID)});
+            TriangleSetup triangle;
+            const Sample next = shade(ray,
+                                      {rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+                                       rh.ray.tfar, exactHit(context, 0, rh.hit.geomID)},
+                                      triangle);
             c += transmitted * next.alpha * next.colour;
             transmitted *= 1.0f - next.alpha;
             if (!next.hit) {
@@ -422,7 +444,8 @@ private:
         s.colour = c;
     }
 
-    Sample shade(const Ray& ray, const Hit& hit) const {
+    // `triangle`: the setup of the last triangle shaded (kept by the caller across rays).
+    Sample shade(const Ray& ray, const Hit& hit, TriangleSetup& triangle) const {
         Sample s;
         if (hit.geomID == RTC_INVALID_GEOMETRY_ID) {
             s.colour = scene_.image.background;
@@ -439,7 +462,7 @@ private:
                             "raytrace: an exact surface's hit came without its record");
             P = shadeExact(object, ray, *hit.exact, s);
         } else {
-            P = shadeTriangle(object, ray, hit, s);
+            P = shadeTriangle(object, ray, hit, triangle, s);
         }
         s.depth = camera_.viewDepth(P);
         return s;
@@ -461,10 +484,27 @@ private:
         return P;
     }
 
-    glm::vec3 shadeTriangle(const Object& o, const Ray& ray, const Hit& hit, Sample& s) const {
+    glm::vec3 shadeTriangle(const Object& o, const Ray& ray, const Hit& hit, TriangleSetup& c,
+                            Sample& s) const {
         const Mesh& m = o.mesh;
         const std::uint32_t t = hit.primID;
-        const glm::uvec3 tri = m.triangles[t];
+        if (c.geomID != hit.geomID || c.primID != t) {
+            c.geomID = hit.geomID;
+            c.primID = t;
+            c.tri = m.triangles[t];
+            c.p0 = m.positions[c.tri.x], c.p1 = m.positions[c.tri.y], c.p2 = m.positions[c.tri.z];
+            c.d0 = glm::dvec3(c.p0);
+            c.e1 = glm::dvec3(c.p1) - c.d0;
+            c.e2 = glm::dvec3(c.p2) - c.d0;
+            c.n = glm::cross(c.e1, c.e2);
+            c.nn = glm::dot(c.n, c.n);
+            c.ng = glm::cross(c.p1 - c.p0, c.p2 - c.p0);
+            const float len = glm::length(c.ng);  // as safeNormalize computes it
+            c.degenerate = !(len > SD_MIN_LENGTH);
+            c.face = c.ng / len;
+            c.opacity = shader_.opacity(m.materials[t]);
+        }
+        const glm::uvec3 tri = c.tri;
         // The hit's world-space barycentrics (perspective-correct by
         // construction): P = (1 - u - v) p0 + u p1 + v p2. Embree's u, v come
         // from float 2D edge functions whose relative error grows with the
@@ -473,13 +513,13 @@ private:
         // double, where that error is 1e-10: the ray meets the triangle's plane
         // at t = (p0 - o).n / d.n, and u, v are sub-triangle areas over n.n.
         // Embree still decides which triangle is hit. Grazing rays keep Embree's.
-        const glm::vec3 p0 = m.positions[tri.x], p1 = m.positions[tri.y], p2 = m.positions[tri.z];
+        const glm::vec3 p0 = c.p0, p1 = c.p1, p2 = c.p2;
         glm::vec3 b(1.0f - hit.u - hit.v, hit.u, hit.v);
         glm::vec3 P = b.x * p0 + b.y * p1 + b.z * p2;
         {
-            const glm::dvec3 d0(p0), e1 = glm::dvec3(p1) - d0, e2 = glm::dvec3(p2) - d0;
-            const glm::dvec3 n = glm::cross(e1, e2), o(ray.origin), d(ray.direction);
-            const double nn = glm::dot(n, n), dn = glm::dot(d, n);
+            const glm::dvec3 &d0 = c.d0, &e1 = c.e1, &e2 = c.e2, &n = c.n;
+            const glm::dvec3 o(ray.origin), d(ray.direction);
+            const double nn = c.nn, dn = glm::dot(d, n);
             if (nn > 0.0 && std::abs(dn) > 1e-12 * std::sqrt(nn * glm::dot(d, d))) {
                 const glm::dvec3 q = o + (glm::dot(d0 - o, n) / dn) * d - d0;
                 const double u = glm::dot(glm::cross(q, e2), n) / nn;
@@ -488,12 +528,11 @@ private:
                 P = glm::vec3(d0 + u * e1 + v * e2);
             }
         }
-        const glm::vec3 ng = glm::cross(p1 - p0, p2 - p0);
-        const bool back = glm::dot(ng, ray.direction) > 0.0f;
-        const glm::vec3 face = safeNormalize(ng, -ray.direction);
+        const bool back = glm::dot(c.ng, ray.direction) > 0.0f;
+        const glm::vec3 face = c.degenerate ? -ray.direction : c.face;
         const glm::vec3 smooth = safeNormalize(
             b.x * m.normals[tri.x] + b.y * m.normals[tri.y] + b.z * m.normals[tri.z], face);
-        s.alpha = shader_.opacity(m.materials[t]);
+        s.alpha = c.opacity;
         // Texture coordinates, perspective-correct (world-space barycentrics).
         const glm::vec2 uv =
             m.texcoords.empty()
