@@ -625,6 +625,9 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
     tbb::parallel_for(
         tbb::blocked_range<int>(0, tileCount, 1), [&](const tbb::blocked_range<int>& r) {
             setFlushToZero();
+            // Written by trace16 before they are read; made once per range of tiles.
+            Sample samples[16], extra[16];
+            const Sample* centre = centreInPattern ? samples : extra;
             for (int tile = r.begin(); tile != r.end(); ++tile) {
                 const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
                 const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
@@ -638,7 +641,6 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
                             for (int x = bx; x < std::min(bx + 4, x1); ++x)
                                 pixels[count++] = {x, y};
                         glm::vec3 sum[16] = {};
-                        Sample samples[16], centre[16];
                         glm::vec2 at[16];
                         for (std::size_t k = 0; k < pattern.size(); ++k) {
                             for (int i = 0; i < count; ++i)
@@ -646,11 +648,11 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
                             tracer.trace16(at, count, samples);
                             // Box filter: the plain mean of the samples, in pattern order.
                             for (int i = 0; i < count; ++i) sum[i] += samples[i].colour;
-                            if (centreInPattern) std::copy(samples, samples + count, centre);
                         }
+                        // The AOVs: the one sample when it is the centre, else a ray of their own.
                         if (!centreInPattern) {
                             for (int i = 0; i < count; ++i) at[i] = glm::vec2(pixels[i]) + 0.5f;
-                            tracer.trace16(at, count, centre);
+                            tracer.trace16(at, count, extra);
                         }
                         for (int i = 0; i < count; ++i) {
                             const std::size_t p = frame.index(pixels[i].x, pixels[i].y);
