@@ -10,6 +10,7 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <new>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +36,16 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
+
+// On a function: every call inside it inlined (GCC, Clang). The shading
+// model passes its structs by value, as GLSL does; inlined whole into the
+// tracer, those copies and the calls between its small functions go away
+// (measured: docs/perf-raytrace.md).
+#if defined(__GNUC__)
+#define SHADEDIFF_FLATTEN __attribute__((flatten))
+#else
+#define SHADEDIFF_FLATTEN
+#endif
 
 // Embree wants denormals flushed on every thread that traverses.
 void setFlushToZero() {
@@ -211,7 +222,8 @@ public:
 
     // The model at P with unit normal N (already facing-corrected); a
     // textured material's kd is multiplied by its texel at `uv`.
-    glm::vec3 shade(glm::vec3 P, glm::vec3 N, std::uint32_t material, glm::vec2 uv) const {
+    SHADEDIFF_FLATTEN glm::vec3 shade(glm::vec3 P, glm::vec3 N, std::uint32_t material,
+                                      glm::vec2 uv) const {
         const std::size_t i = material < materials_.size() ? material : 0;
         if (!textures_[i]) return evaluate(P, N, materials_[i]);
         ShadingMaterial m = materials_[i];
@@ -320,14 +332,21 @@ public:
 
     // Up to 16 coherent rays as one packet (primary rays from a 4x4 pixel
     // block traverse the BVH together, which is where packets pay).
-    void trace16(const glm::vec2* pixel, int count, Sample* out) const {
+    SHADEDIFF_FLATTEN void trace16(const glm::vec2* pixel, int count, Sample* out) const {
         alignas(64) RTCRayHit16 rh;
         alignas(64) int valid[16];
         Ray rays[16];
         for (int i = 0; i < 16; ++i) {
             valid[i] = i < count ? -1 : 0;
-            Ray r = i < count ? camera_.primaryRay(pixel[i].x, pixel[i].y) : Ray{};
-            rays[i] = r;
+            // Made in place (the callee writes rays[i]) and read back field by
+            // field: a copy of the returned struct read it in 16-byte loads
+            // over the callee's 4-byte stores, a store-forwarding stall that
+            // was 6% of the render time of the Cornell box.
+            if (i < count)
+                ::new (&rays[i]) Ray(camera_.primaryRay(pixel[i].x, pixel[i].y));
+            else
+                rays[i] = Ray{};
+            const Ray& r = rays[i];
             rh.ray.org_x[i] = r.origin.x, rh.ray.org_y[i] = r.origin.y,
             rh.ray.org_z[i] = r.origin.z;
             rh.ray.dir_x[i] = r.direction.x, rh.ray.dir_y[i] = r.direction.y,
@@ -344,10 +363,12 @@ public:
         ExactContext context;
         context.embree.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
         rtcIntersect16(valid, embree_.handle(), &context.embree, &rh);
+        TriangleSetup triangle;
         for (int i = 0; i < count; ++i) {
-            out[i] =
-                shade(rays[i], {rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
-                                rh.ray.tfar[i], exactHit(context, unsigned(i), rh.hit.geomID[i])});
+            out[i] = shade(rays[i],
+                           {rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
+                            rh.ray.tfar[i], exactHit(context, unsigned(i), rh.hit.geomID[i])},
+                           triangle);
             if (out[i].hit && out[i].alpha < 1.0f) composite(rays[i], rh.ray.tfar[i], out[i]);
         }
     }
@@ -361,6 +382,23 @@ private:
         float u, v;             // Embree's barycentrics (triangles)
         float t;                // world units along the ray
         const ExactHit* exact;  // an exact surface's hit in double, or null (triangles)
+    };
+
+    // What shadeTriangle needs of one triangle that depends on the triangle
+    // alone, gathered at its first hit and reused while the next rays (of a
+    // packet: neighbouring pixels) hit the same one. Values exactly as
+    // shadeTriangle would compute them per ray.
+    struct TriangleSetup {
+        unsigned geomID = RTC_INVALID_GEOMETRY_ID, primID = 0;  // whose; invalid: none yet
+        glm::uvec3 tri{0};
+        glm::vec3 p0{0.0f}, p1{0.0f}, p2{0.0f};  // world space
+        glm::dvec3 d0{0.0}, e1{0.0}, e2{0.0};    // p0, p1 - p0, p2 - p0 in double
+        glm::dvec3 n{0.0};                       // e1 x e2
+        double nn = 0.0;                         // n.n
+        glm::vec3 ng{0.0f};       // (p1 - p0) x (p2 - p0) in float: decides the facing
+        glm::vec3 face{0.0f};     // ng / |ng|; meaningless when degenerate
+        bool degenerate = false;  // |ng| too short to have a direction
+        float opacity = 1.0f;
     };
 
     static const ExactHit* exactHit(const ExactContext& context, unsigned ray, unsigned geomID) {
@@ -396,8 +434,11 @@ private:
             if (!(rh.ray.tnear < rh.ray.tfar)) break;
             ExactContext context;
             rtcIntersect1(embree_.handle(), &context.embree, &rh);
-            const Sample next = shade(ray, {rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
-                                            rh.ray.tfar, exactHit(context, 0, rh.hit.geomID)});
+            TriangleSetup triangle;
+            const Sample next = shade(ray,
+                                      {rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+                                       rh.ray.tfar, exactHit(context, 0, rh.hit.geomID)},
+                                      triangle);
             c += transmitted * next.alpha * next.colour;
             transmitted *= 1.0f - next.alpha;
             if (!next.hit) {
@@ -411,7 +452,8 @@ private:
         s.colour = c;
     }
 
-    Sample shade(const Ray& ray, const Hit& hit) const {
+    // `triangle`: the setup of the last triangle shaded (kept by the caller across rays).
+    Sample shade(const Ray& ray, const Hit& hit, TriangleSetup& triangle) const {
         Sample s;
         if (hit.geomID == RTC_INVALID_GEOMETRY_ID) {
             s.colour = scene_.image.background;
@@ -428,7 +470,7 @@ private:
                             "raytrace: an exact surface's hit came without its record");
             P = shadeExact(object, ray, *hit.exact, s);
         } else {
-            P = shadeTriangle(object, ray, hit, s);
+            P = shadeTriangle(object, ray, hit, triangle, s);
         }
         s.depth = camera_.viewDepth(P);
         return s;
@@ -450,10 +492,27 @@ private:
         return P;
     }
 
-    glm::vec3 shadeTriangle(const Object& o, const Ray& ray, const Hit& hit, Sample& s) const {
+    glm::vec3 shadeTriangle(const Object& o, const Ray& ray, const Hit& hit, TriangleSetup& c,
+                            Sample& s) const {
         const Mesh& m = o.mesh;
         const std::uint32_t t = hit.primID;
-        const glm::uvec3 tri = m.triangles[t];
+        if (c.geomID != hit.geomID || c.primID != t) {
+            c.geomID = hit.geomID;
+            c.primID = t;
+            c.tri = m.triangles[t];
+            c.p0 = m.positions[c.tri.x], c.p1 = m.positions[c.tri.y], c.p2 = m.positions[c.tri.z];
+            c.d0 = glm::dvec3(c.p0);
+            c.e1 = glm::dvec3(c.p1) - c.d0;
+            c.e2 = glm::dvec3(c.p2) - c.d0;
+            c.n = glm::cross(c.e1, c.e2);
+            c.nn = glm::dot(c.n, c.n);
+            c.ng = glm::cross(c.p1 - c.p0, c.p2 - c.p0);
+            const float len = glm::length(c.ng);  // as safeNormalize computes it
+            c.degenerate = !(len > SD_MIN_LENGTH);
+            c.face = c.ng / len;
+            c.opacity = shader_.opacity(m.materials[t]);
+        }
+        const glm::uvec3 tri = c.tri;
         // The hit's world-space barycentrics (perspective-correct by
         // construction): P = (1 - u - v) p0 + u p1 + v p2. Embree's u, v come
         // from float 2D edge functions whose relative error grows with the
@@ -462,13 +521,13 @@ private:
         // double, where that error is 1e-10: the ray meets the triangle's plane
         // at t = (p0 - o).n / d.n, and u, v are sub-triangle areas over n.n.
         // Embree still decides which triangle is hit. Grazing rays keep Embree's.
-        const glm::vec3 p0 = m.positions[tri.x], p1 = m.positions[tri.y], p2 = m.positions[tri.z];
+        const glm::vec3 p0 = c.p0, p1 = c.p1, p2 = c.p2;
         glm::vec3 b(1.0f - hit.u - hit.v, hit.u, hit.v);
         glm::vec3 P = b.x * p0 + b.y * p1 + b.z * p2;
         {
-            const glm::dvec3 d0(p0), e1 = glm::dvec3(p1) - d0, e2 = glm::dvec3(p2) - d0;
-            const glm::dvec3 n = glm::cross(e1, e2), o(ray.origin), d(ray.direction);
-            const double nn = glm::dot(n, n), dn = glm::dot(d, n);
+            const glm::dvec3 &d0 = c.d0, &e1 = c.e1, &e2 = c.e2, &n = c.n;
+            const glm::dvec3 o(ray.origin), d(ray.direction);
+            const double nn = c.nn, dn = glm::dot(d, n);
             if (nn > 0.0 && std::abs(dn) > 1e-12 * std::sqrt(nn * glm::dot(d, d))) {
                 const glm::dvec3 q = o + (glm::dot(d0 - o, n) / dn) * d - d0;
                 const double u = glm::dot(glm::cross(q, e2), n) / nn;
@@ -477,12 +536,11 @@ private:
                 P = glm::vec3(d0 + u * e1 + v * e2);
             }
         }
-        const glm::vec3 ng = glm::cross(p1 - p0, p2 - p0);
-        const bool back = glm::dot(ng, ray.direction) > 0.0f;
-        const glm::vec3 face = safeNormalize(ng, -ray.direction);
+        const bool back = glm::dot(c.ng, ray.direction) > 0.0f;
+        const glm::vec3 face = c.degenerate ? -ray.direction : c.face;
         const glm::vec3 smooth = safeNormalize(
             b.x * m.normals[tri.x] + b.y * m.normals[tri.y] + b.z * m.normals[tri.z], face);
-        s.alpha = shader_.opacity(m.materials[t]);
+        s.alpha = c.opacity;
         // Texture coordinates, perspective-correct (world-space barycentrics).
         const glm::vec2 uv =
             m.texcoords.empty()
@@ -575,6 +633,9 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
     tbb::parallel_for(
         tbb::blocked_range<int>(0, tileCount, 1), [&](const tbb::blocked_range<int>& r) {
             setFlushToZero();
+            // Written by trace16 before they are read; made once per range of tiles.
+            Sample samples[16], extra[16];
+            const Sample* centre = centreInPattern ? samples : extra;
             for (int tile = r.begin(); tile != r.end(); ++tile) {
                 const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
                 const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
@@ -588,7 +649,6 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
                             for (int x = bx; x < std::min(bx + 4, x1); ++x)
                                 pixels[count++] = {x, y};
                         glm::vec3 sum[16] = {};
-                        Sample samples[16], centre[16];
                         glm::vec2 at[16];
                         for (std::size_t k = 0; k < pattern.size(); ++k) {
                             for (int i = 0; i < count; ++i)
@@ -596,11 +656,11 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
                             tracer.trace16(at, count, samples);
                             // Box filter: the plain mean of the samples, in pattern order.
                             for (int i = 0; i < count; ++i) sum[i] += samples[i].colour;
-                            if (centreInPattern) std::copy(samples, samples + count, centre);
                         }
+                        // The AOVs: the one sample when it is the centre, else a ray of their own.
                         if (!centreInPattern) {
                             for (int i = 0; i < count; ++i) at[i] = glm::vec2(pixels[i]) + 0.5f;
-                            tracer.trace16(at, count, centre);
+                            tracer.trace16(at, count, extra);
                         }
                         for (int i = 0; i < count; ++i) {
                             const std::size_t p = frame.index(pixels[i].x, pixels[i].y);
