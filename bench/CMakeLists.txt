@@ -26,6 +26,14 @@ target_link_libraries(model_bench PRIVATE shadediff::core tinyobjloader::tinyobj
 target_compile_definitions(model_bench PRIVATE
     SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
 
-foreach(bench raytrace_bench raster_bench compare_bench scaling_bench model_bench)
+# The main job (issue 19): `shadediff run teapot` as a process, the report and
+# sweep's per-configuration overhead in this one.
+add_executable(pipeline_bench pipeline_bench.cpp)
+target_link_libraries(pipeline_bench PRIVATE shadediff::core shadediff::pipeline shadediff::report
+                      nlohmann_json::nlohmann_json shadediff::warnings)
+target_compile_definitions(pipeline_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
+add_dependencies(pipeline_bench shadediff)
+
+foreach(bench raytrace_bench raster_bench compare_bench scaling_bench model_bench pipeline_bench)
     shadediff_export_folder(${bench} bench)
 endforeach()

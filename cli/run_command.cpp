@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "cli/progress.h"
 #include "pipeline/run.h"
@@ -20,7 +23,22 @@ struct RunArgs {
     pipeline::RunOptions options;
 };
 
+// glibc gives large freed blocks back to the kernel (those over the mmap
+// threshold are unmapped, the heap's top is trimmed), and the next frame
+// page-faults its memory in again, at ~3 ms per MiB on this project's VM: a
+// run allocates and frees some 60 buffers of 2.7-13 MB (frames, EXR pixel
+// blocks, encoded files). Kept in the process instead, they are reused:
+// 9% less CPU time for `run teapot` (docs/perf-pipeline.md) for ~10 MB more
+// peak memory. The process ends with the run, so nothing is held for long.
+void keepFreedMemory() {
+#if defined(__GLIBC__)
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);  // bytes; blocks below come from the heap
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);  // bytes of free heap top kept
+#endif
+}
+
 int runJob(const RunArgs& a) {
+    keepFreedMemory();
     Scene scene = loadSceneArgument(a.scene);
     pipeline::RunOptions options = a.options;
     if (!a.size.empty()) parseSize(a.size, options.width, options.height);

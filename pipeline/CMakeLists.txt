@@ -13,10 +13,11 @@ shadediff_embed_files(OUTPUT ${embedded_manifest_schema_cpp}
                       NAMESPACE shadediff::pipeline::manifest_schema
                       BASE ${CMAKE_CURRENT_SOURCE_DIR}
                       FILES ${CMAKE_CURRENT_SOURCE_DIR}/manifest.schema.json)
+find_package(TBB REQUIRED)  # run's tasks (renders, writes and comparisons overlap)
 add_library(shadediff_pipeline STATIC render.cpp run.cpp sweep.cpp validate.cpp manifest.cpp
             suite.cpp ${validate_files_cpp} ${embedded_manifest_schema_cpp})
 add_library(shadediff::pipeline ALIAS shadediff_pipeline)
 shadediff_export_folder(shadediff_pipeline pipeline)
 target_link_libraries(shadediff_pipeline
     PUBLIC shadediff::core shadediff::raytrace shadediff::raster shadediff::compare
-    PRIVATE shadediff::warnings nlohmann_json::nlohmann_json)
+    PRIVATE shadediff::warnings nlohmann_json::nlohmann_json TBB::tbb)

@@ -2,7 +2,14 @@
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <functional>
+#include <future>
+#include <mutex>
+#include <thread>
+
+#include <tbb/task_group.h>
 
 #include <nlohmann/json.hpp>
 
@@ -24,21 +31,75 @@ double since(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// Seconds summed from several threads (RunTimings' parts).
+class Accumulated {
+public:
+    void add(double& part, double seconds) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        part += seconds;
+    }
+
+private:
+    std::mutex mutex_;
+};
+
 // The EXR carries what made it (describeFrame: renderer, mode, camera, ids'
 // names and Cryptomatte layers); the PNG is for eyes.
-RunImage writeImages(const Scene& scene, const RenderJob& job, const Frame& frame,
-                     const std::string& dir, const std::string& stem) {
-    RunImage image{stem + ".png", stem + ".exr"};
+void writeImages(const Scene& scene, const RenderJob& job, const Frame& frame,
+                 const std::string& dir, const RunImage& image) {
     writeFrame(frame, dir + "/" + image.exr,
                describeFrame(scene, job.render, toString(job.renderer), frame));
     writeFrame(frame, dir + "/" + image.png);
-    return image;
 }
 
-// Compares, and writes the heatmap and the attribution map of the comparison.
+RunImage imageNames(const std::string& stem) { return {stem + ".png", stem + ".exr"}; }
+
+// Work that mostly waits: every file written ends in two fsyncs
+// (writeOutput's contract: ~6.5 ms each on this project's VM, 90 of them in
+// `run teapot`, 0.58 s in all, measured with strace), which would hold a TBB
+// worker idle. Each write runs on a thread of its own, so the fsyncs overlap
+// one another and the cores stay with the renders. wait() rethrows the first
+// failure once every write has ended; the destructor waits too (a future of
+// std::async does).
+class Writers {
+public:
+    template <typename F>
+    void run(F&& write) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        pending_.push_back(std::async(std::launch::async, std::forward<F>(write)));
+    }
+    // Call when nothing can start more writes.
+    void wait() {
+        std::exception_ptr failure;
+        for (;;) {
+            std::future<void> next;
+            {
+                std::lock_guard<std::mutex> lock(mutex_);
+                if (pending_.empty()) break;
+                next = std::move(pending_.back());
+                pending_.pop_back();
+            }
+            try {
+                next.get();
+            } catch (...) {
+                if (!failure) failure = std::current_exception();
+            }
+        }
+        if (failure) std::rethrow_exception(failure);
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<std::future<void>> pending_;
+};
+
+// Compares, and renders the heatmap and the attribution map of the
+// comparison (in `compareSeconds`), which `writers` write.
 RunComparison compareAndWrite(const Frame& ref, const Frame& test,
                               const compare::CompareOptions& options, const std::string& dir,
-                              const std::string& stem) {
+                              const std::string& stem, double& compareSeconds, Writers& writers,
+                              const std::function<void(double)>& wrote) {
+    const Clock::time_point t = Clock::now();
     RunComparison c;
     c.stem = stem;
     c.result = compare::compareFrames(ref, test, options);
@@ -47,11 +108,19 @@ RunComparison compareAndWrite(const Frame& ref, const Frame& test,
     c.files.heatmap = stem + "-heatmap.png";
     c.files.colormap = compare::toString(heat.colormap);
     c.files.heatmapScale = compare::heatmapScale(c.result, heat);
-    compare::writeImage(compare::renderHeatmap(ref, test, c.result, heat),
-                        dir + "/" + c.files.heatmap);
+    compare::RgbImage heatmap = compare::renderHeatmap(ref, test, c.result, heat);
     c.files.attribution = stem + "-attribution.png";
-    compare::writeImage(compare::renderAttributionMap(ref, test, c.result, options),
-                        dir + "/" + c.files.attribution);
+    compare::RgbImage attribution = compare::renderAttributionMap(ref, test, c.result, options);
+    compareSeconds = since(t);
+    auto write = [&](compare::RgbImage&& image, const std::string& name) {
+        writers.run([&wrote, image = std::move(image), path = dir + "/" + name] {
+            const Clock::time_point w = Clock::now();
+            compare::writeImage(image, path);
+            wrote(since(w));
+        });
+    };
+    write(std::move(heatmap), c.files.heatmap);
+    write(std::move(attribution), c.files.attribution);
     return c;
 }
 
@@ -127,15 +196,20 @@ double interiorMax(const compare::CompareResult& c) {
 }  // namespace
 
 RunResult run(const Scene& scene, const RunOptions& options) {
+    const Clock::time_point start = Clock::now();
     const std::string& dir = options.dir;
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir))
         throw Error(ExitCode::BadInput,
                     "run: cannot create the output folder " + dir + ": " + ec.message());
+    // Steps finish on several threads: counted and reported one at a time,
+    // so the fractions still rise step by step.
     const double steps = runProgressSteps(options);
     int step = 0;
+    std::mutex progressMutex;
     auto advance = [&] {
+        std::lock_guard<std::mutex> lock(progressMutex);
         if (options.progress) options.progress(++step / steps);
     };
 
@@ -153,8 +227,11 @@ RunResult run(const Scene& scene, const RunOptions& options) {
     r.failTwin = options.failTwin;
     for (const Object& o : scene.objects)
         r.exactSurfaces.emplace_back(o.name, exactReferenceName(o));
+    RunTimings& times = r.timings;
+    Accumulated sum;
 
-    compare::CompareOptions copt = compareOptionsFor(scene, options.threshold, options.threads);
+    const compare::CompareOptions copt =
+        compareOptionsFor(scene, options.threshold, options.threads);
     RenderJob base;
     base.render = scene.render;
     if (options.msaa > 0) base.render.msaa = options.msaa;
@@ -163,73 +240,140 @@ RunResult run(const Scene& scene, const RunOptions& options) {
     base.threads = options.threads;
     base.backend = options.backend;
 
-    // The raster modes first: their sample positions are the reference's.
-    std::vector<RenderOutput> rasters;
-    for (Shading mode : options.modes) {
-        RenderJob rj = base;
-        rj.renderer = Renderer::Raster;
-        rj.render.shading = mode;
-        rasters.push_back(renderFrame(scene, rj));
-        ModeRun e;
-        e.mode = mode;
-        e.rasterTimings = rasters.back().timings.raster;
-        e.raster = writeImages(scene, rj, rasters.back().frame, dir,
-                               "raster-" + std::string(toString(mode)));
-        r.modes.push_back(std::move(e));
-        advance();
-    }
-
-    // The references: exact, at those positions (shading error), and
-    // supersampled (pixel error).
+    // The work overlaps (the machine's cores are otherwise idle in the
+    // single-threaded parts: encoding files, drawing maps, the GL's setup):
+    // - this thread renders the raster modes (a GL context belongs to the
+    //   thread that made it), the exact reference and the twins;
+    // - `pixelThread` renders the supersampled reference, which needs
+    //   nothing else, from the start. A thread of its own, joined here: the
+    //   ray tracer keeps an Embree device per thread until the thread ends,
+    //   and a TBB worker ends only at exit, after Embree's own statics;
+    // - `outputs` (TBB tasks) makes each comparison as soon as its inputs
+    //   exist, and `writers` (threads, as they mostly wait) writes each file.
+    // Every task writes only its own slot of `r` and reads frames that stay
+    // put until the thread is joined and the tasks are waited for (declared
+    // after the frames, so an exception joins and waits first: a task_group
+    // destroyed by an exception cancels and waits for its tasks).
+    const std::size_t modes = options.modes.size();
+    r.modes.resize(modes);
+    std::vector<RenderOutput> rasters(modes);
+    std::vector<Frame> twins(modes);
+    std::vector<RenderJob> rasterJobs(modes), twinJobs(modes);
+    Frame reference, pixelReference;
     RenderJob ref = base;
     ref.renderer = Renderer::Raytrace;
     ref.render.shading = Shading::Exact;
-    ref.samplePositions = rasters.empty() ? samplePattern(1) : rasters[0].samplePositions;
+    RenderJob pixel = ref;
+    pixel.render.spp = options.referenceSpp;
+    r.pixelReferenceSpp = options.referenceSpp;
+    r.pixelReference = imageNames("reference-supersampled");
+    const std::function<void(double)> wrote = [&](double seconds) {
+        sum.add(times.writes, seconds);
+    };
+    Writers writers;          // destroyed after `outputs`, whose tasks start writes
+    tbb::task_group outputs;  // the comparisons
+    // Writes `frame` as `image`; the job says what made it.
+    auto write = [&](const RenderJob& job, const Frame& frame, const RunImage& image) {
+        writers.run([&, job = &job, frame = &frame, image] {
+            const Clock::time_point t = Clock::now();
+            writeImages(scene, *job, *frame, dir, image);
+            wrote(since(t));
+        });
+    };
+    // Compares `test` with `refFrame` into `slot`, each labelled by its EXR.
+    auto compareTask = [&](const Frame& refFrame, const RunImage& refImage, const Frame& test,
+                           const RunImage& testImage, const std::string& stem,
+                           RunComparison& slot) {
+        compare::CompareOptions o = copt;
+        o.referenceLabel = refImage.exr;
+        o.testLabel = testImage.exr;
+        outputs.run([&, a = &refFrame, b = &test, c = &slot, o, stem] {
+            double compareSeconds = 0;
+            *c = compareAndWrite(*a, *b, o, dir, stem, compareSeconds, writers, wrote);
+            sum.add(times.compares, compareSeconds);
+            advance();
+        });
+    };
+    std::exception_ptr pixelFailure;
+    std::jthread pixelThread([&] {
+        try {
+            const Clock::time_point t = Clock::now();
+            pixelReference = renderFrame(scene, pixel).frame;
+            r.pixelReferenceSeconds = since(t);
+            times.pixelReference = r.pixelReferenceSeconds;
+        } catch (...) {
+            pixelFailure = std::current_exception();
+        }
+    });
+
+    // The raster modes first: their sample positions are the reference's.
     Clock::time_point t = Clock::now();
-    const Frame reference = renderFrame(scene, ref).frame;
+    for (std::size_t i = 0; i < modes; ++i) {
+        RenderJob& rj = rasterJobs[i];
+        rj = base;
+        rj.renderer = Renderer::Raster;
+        rj.render.shading = options.modes[i];
+        rasters[i] = renderFrame(scene, rj);
+        ModeRun& e = r.modes[i];
+        e.mode = options.modes[i];
+        e.rasterTimings = rasters[i].timings.raster;
+        e.raster = imageNames("raster-" + std::string(toString(e.mode)));
+        write(rj, rasters[i].frame, e.raster);
+        advance();
+    }
+    times.rasters = since(t);
+
+    // The references: exact, at those positions (shading error), and
+    // supersampled (pixel error, in pixelThread).
+    ref.samplePositions = rasters.empty() ? samplePattern(1) : rasters[0].samplePositions;
+    t = Clock::now();
+    reference = renderFrame(scene, ref).frame;
     r.referenceSeconds = since(t);
+    times.reference = r.referenceSeconds;
     r.referenceSpp = int(ref.samplePositions.size());
     r.referencePositions = positionsName(ref.samplePositions);
-    r.reference = writeImages(scene, ref, reference, dir, "reference");
-    advance();
-    RenderJob pixel = ref;
-    pixel.samplePositions.clear();
-    pixel.render.spp = options.referenceSpp;
-    t = Clock::now();
-    const Frame pixelReference = renderFrame(scene, pixel).frame;
-    r.pixelReferenceSeconds = since(t);
-    r.pixelReferenceSpp = options.referenceSpp;
-    r.pixelReference = writeImages(scene, pixel, pixelReference, dir, "reference-supersampled");
+    r.reference = imageNames("reference");
+    write(ref, reference, r.reference);
     advance();
 
-    for (std::size_t i = 0; i < r.modes.size(); ++i) {
+    t = Clock::now();
+    for (std::size_t i = 0; i < modes; ++i) {
         ModeRun& e = r.modes[i];
         const std::string m = toString(e.mode);
         const Frame& raster = rasters[i].frame;
         if (rasters[i].samplePositions != ref.samplePositions)
             throw Error(ExitCode::RenderFailure,
                         "run: the GL sampled " + m + " at other positions than the first mode");
+        compareTask(reference, r.reference, raster, e.raster, m + "-vs-reference", e.vsReference);
         // The twin: the ray tracer in the same mode, at the GL's own sample positions.
-        RenderJob tj = ref;
+        RenderJob& tj = twinJobs[i];
+        tj = ref;
         tj.render.shading = e.mode;
-        t = Clock::now();
-        const Frame twin = renderFrame(scene, tj).frame;
-        e.twinSeconds = since(t);
-        e.twin = writeImages(scene, tj, twin, dir, "twin-" + m);
+        const Clock::time_point tt = Clock::now();
+        twins[i] = renderFrame(scene, tj).frame;
+        e.twinSeconds = since(tt);
+        e.twin = imageNames("twin-" + m);
+        write(tj, twins[i], e.twin);
         advance();
+        compareTask(twins[i], e.twin, raster, e.raster, m + "-vs-twin", e.vsTwin);
+    }
+    times.twins = since(t);
 
-        copt.testLabel = e.raster.exr;
-        copt.referenceLabel = r.reference.exr;
-        e.vsReference = compareAndWrite(reference, raster, copt, dir, m + "-vs-reference");
-        advance();
-        copt.referenceLabel = r.pixelReference.exr;
-        e.vsPixelReference =
-            compareAndWrite(pixelReference, raster, copt, dir, m + "-vs-supersampled");
-        advance();
-        copt.referenceLabel = e.twin.exr;
-        e.vsTwin = compareAndWrite(twin, raster, copt, dir, m + "-vs-twin");
-        advance();
+    t = Clock::now();
+    pixelThread.join();
+    if (pixelFailure) std::rethrow_exception(pixelFailure);
+    write(pixel, pixelReference, r.pixelReference);
+    advance();
+    for (std::size_t i = 0; i < modes; ++i) {
+        ModeRun& e = r.modes[i];
+        compareTask(pixelReference, r.pixelReference, rasters[i].frame, e.raster,
+                    std::string(toString(e.mode)) + "-vs-supersampled", e.vsPixelReference);
+    }
+    outputs.wait();
+    writers.wait();
+    times.waiting = since(t);
 
+    for (ModeRun& e : r.modes) {
         e.twinInteriorMax = interiorMax(e.vsTwin.result);
         e.referenceInteriorMax = interiorMax(e.vsReference.result);
         e.twinFails = e.twinInteriorMax > options.failTwin;
@@ -238,6 +382,7 @@ RunResult run(const Scene& scene, const RunOptions& options) {
         r.failed = r.failed || e.twinFails || e.referenceFails;
     }
     findSweep(dir, r.fingerprint, r);
+    times.total = since(start);
     return r;
 }
 

@@ -77,6 +77,21 @@ struct ModeRun {
     bool twinFails = false, referenceFails = false;
 };
 
+// Where run()'s time went (seconds of wall time, each part timed by the
+// thread that did it). The parts overlap: the supersampled reference renders
+// beside the raster modes, and every write and comparison runs as a task
+// beside the renders, so the parts sum to more than `total`.
+struct RunTimings {
+    double total = 0;           // run() from entry to return
+    double rasters = 0;         // every raster mode: context, setup, draw, readback
+    double reference = 0;       // the exact reference at the GL's positions
+    double pixelReference = 0;  // the supersampled reference
+    double twins = 0;           // every mode's ray-traced twin
+    double compares = 0;        // every comparison: figures, heatmap and attribution map rendered
+    double writes = 0;          // every EXR and PNG encoded and written (images and maps)
+    double waiting = 0;         // the calling thread waiting for the tasks after its renders
+};
+
 struct RunResult {
     // The scene as run.
     std::string sceneName, description, sceneFile;
@@ -106,6 +121,7 @@ struct RunResult {
     // Plots of a sweep of the same scene (same fingerprint) run into the
     // same folder, or empty.
     std::string sweepPlot, convergencePlot;
+    RunTimings timings;
 };
 
 // Runs the job, writing every image, heatmap and attribution map into

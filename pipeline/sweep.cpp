@@ -162,15 +162,17 @@ private:
 
 // Renders one configuration `repeat` times after a warm-up; compares the
 // last frame with the pixel reference and with the exact render at its own
-// sample positions.
+// sample positions. `frame` is the caller's, kept across configurations: the
+// rasterizer draws into its memory when the size is the same, so the warm-up
+// does not page-fault a new frame in (~7 MiB at 480x360 with every AOV, ~3 ms
+// per MiB on this project's VM).
 SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptions& o,
-                      References& refs) {
+                      References& refs, Frame& frame) {
     SweepMeasured m;
     m.triangles = scene.triangleCount();
     const bool peak = resetPeakResident();
     const std::size_t before = residentBytes();
     std::vector<double> frames, setups;
-    Frame frame;
     RenderJob job;
     job.renderer = c.renderer;
     job.render = scene.render;
@@ -457,9 +459,10 @@ SweepResult sweep(const Scene& base, const SweepOptions& o) {
     References refs(refScene, o, r.referenceTessellation);
 
     const double steps = double(r.configs.size());
+    Frame frame;  // every configuration's frames, in turn
     for (std::size_t i = 0; i < r.configs.size(); ++i) {
         const SweepConfig& c = r.configs[i];
-        r.measured.push_back(measure(sceneAt(c.tessellation), c, o, refs));
+        r.measured.push_back(measure(sceneAt(c.tessellation), c, o, refs, frame));
         if (o.progress) o.progress(double(i + 1) / steps);
     }
     markPareto(r.measured, SweepMetric::Rmse);

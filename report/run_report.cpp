@@ -160,6 +160,13 @@ json runJson(const RunResult& r, const std::string& commandLine) {
     for (const auto& [object, surface] : r.exactSurfaces)
         run["exact_surfaces"].push_back({{"object", object}, {"surface", surface}});
     run["gate"] = {{"fail_twin", r.failTwin}, {"failed", r.failed}};
+    // Where run()'s wall time went (pipeline::RunTimings: the parts overlap).
+    const pipeline::RunTimings& t = r.timings;
+    run["timings"] = {
+        {"total_ms", 1e3 * t.total},         {"rasters_ms", 1e3 * t.rasters},
+        {"reference_ms", 1e3 * t.reference}, {"pixel_reference_ms", 1e3 * t.pixelReference},
+        {"twins_ms", 1e3 * t.twins},         {"compares_ms", 1e3 * t.compares},
+        {"writes_ms", 1e3 * t.writes},       {"waiting_ms", 1e3 * t.waiting}};
     if (!r.sweepPlot.empty()) run["sweep"] = r.sweepPlot;
     if (!r.convergencePlot.empty()) run["sweep_convergence"] = r.convergencePlot;
     return run;

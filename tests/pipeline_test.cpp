@@ -103,6 +103,12 @@ TEST(Pipeline, RunReturnsEveryModeAndItsProgressEndsAtExactlyOne) {
     EXPECT_EQ(r.pixelReferenceSpp, 16);
     EXPECT_EQ(r.modes[1].vsPixelReference.stem, "phong-vs-supersampled");
     EXPECT_GT(r.modes[1].vsPixelReference.result.rmsError, 0.0);
+    // Where the time went: every part measured, the calling thread's parts
+    // (rasters, reference, twins, waiting) inside the total.
+    const RunTimings& t = r.timings;
+    for (double part : {t.rasters, t.reference, t.pixelReference, t.twins, t.compares, t.writes})
+        EXPECT_GT(part, 0.0);
+    EXPECT_LE(t.rasters + t.reference + t.twins + t.waiting, t.total);
     // The gate: the twins agree to float noise, far under the default bound.
     EXPECT_FALSE(r.failed);
     EXPECT_LT(r.modes[1].twinInteriorMax, kDefaultFailTwin / 10);
