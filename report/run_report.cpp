@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <future>
+#include <vector>
 
 #include <kainjow/mustache.hpp>
 #include <nlohmann/json.hpp>
@@ -387,10 +389,21 @@ std::string runSummary(const RunResult& r) {
 #undef SD_APPEND
 
 void writeRunReport(const RunResult& r, const std::string& dir, const std::string& commandLine) {
+    // Each file on a thread of its own: a write is mostly its two fsyncs
+    // (src/files.h; ~6.5 ms each on this project's VM, 11 files for three
+    // modes), which then overlap. A future of std::async waits for its
+    // thread when destroyed, so a throw leaves no write running.
+    std::vector<std::future<void>> writes;
     for (const ModeRun& e : r.modes)
         for (const RunComparison* c : {&e.vsReference, &e.vsPixelReference, &e.vsTwin})
-            compare::writeJson(c->result, c->files, dir + "/" + c->stem + ".json");
-    writeFileAtomically(dir + "/run.json", runJson(r, commandLine).dump(2) + "\n");
+            writes.push_back(
+                std::async(std::launch::async, [c, path = dir + "/" + c->stem + ".json"] {
+                    compare::writeJson(c->result, c->files, path);
+                }));
+    writes.push_back(std::async(std::launch::async,
+                                [path = dir + "/run.json", text = runJson(r, commandLine).dump(2)] {
+                                    writeFileAtomically(path, text + "\n");
+                                }));
 
     // The report: a mustache template (HTML-escaped), every number from the result.
     const EmbeddedFile& tpl = report_template::kFiles[0];
@@ -398,6 +411,7 @@ void writeRunReport(const RunResult& r, const std::string& dir, const std::strin
     if (!page.is_valid())
         throw Error(ExitCode::RenderFailure, "run: report template: " + page.error_message());
     writeFileAtomically(dir + "/report.html", page.render(pageView(r, commandLine)));
+    for (std::future<void>& w : writes) w.get();  // rethrows a failure (the rest then wait)
 }
 
 }  // namespace report
