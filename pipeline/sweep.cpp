@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <set>
 #include <tuple>
@@ -217,11 +218,17 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
     const std::size_t high = peakResidentBytes();
     m.peakRssMiB = double(peak ? high : std::max(high, residentBytes())) / 1048576.0;
     m.rssGrowthMiB = (double(high) - double(before)) / 1048576.0;
-    m.pixel =
-        compare::sweepErrors(refs.pixel(c.width, c.height, c.reflection), frame, o.threshold).all;
-    const compare::SweepErrors s = compare::sweepErrors(
-        refs.shading(c.width, c.height, c.reflection, positions, positionsName), frame,
-        o.threshold);
+    // The references first (rendered here when neither cached nor kept;
+    // a map's elements stay put as others are added), then the two
+    // comparisons side by side: each is single-threaded (~4 ms at 480x360).
+    const Frame& pixelReference = refs.pixel(c.width, c.height, c.reflection);
+    const Frame& shadingReference =
+        refs.shading(c.width, c.height, c.reflection, positions, positionsName);
+    std::future<compare::SweepErrors> pixel = std::async(std::launch::async, [&] {
+        return compare::sweepErrors(pixelReference, frame, o.threshold);
+    });
+    const compare::SweepErrors s = compare::sweepErrors(shadingReference, frame, o.threshold);
+    m.pixel = pixel.get().all;
     m.interior = s.interior;
     m.shading = s.all;
     return m;
