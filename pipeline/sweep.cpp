@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <set>
 #include <tuple>
@@ -162,15 +163,17 @@ private:
 
 // Renders one configuration `repeat` times after a warm-up; compares the
 // last frame with the pixel reference and with the exact render at its own
-// sample positions.
+// sample positions. `frame` is the caller's, kept across configurations: the
+// rasterizer draws into its memory when the size is the same, so the warm-up
+// does not page-fault a new frame in (~7 MiB at 480x360 with every AOV, ~3 ms
+// per MiB on this project's VM).
 SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptions& o,
-                      References& refs) {
+                      References& refs, Frame& frame) {
     SweepMeasured m;
     m.triangles = scene.triangleCount();
     const bool peak = resetPeakResident();
     const std::size_t before = residentBytes();
     std::vector<double> frames, setups;
-    Frame frame;
     RenderJob job;
     job.renderer = c.renderer;
     job.render = scene.render;
@@ -215,11 +218,17 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
     const std::size_t high = peakResidentBytes();
     m.peakRssMiB = double(peak ? high : std::max(high, residentBytes())) / 1048576.0;
     m.rssGrowthMiB = (double(high) - double(before)) / 1048576.0;
-    m.pixel =
-        compare::sweepErrors(refs.pixel(c.width, c.height, c.reflection), frame, o.threshold).all;
-    const compare::SweepErrors s = compare::sweepErrors(
-        refs.shading(c.width, c.height, c.reflection, positions, positionsName), frame,
-        o.threshold);
+    // The references first (rendered here when neither cached nor kept;
+    // a map's elements stay put as others are added), then the two
+    // comparisons side by side: each is single-threaded (~4 ms at 480x360).
+    const Frame& pixelReference = refs.pixel(c.width, c.height, c.reflection);
+    const Frame& shadingReference =
+        refs.shading(c.width, c.height, c.reflection, positions, positionsName);
+    std::future<compare::SweepErrors> pixel = std::async(std::launch::async, [&] {
+        return compare::sweepErrors(pixelReference, frame, o.threshold);
+    });
+    const compare::SweepErrors s = compare::sweepErrors(shadingReference, frame, o.threshold);
+    m.pixel = pixel.get().all;
     m.interior = s.interior;
     m.shading = s.all;
     return m;
@@ -457,9 +466,10 @@ SweepResult sweep(const Scene& base, const SweepOptions& o) {
     References refs(refScene, o, r.referenceTessellation);
 
     const double steps = double(r.configs.size());
+    Frame frame;  // every configuration's frames, in turn
     for (std::size_t i = 0; i < r.configs.size(); ++i) {
         const SweepConfig& c = r.configs[i];
-        r.measured.push_back(measure(sceneAt(c.tessellation), c, o, refs));
+        r.measured.push_back(measure(sceneAt(c.tessellation), c, o, refs, frame));
         if (o.progress) o.progress(double(i + 1) / steps);
     }
     markPareto(r.measured, SweepMetric::Rmse);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <future>
+#include <vector>
 
 #include <kainjow/mustache.hpp>
 #include <nlohmann/json.hpp>
@@ -160,6 +162,13 @@ json runJson(const RunResult& r, const std::string& commandLine) {
     for (const auto& [object, surface] : r.exactSurfaces)
         run["exact_surfaces"].push_back({{"object", object}, {"surface", surface}});
     run["gate"] = {{"fail_twin", r.failTwin}, {"failed", r.failed}};
+    // Where run()'s wall time went (pipeline::RunTimings: the parts overlap).
+    const pipeline::RunTimings& t = r.timings;
+    run["timings"] = {
+        {"total_ms", 1e3 * t.total},         {"rasters_ms", 1e3 * t.rasters},
+        {"reference_ms", 1e3 * t.reference}, {"pixel_reference_ms", 1e3 * t.pixelReference},
+        {"twins_ms", 1e3 * t.twins},         {"compares_ms", 1e3 * t.compares},
+        {"writes_ms", 1e3 * t.writes},       {"waiting_ms", 1e3 * t.waiting}};
     if (!r.sweepPlot.empty()) run["sweep"] = r.sweepPlot;
     if (!r.convergencePlot.empty()) run["sweep_convergence"] = r.convergencePlot;
     return run;
@@ -380,10 +389,21 @@ std::string runSummary(const RunResult& r) {
 #undef SD_APPEND
 
 void writeRunReport(const RunResult& r, const std::string& dir, const std::string& commandLine) {
+    // Each file on a thread of its own: a write is mostly its two fsyncs
+    // (src/files.h; ~6.5 ms each on this project's VM, 11 files for three
+    // modes), which then overlap. A future of std::async waits for its
+    // thread when destroyed, so a throw leaves no write running.
+    std::vector<std::future<void>> writes;
     for (const ModeRun& e : r.modes)
         for (const RunComparison* c : {&e.vsReference, &e.vsPixelReference, &e.vsTwin})
-            compare::writeJson(c->result, c->files, dir + "/" + c->stem + ".json");
-    writeFileAtomically(dir + "/run.json", runJson(r, commandLine).dump(2) + "\n");
+            writes.push_back(
+                std::async(std::launch::async, [c, path = dir + "/" + c->stem + ".json"] {
+                    compare::writeJson(c->result, c->files, path);
+                }));
+    writes.push_back(std::async(std::launch::async,
+                                [path = dir + "/run.json", text = runJson(r, commandLine).dump(2)] {
+                                    writeFileAtomically(path, text + "\n");
+                                }));
 
     // The report: a mustache template (HTML-escaped), every number from the result.
     const EmbeddedFile& tpl = report_template::kFiles[0];
@@ -391,6 +411,7 @@ void writeRunReport(const RunResult& r, const std::string& dir, const std::strin
     if (!page.is_valid())
         throw Error(ExitCode::RenderFailure, "run: report template: " + page.error_message());
     writeFileAtomically(dir + "/report.html", page.render(pageView(r, commandLine)));
+    for (std::future<void>& w : writes) w.get();  // rethrows a failure (the rest then wait)
 }
 
 }  // namespace report
