@@ -167,17 +167,28 @@ void fillRect(ImageBuf& buf, int x0, int y0, int x1, int y1, Colour c) {
         throw drawError("a rectangle", buf.geterror());
 }
 
+// The width of `text` in pixels at `size`.
+int textWidth(const std::string& text, int size) {
+    const ROI extent = IBA::text_size(text, size, kFont);
+    if (!extent.defined()) throw drawError("text", "font " + std::string(kFont) + " not found");
+    return extent.width();
+}
+
 // The largest font size <= fontSize (down to 8 px) at which every line fits
-// in maxWidth pixels.
+// in maxWidth pixels. A line's width grows about in proportion to the size,
+// so the search starts at the proportional guess and steps from there (a
+// few text_size calls per line instead of one per size tried).
 int fittingFont(const std::vector<std::string>& lines, int fontSize, int maxWidth) {
     int size = fontSize;
-    for (const std::string& text : lines)
-        for (; size > 8; --size) {
-            const ROI extent = IBA::text_size(text, size, kFont);
-            if (!extent.defined())
-                throw drawError("text", "font " + std::string(kFont) + " not found");
-            if (extent.width() <= maxWidth) break;
-        }
+    for (const std::string& text : lines) {
+        if (size <= 8) break;
+        const int width = textWidth(text, size);
+        if (width <= maxWidth) continue;
+        const int bound = size;  // does not fit
+        size = std::clamp(int(double(size) * maxWidth / width), 8, bound - 1);
+        while (size > 8 && textWidth(text, size) > maxWidth) --size;
+        while (size + 1 < bound && textWidth(text, size + 1) <= maxWidth) ++size;
+    }
     return size;
 }
 
