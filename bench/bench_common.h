@@ -1,12 +1,20 @@
-// What the benchmarks share: the bunny scene both renderers are timed on, and
-// the median of repeated timings.
+// What the benchmarks share: the bunny scene both renderers are timed on,
+// the median of repeated timings, and a child process timed as a whole.
 #pragma once
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+extern char** environ;
 
 namespace shadediff::bench {
 
@@ -40,6 +48,40 @@ inline double median(std::vector<double> v) {
     if (v.empty()) return 0.0;
     std::sort(v.begin(), v.end());
     return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// A child process, as a whole.
+struct ProcessRun {
+    double wall = 0;       // seconds, spawn to exit
+    double cpu = 0;        // seconds, user + sys of the child
+    double maxRssMiB = 0;  // the child's peak resident memory
+    int exitCode = -1;     // -1: it could not start, or did not exit normally
+};
+
+// Runs args (args[0] looked up on PATH) with stdout and stderr to /dev/null.
+inline ProcessRun runQuiet(const std::vector<std::string>& args) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    ProcessRun r;
+    const auto t0 = std::chrono::steady_clock::now();
+    pid_t pid = 0;
+    if (posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0) {
+        int status = 0;
+        rusage usage{};
+        wait4(pid, &status, 0, &usage);
+        r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        r.cpu = double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+        r.maxRssMiB = usage.ru_maxrss / 1024.0;
+        r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    }
+    posix_spawn_file_actions_destroy(&actions);
+    return r;
 }
 
 }  // namespace shadediff::bench

@@ -15,10 +15,6 @@
 //
 // Usage: compare_bench [ROUNDS]   (default 5; the median of each is reported)
 // Prints a table and, as its last line, one JSON object for bench/run.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -30,10 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_common.h"
 #include "src/error.h"
 #include "src/frame.h"
-
-extern char** environ;
 
 namespace {
 
@@ -112,42 +107,9 @@ shadediff::Frame makeNoise(unsigned seed) {
     return f;
 }
 
-struct Run {
-    double seconds = 0;
-    double maxRssMiB = 0;
-    int exitCode = -1;
-};
-
-// Runs argv with stdout and stderr to /dev/null; wall time and peak memory.
-Run runProcess(const std::vector<std::string>& args) {
-    std::vector<char*> argv;
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-    Run r;
-    const auto t0 = std::chrono::steady_clock::now();
-    pid_t pid = 0;
-    if (posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) {
-        posix_spawn_file_actions_destroy(&actions);
-        return r;
-    }
-    int status = 0;
-    rusage usage{};
-    wait4(pid, &status, 0, &usage);
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.maxRssMiB = usage.ru_maxrss / 1024.0;
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    posix_spawn_file_actions_destroy(&actions);
-    return r;
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
+using shadediff::bench::median;
+using shadediff::bench::ProcessRun;
+using shadediff::bench::runQuiet;  // wall time, CPU and peak memory of a child
 
 struct PairResult {
     double ours = 0, peer = 0, oursMin = 0, oursMax = 0, peerMin = 0, peerMax = 0;
@@ -162,13 +124,13 @@ PairResult measure(const fs::path& dir, const std::string& a, const std::string&
     const std::vector<std::string> ours = {SHADEDIFF_CLI, "compare", a,           b,
                                            "--json",      json,      "--heatmap", heat};
     const std::vector<std::string> peer = {"idiff", a, b};
-    const Run warmOurs = runProcess(ours), warmPeer = runProcess(peer);
+    const ProcessRun warmOurs = runQuiet(ours), warmPeer = runQuiet(peer);
     const bool wrote = fs::exists(json) && fs::exists(heat);
     std::vector<double> oursTimes, peerTimes, oursRss, peerRss;
     for (int i = 0; i < rounds; ++i) {
-        const Run o = runProcess(ours), p = runProcess(peer);
-        oursTimes.push_back(o.seconds);
-        peerTimes.push_back(p.seconds);
+        const ProcessRun o = runQuiet(ours), p = runQuiet(peer);
+        oursTimes.push_back(o.wall);
+        peerTimes.push_back(p.wall);
         oursRss.push_back(o.maxRssMiB);
         peerRss.push_back(p.maxRssMiB);
     }

@@ -22,10 +22,6 @@
 // is shared, and wall times under load say little on their own (CPU times
 // are steadier). Usage: pipeline_bench [ROUNDS] (default 5). Prints a table
 // and, as its last line, one JSON object for bench/run.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -45,8 +41,6 @@
 #include "src/files.h"
 #include "src/scene_loader.h"
 
-extern char** environ;
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -65,35 +59,8 @@ double loadAverage() {
     return getloadavg(load, 1) == 1 ? load[0] : -1.0;
 }
 
-struct Process {
-    double wall = 0, cpu = 0;  // seconds; cpu = user + sys of the child
-    int exitCode = -1;
-};
-
-// Runs argv with stdout and stderr to /dev/null.
-Process runProcess(const std::vector<std::string>& args) {
-    std::vector<char*> argv;
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-    Process p;
-    const Clock::time_point t0 = Clock::now();
-    pid_t pid = 0;
-    if (posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0) {
-        int status = 0;
-        rusage usage{};
-        wait4(pid, &status, 0, &usage);
-        p.wall = since(t0);
-        p.cpu = double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-                1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-        p.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    }
-    posix_spawn_file_actions_destroy(&actions);
-    return p;
-}
+using shadediff::bench::ProcessRun;
+using shadediff::bench::runQuiet;  // wall time, CPU and peak memory of a child
 
 const char* kStages[] = {"total_ms", "rasters_ms",  "reference_ms", "pixel_reference_ms",
                          "twins_ms", "compares_ms", "writes_ms",    "waiting_ms"};
@@ -153,8 +120,8 @@ int main(int argc, char** argv) {
     int failures = 0;
     for (int k = 0; k < rounds; ++k) {
         const fs::path out = tmp / ("run" + std::to_string(k));
-        const Process run = runProcess({SHADEDIFF_CLI, "run", "teapot", "-o", out.string()});
-        const Process start = runProcess({SHADEDIFF_CLI, "--version"});
+        const ProcessRun run = runQuiet({SHADEDIFF_CLI, "run", "teapot", "-o", out.string()});
+        const ProcessRun start = runQuiet({SHADEDIFF_CLI, "--version"});
         loads.push_back(loadAverage());
         if (run.exitCode != 0 || start.exitCode != 0) ++failures;
         runWall.push_back(run.wall);
