@@ -97,6 +97,11 @@ if(NOT SHADEDIFF_SANITIZE)
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
     set_tests_properties(package_consumer PROPERTIES TIMEOUT 300)
 endif()
+# scripts/demo and scripts/gallery run the binary scripts/paths.sh names: it
+# must be the one this build makes (the demo broke when cli/ moved).
+add_test(NAME scripts_find_the_binary
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts_paths.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR} $<TARGET_FILE:shadediff>)
 add_test(NAME bash_completion
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/completion_test.sh
                  $<TARGET_FILE:shadediff> ${PROJECT_SOURCE_DIR}/cli/completion.bash)
