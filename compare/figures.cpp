@@ -1,7 +1,9 @@
 #include "compare/figures.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -11,63 +13,156 @@
 namespace shadediff::compare {
 namespace {
 
-// True when (x, y) and its 8 neighbours (inside the frame) hit the same
-// object in both frames.
-bool interior(const Frame& ref, const Frame& test, int x, int y) {
-    const std::uint32_t o = ref.objectId[ref.index(x, y)];
-    if (o == kNoHit) return false;
-    const int x0 = std::max(0, x - 1), x1 = std::min(ref.width - 1, x + 1);
-    const int y0 = std::max(0, y - 1), y1 = std::min(ref.height - 1, y + 1);
-    for (int yy = y0; yy <= y1; ++yy)
-        for (int xx = x0; xx <= x1; ++xx) {
-            const std::size_t i = ref.index(xx, yy);
-            if (ref.objectId[i] != o || test.objectId[i] != o) return false;
-        }
-    return true;
-}
-
-struct Accumulator {
+// The sums of one pixel set over one row, kept in registers.
+struct RowSums {
     std::uint64_t pixels = 0, over = 0, nonFinite = 0;
     double sumSquared = 0, sumAbs = 0, max = 0;
-    std::vector<float> errors;  // pixel errors of finite pixels, for the percentile
+    float* errors;  // where the next finite pixel's error goes
 
-    void add(const PixelDifference& d, double threshold, int channels) {
+    // One pixel: the arithmetic of pixelDifference (compare.h) for the
+    // figures sweep reports.
+    template <int C>
+    [[gnu::always_inline]] void add(const glm::vec4& ref, const glm::vec4& test, double threshold) {
         ++pixels;
-        if (!d.finite) {
+        bool finite = true;
+        float squared = 0.0f, pixelError = 0.0f;
+        double absolute = 0;
+        for (int c = 0; c < C; ++c) {
+            finite = finite && std::isfinite(ref[c]) && std::isfinite(test[c]);
+            const float s = test[c] - ref[c];
+            absolute += double(std::abs(s));
+            pixelError = std::max(pixelError, std::abs(s));
+            squared += s * s;
+        }
+        if (!finite) {
             ++nonFinite;
             ++over;
             return;
         }
-        for (int c = 0; c < channels; ++c) sumAbs += d.absolute[c];
-        sumSquared += double(d.squaredError) * channels;
-        max = std::max(max, double(d.pixelError));
-        if (d.pixelError > threshold) ++over;
-        errors.push_back(d.pixelError);
+        sumAbs += absolute;
+        sumSquared += double(squared / float(C)) * C;
+        max = std::max(max, double(pixelError));
+        over += pixelError > threshold;
+        *errors++ = pixelError;
+    }
+};
+
+// The figures of one pixel set: row sums added up in row order.
+struct Accumulator {
+    std::uint64_t pixels = 0, over = 0, nonFinite = 0;
+    double sumSquared = 0, sumAbs = 0, max = 0;
+    std::vector<float>& errors;  // pixel errors of finite pixels, for the percentile
+    std::vector<std::uint32_t>& histogram;
+    std::size_t kept = 0;  // of `errors`, sized for every pixel
+
+    Accumulator(std::vector<float>& errors, std::vector<std::uint32_t>& histogram,
+                std::size_t pixels)
+        : errors(errors), histogram(histogram) {
+        if (errors.size() < pixels) errors.resize(pixels);
+    }
+
+    RowSums row() { return RowSums{.errors = errors.data() + kept}; }
+    void add(const RowSums& r) {
+        pixels += r.pixels;
+        over += r.over;
+        nonFinite += r.nonFinite;
+        sumSquared += r.sumSquared;
+        sumAbs += r.sumAbs;
+        max = std::max(max, r.max);
+        kept = std::size_t(r.errors - errors.data());
     }
 
     ErrorFigures figures(int channels) {
         ErrorFigures f;
         f.pixels = pixels;
         f.nonFinite = nonFinite;
-        const double n = double(errors.size()) * channels;
+        const double n = double(kept) * channels;
         if (n > 0) {
             f.rmse = std::sqrt(sumSquared / n);
             f.meanAbs = sumAbs / n;
             // Nearest rank: the ceil(0.99 n)-th smallest.
-            const std::size_t rank = std::size_t(std::ceil(0.99 * double(errors.size())));
-            auto nth = errors.begin() + std::ptrdiff_t(std::max<std::size_t>(rank, 1) - 1);
-            std::nth_element(errors.begin(), nth, errors.end());
-            f.p99 = *nth;
+            const std::size_t rank = std::size_t(std::ceil(0.99 * double(kept)));
+            f.p99 = select(std::max<std::size_t>(rank, 1));
         }
         f.max = max;
         f.percentOver = pixels ? 100.0 * double(over) / double(pixels) : 0.0;
         return f;
     }
+
+    // The rank-th smallest (1-based) of non-negative finite floats: a
+    // histogram of their top 16 bits (the order of such floats is the order
+    // of their bits) finds the bin, and only that bin's values are selected
+    // among. The same value std::nth_element gives, in two passes instead of
+    // a partition of the whole vector.
+    float select(std::size_t rank) {
+        histogram.assign(std::size_t(1) << 15, 0);  // the sign bit is clear
+        const auto first = errors.begin(), last = first + std::ptrdiff_t(kept);
+        for (auto v = first; v != last; ++v) ++histogram[std::bit_cast<std::uint32_t>(*v) >> 16];
+        std::size_t below = 0, bin = 0;
+        while (below + histogram[bin] < rank) below += histogram[bin++];
+        auto end = std::remove_if(
+            first, last, [bin](float v) { return (std::bit_cast<std::uint32_t>(v) >> 16) != bin; });
+        auto nth = first + std::ptrdiff_t(rank - below - 1);
+        std::nth_element(first, nth, end);
+        return *nth;
+    }
 };
+
+template <int C>
+SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold,
+                        SweepScratch& scratch) {
+    const bool ids = ref.objectId.size() == ref.rgba.size() &&
+                     test.objectId.size() == test.rgba.size() && !ref.rgba.empty();
+    const int w = ref.width, h = ref.height;
+    Accumulator all(scratch.all, scratch.histogram, ref.rgba.size());
+    Accumulator inner(scratch.interior, scratch.histogram, ids ? ref.rgba.size() : 0);
+
+    // The interior: pixels whose 3x3 neighbourhood (inside the frame) hits
+    // one object in both frames. `across` holds, per row, the object id of
+    // pixels whose row neighbours agree with them and between the frames,
+    // kNoHit elsewhere; a pixel is interior when its `across` is an object
+    // and the same as the rows above and below. Three rows are kept.
+    std::vector<std::uint32_t> rows(ids ? 3 * std::size_t(w) : 0);
+    auto across = [&](int y) {
+        std::uint32_t* out = rows.data() + std::size_t(y % 3) * w;
+        const std::uint32_t* r = ref.objectId.data() + ref.index(0, y);
+        const std::uint32_t* s = test.objectId.data() + test.index(0, y);
+        for (int x = 0; x < w; ++x) {
+            const std::uint32_t o = r[x] == s[x] ? r[x] : kNoHit;
+            const bool left = x == 0 || (r[x - 1] == o && s[x - 1] == o);
+            const bool right = x == w - 1 || (r[x + 1] == o && s[x + 1] == o);
+            out[x] = left && right ? o : kNoHit;
+        }
+    };
+    if (ids && h > 0) across(0);
+    for (int y = 0; y < h; ++y) {
+        const glm::vec4* r = ref.rgba.data() + ref.index(0, y);
+        const glm::vec4* s = test.rgba.data() + test.index(0, y);
+        RowSums a = all.row(), b = inner.row();
+        if (!ids) {
+            for (int x = 0; x < w; ++x) a.add<C>(r[x], s[x], threshold);
+            all.add(a);
+            continue;
+        }
+        if (y + 1 < h) across(y + 1);
+        const std::uint32_t* mid = rows.data() + std::size_t(y % 3) * w;
+        const std::uint32_t* up = y > 0 ? rows.data() + std::size_t((y + 2) % 3) * w : mid;
+        const std::uint32_t* down = y + 1 < h ? rows.data() + std::size_t((y + 1) % 3) * w : mid;
+        for (int x = 0; x < w; ++x) {
+            a.add<C>(r[x], s[x], threshold);
+            if (mid[x] != kNoHit && up[x] == mid[x] && down[x] == mid[x])
+                b.add<C>(r[x], s[x], threshold);
+        }
+        all.add(a);
+        inner.add(b);
+    }
+    return {all.figures(C), inner.figures(C)};
+}
 
 }  // namespace
 
-SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold, int channels) {
+SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold, int channels,
+                        SweepScratch* scratch) {
     if (ref.width != test.width || ref.height != test.height)
         throw Error(ExitCode::SizeMismatch,
                     "compare: image sizes differ: reference " + std::to_string(ref.width) + "x" +
@@ -75,18 +170,10 @@ SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold, i
                         std::to_string(test.height));
     if (channels != 3 && channels != 4)
         throw Error(ExitCode::Usage, "compare: channels must be 3 or 4");
-    const bool ids = ref.objectId.size() == ref.rgba.size() &&
-                     test.objectId.size() == test.rgba.size() && !ref.rgba.empty();
-    Accumulator all, inner;
-    all.errors.reserve(ref.rgba.size());
-    for (int y = 0; y < ref.height; ++y)
-        for (int x = 0; x < ref.width; ++x) {
-            const std::size_t i = ref.index(x, y);
-            const PixelDifference d = pixelDifference(ref.rgba[i], test.rgba[i], channels);
-            all.add(d, threshold, channels);
-            if (ids && interior(ref, test, x, y)) inner.add(d, threshold, channels);
-        }
-    return {all.figures(channels), inner.figures(channels)};
+    SweepScratch local;
+    SweepScratch& s = scratch ? *scratch : local;
+    return channels == 3 ? sweepErrors<3>(ref, test, threshold, s)
+                         : sweepErrors<4>(ref, test, threshold, s);
 }
 
 LogLogFit fitLogLog(const std::vector<glm::dvec2>& points) {

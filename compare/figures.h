@@ -32,10 +32,20 @@ struct SweepErrors {
                             // what the interior measures)
 };
 
+// Memory sweepErrors works in, kept by a caller that compares many frames:
+// fresh buffers of a frame's size page-fault in (about 12 us a 4 KiB page on
+// this project's VM), which was half of a 480x360 comparison's time. One per
+// thread that compares; its contents between calls mean nothing.
+struct SweepScratch {
+    std::vector<float> all, interior;
+    std::vector<std::uint32_t> histogram;
+};
+
 // Throws Error(SizeMismatch) when the sizes differ, Error(Usage) for channels
 // other than 3 or 4. The interior needs object ids in both frames; without
-// them it is empty.
-SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold, int channels = 3);
+// them it is empty. The figures do not depend on `scratch` (nullptr: its own).
+SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold, int channels = 3,
+                        SweepScratch* scratch = nullptr);
 
 // The least-squares line through (log10 x, log10 y) of the points with
 // positive finite coordinates: y ~ x^slope (a convergence order, a growth

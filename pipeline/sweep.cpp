@@ -1,6 +1,7 @@
 #include "pipeline/sweep.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -161,6 +162,10 @@ private:
     std::map<std::tuple<std::string, int, int, int, std::uint64_t>, Entry> entries_;
 };
 
+// The comparisons' memory, one per comparison of a configuration, kept
+// across configurations (fresh, it page-faults in: compare/figures.h).
+using Scratch = std::array<compare::SweepScratch, 2>;
+
 // Renders one configuration `repeat` times after a warm-up; compares the
 // last frame with the pixel reference and with the exact render at its own
 // sample positions. `frame` is the caller's, kept across configurations: the
@@ -168,7 +173,7 @@ private:
 // does not page-fault a new frame in (~7 MiB at 480x360 with every AOV, ~3 ms
 // per MiB on this project's VM).
 SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptions& o,
-                      References& refs, Frame& frame) {
+                      References& refs, Frame& frame, Scratch& scratch) {
     SweepMeasured m;
     m.triangles = scene.triangleCount();
     const bool peak = resetPeakResident();
@@ -220,14 +225,15 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
     m.rssGrowthMiB = (double(high) - double(before)) / 1048576.0;
     // The references first (rendered here when neither cached nor kept;
     // a map's elements stay put as others are added), then the two
-    // comparisons side by side: each is single-threaded (~4 ms at 480x360).
+    // comparisons side by side: each is single-threaded (~1.6 ms at 480x360).
     const Frame& pixelReference = refs.pixel(c.width, c.height, c.reflection);
     const Frame& shadingReference =
         refs.shading(c.width, c.height, c.reflection, positions, positionsName);
     std::future<compare::SweepErrors> pixel = std::async(std::launch::async, [&] {
-        return compare::sweepErrors(pixelReference, frame, o.threshold);
+        return compare::sweepErrors(pixelReference, frame, o.threshold, 3, &scratch[0]);
     });
-    const compare::SweepErrors s = compare::sweepErrors(shadingReference, frame, o.threshold);
+    const compare::SweepErrors s =
+        compare::sweepErrors(shadingReference, frame, o.threshold, 3, &scratch[1]);
     m.pixel = pixel.get().all;
     m.interior = s.interior;
     m.shading = s.all;
@@ -467,9 +473,10 @@ SweepResult sweep(const Scene& base, const SweepOptions& o) {
 
     const double steps = double(r.configs.size());
     Frame frame;  // every configuration's frames, in turn
+    Scratch scratch;
     for (std::size_t i = 0; i < r.configs.size(); ++i) {
         const SweepConfig& c = r.configs[i];
-        r.measured.push_back(measure(sceneAt(c.tessellation), c, o, refs, frame));
+        r.measured.push_back(measure(sceneAt(c.tessellation), c, o, refs, frame, scratch));
         if (o.progress) o.progress(double(i + 1) / steps);
     }
     markPareto(r.measured, SweepMetric::Rmse);

@@ -5,11 +5,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -321,6 +323,127 @@ TEST(SweepErrors, KnownAnswers) {
     EXPECT_EQ(shadediff::compare::sweepErrors(ref, test, 0.05).interior.pixels, 4u);
     EXPECT_THROW(shadediff::compare::sweepErrors(ref, shadediff::Frame(2, 2), 0.05),
                  shadediff::Error);
+}
+
+// The definition of sweepErrors' figures, pixel by pixel, written plainly:
+// what the fast version (rows of ids, a histogram select, scratch memory)
+// must reproduce.
+shadediff::compare::ErrorFigures plainFigures(const shadediff::Frame& ref,
+                                              const shadediff::Frame& test, double threshold,
+                                              int channels, bool interiorOnly) {
+    shadediff::compare::ErrorFigures f;
+    std::vector<float> errors;
+    double sumAbs = 0, sumSquared = 0;
+    std::uint64_t over = 0;
+    for (int y = 0; y < ref.height; ++y)
+        for (int x = 0; x < ref.width; ++x) {
+            const std::size_t i = ref.index(x, y);
+            if (interiorOnly) {
+                const std::uint32_t o = ref.objectId[i];
+                bool inside = o != shadediff::kNoHit;
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        const int xx = x + dx, yy = y + dy;
+                        if (xx < 0 || yy < 0 || xx >= ref.width || yy >= ref.height) continue;
+                        const std::size_t j = ref.index(xx, yy);
+                        inside = inside && ref.objectId[j] == o && test.objectId[j] == o;
+                    }
+                if (!inside) continue;
+            }
+            ++f.pixels;
+            bool finite = true;
+            float e = 0;
+            double a = 0, sq = 0;
+            for (int c = 0; c < channels; ++c) {
+                finite = finite && std::isfinite(ref.rgba[i][c]) && std::isfinite(test.rgba[i][c]);
+                const double d = double(test.rgba[i][c] - ref.rgba[i][c]);
+                e = std::max(e, float(std::abs(d)));
+                a += std::abs(d);
+                sq += d * d;
+            }
+            if (!finite) {
+                ++f.nonFinite;
+                ++over;
+                continue;
+            }
+            sumAbs += a;
+            sumSquared += sq;
+            f.max = std::max(f.max, double(e));
+            over += e > threshold;
+            errors.push_back(e);
+        }
+    if (!errors.empty()) {
+        const double n = double(errors.size()) * channels;
+        f.rmse = std::sqrt(sumSquared / n);
+        f.meanAbs = sumAbs / n;
+        std::sort(errors.begin(), errors.end());
+        const std::size_t rank = std::size_t(std::ceil(0.99 * double(errors.size())));
+        f.p99 = errors[std::max<std::size_t>(rank, 1) - 1];
+    }
+    f.percentOver = f.pixels ? 100.0 * double(over) / double(f.pixels) : 0.0;
+    return f;
+}
+
+void expectSameFigures(const shadediff::compare::ErrorFigures& got,
+                       const shadediff::compare::ErrorFigures& want, const std::string& what) {
+    EXPECT_EQ(got.pixels, want.pixels) << what;
+    EXPECT_EQ(got.nonFinite, want.nonFinite) << what;
+    EXPECT_EQ(got.p99, want.p99) << what;  // a selected value: exact
+    EXPECT_EQ(got.max, want.max) << what;
+    EXPECT_EQ(got.percentOver, want.percentOver) << what;
+    // Sums in another order: equal to a few ulps of a double (the squares
+    // of a pixel are summed in float, as compare does).
+    EXPECT_NEAR(got.rmse, want.rmse, 1e-6 * std::max(1e-6, want.rmse)) << what;  // float squares
+    EXPECT_NEAR(got.meanAbs, want.meanAbs, 1e-12 * std::max(1.0, want.meanAbs)) << what;
+}
+
+TEST(SweepErrors, MatchTheirDefinitionOnRandomFramesWithScratchReused) {
+    // Frames of several sizes (a 1-pixel row and column, odd widths) with
+    // blobs of objects that differ a little between the frames, errors
+    // spread over many binades (and exact zeros), a few NaN and Inf pixels;
+    // one scratch reused across every size and channel count, as sweep does.
+    std::mt19937 rng(19);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    shadediff::compare::SweepScratch scratch;
+    const std::array<std::pair<int, int>, 6> sizes{
+        {{1, 1}, {1, 37}, {53, 1}, {64, 48}, {97, 61}, {160, 90}}};
+    for (const auto& [w, h] : sizes)
+        for (int channels : {3, 4}) {
+            shadediff::Frame ref(w, h), test(w, h);
+            ref.allocateAovs();
+            test.allocateAovs();
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x) {
+                    const std::size_t i = ref.index(x, y);
+                    const int blob = (x / 7 + y / 5) % 4;  // 3: background
+                    ref.objectId[i] = blob == 3 ? shadediff::kNoHit : std::uint32_t(blob);
+                    test.objectId[i] = unit(rng) < 0.03f ? shadediff::kNoHit : ref.objectId[i];
+                    for (int c = 0; c < 4; ++c) {
+                        ref.rgba[i][c] = unit(rng);
+                        const float u = unit(rng);
+                        // 20% exact zeros, the rest 10^-7 to 10^0
+                        test.rgba[i][c] =
+                            ref.rgba[i][c] + (u < 0.2f ? 0.0f : std::pow(10.0f, -7.0f * unit(rng)));
+                    }
+                    if (unit(rng) < 0.01f) test.rgba[i][unit(rng) < 0.5f ? 0 : 3] = NAN;
+                    if (unit(rng) < 0.005f) ref.rgba[i][1] = INFINITY;
+                }
+            for (double threshold : {0.0, 0.05, 0.3}) {
+                const std::string what = std::to_string(w) + "x" + std::to_string(h) +
+                                         " C=" + std::to_string(channels) +
+                                         " threshold=" + std::to_string(threshold);
+                const shadediff::compare::SweepErrors e =
+                    shadediff::compare::sweepErrors(ref, test, threshold, channels, &scratch);
+                expectSameFigures(e.all, plainFigures(ref, test, threshold, channels, false),
+                                  what + " all");
+                expectSameFigures(e.interior, plainFigures(ref, test, threshold, channels, true),
+                                  what + " interior");
+                const shadediff::compare::SweepErrors fresh =
+                    shadediff::compare::sweepErrors(ref, test, threshold, channels);
+                EXPECT_EQ(fresh.all.p99, e.all.p99) << what;
+                EXPECT_EQ(fresh.interior.rmse, e.interior.rmse) << what;
+            }
+        }
 }
 
 TEST(Plot, FitsPowerLawsAndHidesWhatALogAxisCannotShow) {
