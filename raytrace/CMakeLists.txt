@@ -10,5 +10,11 @@ target_link_libraries(shadediff_raytrace
     PRIVATE shadediff::warnings embree TBB::tbb)
 # sqrt and pow need not set errno (nothing here reads it): sqrt compiles to
 # the instruction alone, without a branch to the library call.
+# No a * b + c fused into one FMA: the tracer's hot loop is compiled for
+# several instruction sets (raytracer.cpp, SHADEDIFF_CLONES), and a fused
+# multiply-add rounds once where the plain x86-64 code rounds twice, so the
+# reference's pixels would depend on the CPU. With contraction off every
+# clone computes the same bits (checked on every built-in scene:
+# docs/perf-raytrace.md).
 target_compile_options(shadediff_raytrace PRIVATE
-    $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-fno-math-errno>)
+    $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-fno-math-errno -ffp-contract=off>)

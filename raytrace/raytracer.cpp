@@ -47,6 +47,19 @@ double secondsSince(Clock::time_point t) {
 #define SHADEDIFF_FLATTEN
 #endif
 
+// On a function: compiled three times, for x86-64-v4 (AVX-512), v3 (AVX2)
+// and the baseline, the loader picking the CPU's best (GCC's ifunc-based
+// function multiversioning). The tracer's packet loop and the shading
+// inlined into it gain from the wider registers and three-operand VEX forms
+// (Cornell box, measured: docs/perf-raytrace.md); no FMA is formed
+// (-ffp-contract=off, CMakeLists.txt), so every clone gives the same pixels.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__)
+#define SHADEDIFF_CLONES \
+    __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define SHADEDIFF_CLONES
+#endif
+
 // Embree wants denormals flushed on every thread that traverses.
 void setFlushToZero() {
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
@@ -332,7 +345,8 @@ public:
 
     // Up to 16 coherent rays as one packet (primary rays from a 4x4 pixel
     // block traverse the BVH together, which is where packets pay).
-    SHADEDIFF_FLATTEN void trace16(const glm::vec2* pixel, int count, Sample* out) const {
+    SHADEDIFF_FLATTEN SHADEDIFF_CLONES void trace16(const glm::vec2* pixel, int count,
+                                                    Sample* out) const {
         alignas(64) RTCRayHit16 rh;
         alignas(64) int valid[16];
         Ray rays[16];
