@@ -121,18 +121,21 @@ SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold,
     // one object in both frames. `across` holds, per row, the object id of
     // pixels whose row neighbours agree with them and between the frames,
     // kNoHit elsewhere; a pixel is interior when its `across` is an object
-    // and the same as the rows above and below. Three rows are kept.
-    std::vector<std::uint32_t> rows(ids ? 3 * std::size_t(w) : 0);
+    // and the same as the rows above and below. Three rows are kept, and
+    // the row of agreed ids they are made from.
+    std::vector<std::uint32_t> rows(ids ? 4 * std::size_t(w) : 0);
     auto across = [&](int y) {
         std::uint32_t* out = rows.data() + std::size_t(y % 3) * w;
+        std::uint32_t* agreed = rows.data() + 3 * std::size_t(w);
         const std::uint32_t* r = ref.objectId.data() + ref.index(0, y);
         const std::uint32_t* s = test.objectId.data() + test.index(0, y);
-        for (int x = 0; x < w; ++x) {
-            const std::uint32_t o = r[x] == s[x] ? r[x] : kNoHit;
-            const bool left = x == 0 || (r[x - 1] == o && s[x - 1] == o);
-            const bool right = x == w - 1 || (r[x + 1] == o && s[x + 1] == o);
-            out[x] = left && right ? o : kNoHit;
-        }
+        // Branch-free loops, which the compiler vectorises; a pixel whose
+        // frames disagree is kNoHit, and so is every pixel beside it.
+        for (int x = 0; x < w; ++x) agreed[x] = r[x] == s[x] ? r[x] : kNoHit;
+        for (int x = 1; x + 1 < w; ++x)
+            out[x] = agreed[x - 1] == agreed[x] && agreed[x + 1] == agreed[x] ? agreed[x] : kNoHit;
+        out[0] = w == 1 || agreed[1] == agreed[0] ? agreed[0] : kNoHit;
+        if (w > 1) out[w - 1] = agreed[w - 2] == agreed[w - 1] ? agreed[w - 1] : kNoHit;
     };
     if (ids && h > 0) across(0);
     for (int y = 0; y < h; ++y) {
