@@ -6,6 +6,8 @@
 #include <optional>
 #include <utility>
 
+#include "raytrace/codegen.h"
+
 namespace shadediff::raytrace {
 namespace {
 
@@ -377,8 +379,11 @@ BoundsD ExactShape::bounds(std::size_t primitive) const {
     return {};
 }
 
-bool ExactShape::intersect(std::size_t primitive, const RayD& ray, double tMin, double tMax,
-                           ExactHit& hit) const {
+// Every ray's test against an exact primitive: the Newton iteration
+// (hitPiece) and the polynomial solves inlined into the clones.
+SHADEDIFF_FLATTEN SHADEDIFF_CLONES bool ExactShape::intersect(std::size_t primitive,
+                                                              const RayD& ray, double tMin,
+                                                              double tMax, ExactHit& hit) const {
     switch (surface_.kind) {
         case ExactKind::Sphere:
             return hitSphere(ray, tMin, tMax, hit);
