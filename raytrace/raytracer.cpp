@@ -387,6 +387,7 @@ private:
         glm::dvec3 d0{0.0}, e1{0.0}, e2{0.0};    // p0, p1 - p0, p2 - p0 in double
         glm::dvec3 n{0.0};                       // e1 x e2
         double nn = 0.0;                         // n.n
+        double inverseNn = 0.0;                  // 1 / n.n (0 when n.n is 0)
         glm::vec3 ng{0.0f};       // (p1 - p0) x (p2 - p0) in float: decides the facing
         glm::vec3 face{0.0f};     // ng / |ng|; meaningless when degenerate
         bool degenerate = false;  // |ng| too short to have a direction
@@ -498,10 +499,11 @@ private:
             c.e2 = glm::dvec3(c.p2) - c.d0;
             c.n = glm::cross(c.e1, c.e2);
             c.nn = glm::dot(c.n, c.n);
+            c.inverseNn = c.nn > 0.0 ? 1.0 / c.nn : 0.0;
             c.ng = glm::cross(c.p1 - c.p0, c.p2 - c.p0);
             const float len = glm::length(c.ng);  // as safeNormalize computes it
             c.degenerate = !(len > SD_MIN_LENGTH);
-            c.face = c.ng / len;
+            c.face = c.ng * (1.0f / len);
             c.opacity = shader_.opacity(m.materials[t]);
         }
         const glm::uvec3 tri = c.tri;
@@ -522,8 +524,8 @@ private:
             const double nn = c.nn, dn = glm::dot(d, n);
             if (nn > 0.0 && std::abs(dn) > 1e-12 * std::sqrt(nn * glm::dot(d, d))) {
                 const glm::dvec3 q = o + (glm::dot(d0 - o, n) / dn) * d - d0;
-                const double u = glm::dot(glm::cross(q, e2), n) / nn;
-                const double v = glm::dot(glm::cross(e1, q), n) / nn;
+                const double u = glm::dot(glm::cross(q, e2), n) * c.inverseNn;
+                const double v = glm::dot(glm::cross(e1, q), n) * c.inverseNn;
                 b = glm::vec3(glm::dvec3(1.0 - u - v, u, v));
                 P = glm::vec3(d0 + u * e1 + v * e2);
             }

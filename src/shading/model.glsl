@@ -136,11 +136,18 @@ SD_INLINE Real safePow(Real x, Real e) {
     return pow(min(x, Real(1.0)), e);
 }
 
-// v / |v|, or `fallback` for a vector too short to have a direction.
-SD_INLINE Vec3 safeNormalize(Vec3 v, Vec3 fallback) {
-    Real len = length(v);
+// v / |v| for len = |v|, or `fallback` for a vector too short to have a
+// direction. One division and three products, not three divisions: the
+// ray tracer evaluates this several times per pixel, and a division costs
+// it about four products' time (the result differs from v / len in the last
+// bit at most).
+SD_INLINE Vec3 normalizeByLength(Vec3 v, Real len, Vec3 fallback) {
     if (!(len > SD_MIN_LENGTH)) return fallback;
-    return v / len;
+    return v * (Real(1.0) / len);
+}
+
+SD_INLINE Vec3 safeNormalize(Vec3 v, Vec3 fallback) {
+    return normalizeByLength(v, length(v), fallback);
 }
 
 // Two-sided lighting: on a back-facing triangle (facing decided by its
@@ -181,7 +188,7 @@ SD_INLINE Real blinnLobe(Vec3 N, Vec3 L, Vec3 V, Real ns) {
     Vec3 h = L + V;
     Real len = length(h);
     if (!(len > SD_MIN_LENGTH)) return Real(0.0);
-    return safePow(max(dot(N, h / len), Real(0.0)), ns);
+    return safePow(max(dot(N, h) / len, Real(0.0)), ns);  // N.(h / |h|)
 }
 #endif
 
@@ -301,7 +308,7 @@ SD_INLINE Vec3 lightTerm(Vec3 N, Vec3 V, ShadingMaterial m, Vec3 L, Vec3 Id, Vec
 SD_INLINE Vec3 shadePoint(Vec3 P, Vec3 N, Vec3 V, ShadingMaterial m, ShadingLight l, int reflection) {
     Vec3 toLight = l.position - P;
     Real d = length(toLight);
-    Vec3 L = safeNormalize(toLight, N);
+    Vec3 L = normalizeByLength(toLight, d, N);
     return lightTerm(N, V, m, L, l.diffuse, l.specular, attenuationFactor(l.attenuation, d),
                      reflection);
 }
@@ -313,7 +320,7 @@ SD_INLINE Vec3 shadeDirectional(Vec3 N, Vec3 V, ShadingMaterial m, ShadingLight 
 SD_INLINE Vec3 shadeSpot(Vec3 P, Vec3 N, Vec3 V, ShadingMaterial m, ShadingLight l, int reflection) {
     Vec3 toLight = l.position - P;
     Real d = length(toLight);
-    Vec3 L = safeNormalize(toLight, N);
+    Vec3 L = normalizeByLength(toLight, d, N);
     Real s = spotFactor(l, dot(-L, l.direction));
     Real a = attenuationFactor(l.attenuation, d);
     return lightTerm(N, V, m, L, l.diffuse, l.specular, a * s, reflection);
