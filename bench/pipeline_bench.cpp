@@ -14,9 +14,12 @@
 //    scene: only settings change) and over shading x tessellation 1, 2
 //    (6 configurations, half of them on a scene tessellated anew), repeat
 //    5: a configuration's wall time runs from the previous one's progress
-//    call to its own; its overhead is that minus (repeat + 1) x its median
-//    frame (the warm-up counted as one frame). The first configuration also
-//    renders the references and is reported apart.
+//    call to its own; its overhead is that minus repeat x its median frame:
+//    everything but the timed frames, the warm-up included (a draw clipped
+//    to one pixel: Rasterizer::warmUp). The first configuration also
+//    renders the references and is reported apart, and so is any other
+//    configuration that renders a new one (a reflection model not seen
+//    before: the references are per model).
 //
 // Every figure is printed with the load average of the moment: this machine
 // is shared, and wall times under load say little on their own (CPU times
@@ -28,7 +31,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -66,11 +71,13 @@ const char* kStages[] = {"total_ms", "rasters_ms",  "reference_ms", "pixel_refer
                          "twins_ms", "compares_ms", "writes_ms",    "waiting_ms"};
 
 struct SweepOverhead {
-    double firstMs = 0;        // the first configuration's overhead (references included)
-    double medianMs = 0;       // median over the others
-    double maxMs = 0;          // the largest of the others
-    double medianSetupMs = 0;  // the rasterizer's setup, median over the others
-    double medianFrameMs = 0;  // median frame, over the others
+    double firstMs = 0;              // the first configuration's overhead (references included)
+    double referencesMs = 0;         // median over the others that render new references
+    std::size_t withReferences = 0;  // how many those are
+    double medianMs = 0;             // median over the rest
+    double maxMs = 0;                // the largest of the others
+    double medianSetupMs = 0;        // the rasterizer's setup, median over the others
+    double medianFrameMs = 0;        // median frame, over the others
     std::size_t configs = 0;
 };
 
@@ -87,12 +94,20 @@ SweepOverhead sweepOverhead(const shadediff::Scene& scene,
     const pl::SweepResult r = pl::sweep(scene, o);
     SweepOverhead out;
     out.configs = r.configs.size();
-    std::vector<double> overheads, setups, frames;
+    std::vector<double> overheads, setups, frames, referenced;
+    // The references are per reflection model and size (pipeline/sweep.cpp).
+    std::set<std::tuple<int, int, int>> seen;
     for (std::size_t i = 0; i < r.measured.size() && i < ends.size(); ++i) {
         const double wallMs = 1e3 * (ends[i] - (i ? ends[i - 1] : 0.0));
-        const double overhead = wallMs - (o.repeat + 1) * r.measured[i].frameMedianMs;
+        const double overhead = wallMs - o.repeat * r.measured[i].frameMedianMs;
+        const pl::SweepConfig& c = r.configs[i];
+        const bool newReferences = seen.emplace(int(c.reflection), c.width, c.height).second;
         if (i == 0) {
             out.firstMs = overhead;
+            continue;
+        }
+        if (newReferences) {
+            referenced.push_back(overhead);
             continue;
         }
         overheads.push_back(overhead);
@@ -101,6 +116,8 @@ SweepOverhead sweepOverhead(const shadediff::Scene& scene,
         out.maxMs = std::max(out.maxMs, overhead);
     }
     out.medianMs = median(overheads);
+    out.withReferences = referenced.size();
+    if (!referenced.empty()) out.referencesMs = median(referenced);
     out.medianSetupMs = median(setups);
     out.medianFrameMs = median(frames);
     return out;
@@ -193,14 +210,15 @@ int main(int argc, char** argv) {
         std::printf("    %-20s %8.1f\n", kStages[s], median(stages[s]));
     std::printf("    %-20s %8.1f   (in this process)\n", "report_ms", median(reportMs));
     std::printf(
-        "sweep teapot, raster, repeat 5: overhead per configuration = its wall - 6 x "
-        "its median frame\n");
+        "sweep teapot, raster, repeat 5: overhead per configuration = its wall - 5 x "
+        "its median frame (the warm-up is overhead)\n");
     auto sweepLine = [](const char* name, const SweepOverhead& s) {
         std::printf(
-            "  %-34s %2zu configs: first %.1f ms; after it median %.1f ms (max %.1f; "
-            "setup %.1f, frame %.1f)   goal %.0f ms: ratio %.2f\n",
-            name, s.configs, s.firstMs, s.medianMs, s.maxMs, s.medianSetupMs, s.medianFrameMs,
-            kSweepGoalMs, s.medianMs / kSweepGoalMs);
+            "  %-34s %2zu configs: first %.1f ms; %zu more render new references (median "
+            "%.1f ms); the rest median %.1f ms (max %.1f; setup %.1f, frame %.1f)   goal %.0f "
+            "ms: ratio %.2f\n",
+            name, s.configs, s.firstMs, s.withReferences, s.referencesMs, s.medianMs, s.maxMs,
+            s.medianSetupMs, s.medianFrameMs, kSweepGoalMs, s.medianMs / kSweepGoalMs);
     };
     sweepLine("shading x reflection (one scene)", same);
     sweepLine("shading x tessellation 1, 2", tess);

@@ -169,9 +169,11 @@ using Scratch = std::array<compare::SweepScratch, 2>;
 // Renders one configuration `repeat` times after a warm-up; compares the
 // last frame with the pixel reference and with the exact render at its own
 // sample positions. `frame` is the caller's, kept across configurations: the
-// rasterizer draws into its memory when the size is the same, so the warm-up
-// does not page-fault a new frame in (~7 MiB at 480x360 with every AOV, ~3 ms
-// per MiB on this project's VM).
+// rasterizer draws into its memory when the size is the same, so no
+// configuration page-faults a new frame in (~7 MiB at 480x360 with every AOV,
+// ~3 ms per MiB on this project's VM). The rasterizer's warm-up is a draw
+// clipped to one pixel (Rasterizer::warmUp): the program's first-draw cost
+// without a frame's work.
 SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptions& o,
                       References& refs, Frame& frame, Scratch& scratch) {
     SweepMeasured m;
@@ -196,7 +198,7 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
         Clock::time_point t = Clock::now();
         raster::Rasterizer r(scene, rasterOptions(job));
         setups.push_back(since(t));
-        r.draw(frame);  // warm-up: first-touch of the frame and GL's lazy state
+        r.warmUp(frame);  // the program's machine code, GL's lazy state, the frame's memory
         for (int i = 0; i < o.repeat; ++i) {
             t = Clock::now();
             r.draw(frame);

@@ -129,6 +129,7 @@ struct Rasterizer::Impl {
     Target msaaTarget;     // msaa > 1: colour + depth, multisampled
     Target resolveTarget;  // msaa > 1: the resolved colour
     int samples = 1;
+    bool warmingUp = false;  // Rasterizer::warmUp: the passes clipped to one pixel
 
     Impl(const Scene& s, const Options& o) : scene(s), options(o) {
         width = o.width > 0 ? o.width : s.image.width;
@@ -451,7 +452,6 @@ struct Rasterizer::Impl {
         }
     }
     std::vector<unsigned char> rowScratch;
-    std::vector<float> normalScratch;  // the normal target as read: normal xyz, depth w
 };
 
 Rasterizer::Rasterizer(const Scene& scene, const Options& options)
@@ -534,6 +534,10 @@ void Rasterizer::draw(Frame& frame) {
     Impl& r = *impl_;
     r.context->makeCurrent();  // another Rasterizer on this thread may have made its own current
     Clock::time_point start = Clock::now();
+    if (r.warmingUp) {
+        glEnable(GL_SCISSOR_TEST);  // clears, draws and the MSAA blit alike
+        glScissor(0, 0, 1, 1);
+    }
     if (r.samples > 1 || r.options.render.msaa > 1) {
         // Per-sample shading: the fragment program runs at every sample
         // position, so MSAA is supersampling at the GL's own positions and the
@@ -549,6 +553,7 @@ void Rasterizer::draw(Frame& frame) {
         glCheck("glBlitNamedFramebuffer (MSAA resolve)");
     }
     if (r.aovTarget.fbo) r.drawScene(r.aovTarget.fbo, r.options.aovs);
+    if (r.warmingUp) glDisable(GL_SCISSOR_TEST);
     glFinish();
     timings_.drawSeconds = secondsSince(start);
 
@@ -560,6 +565,7 @@ void Rasterizer::draw(Frame& frame) {
         if (aovs) frame.allocateAovs();
         if (!normals) frame.normal = {};
     }
+    if (r.warmingUp) return;  // no readback: what it needs is made in the first frame's
     const GLuint colourFbo = r.resolveTarget.fbo ? r.resolveTarget.fbo : r.aovTarget.fbo;
     static_assert(sizeof(glm::vec4) == 4 * sizeof(float), "rgba is read as packed floats");
     r.readFlipped(colourFbo, kColour, GL_RGBA, GL_FLOAT, 4, &frame.rgba[0].x);
@@ -580,9 +586,12 @@ void Rasterizer::draw(Frame& frame) {
     }
     r.splitIds(frame.objectId.data(), frame.primitiveId.data(), frame.pixelCount());
     if (normals) {
-        r.normalScratch.resize(frame.pixelCount() * 4);
-        r.readFlipped(r.aovTarget.fbo, kNormal, GL_RGBA, GL_FLOAT, 4, r.normalScratch.data());
-        const float* n = r.normalScratch.data();
+        // The normal target as read (normal xyz, depth w), kept on the thread
+        // across Rasterizers as its context is: fresh, it page-faults in.
+        thread_local std::vector<float> scratch;
+        scratch.resize(frame.pixelCount() * 4);
+        r.readFlipped(r.aovTarget.fbo, kNormal, GL_RGBA, GL_FLOAT, 4, scratch.data());
+        const float* n = scratch.data();
         for (std::size_t i = 0; i < frame.pixelCount(); ++i, n += 4) {
             frame.normal[i] = glm::vec3(n[0], n[1], n[2]);
             frame.depth[i] = n[3];
@@ -593,6 +602,20 @@ void Rasterizer::draw(Frame& frame) {
     // The program writes alpha 1 everywhere and the background is cleared
     // with alpha 1, as in the ray tracer (coverage is in the ids).
     timings_.readbackSeconds = secondsSince(start);
+}
+
+void Rasterizer::warmUp(Frame& frame) {
+    const Timings kept = timings_;
+    impl_->warmingUp = true;
+    try {
+        draw(frame);
+    } catch (...) {
+        impl_->warmingUp = false;
+        glDisable(GL_SCISSOR_TEST);
+        throw;
+    }
+    impl_->warmingUp = false;
+    timings_ = kept;  // a warm-up is not a frame
 }
 
 Frame render(const Scene& scene, const Options& options, Timings* timings) {

@@ -77,6 +77,13 @@ public:
     // The same into `frame`, reusing its memory when it already has this
     // size and every AOV (the way to draw repeatedly without reallocating).
     void draw(Frame& frame);
+    // What the first draw into `frame` costs once, without a whole frame's
+    // work: the same passes clipped to one pixel (a 1x1 scissor box), to
+    // glFinish, and no readback. llvmpipe makes (or loads from Mesa's disk
+    // cache) the machine code of a program at its first draw, not at link.
+    // `frame` is reshaped (allocated and zeroed) when draw() would; its
+    // contents are otherwise left. The next draw() is a frame like any other.
+    void warmUp(Frame& frame);
 
     const Timings& timings() const { return timings_; }
     // The generated GLSL (vertex, geometry or empty, fragment), for inspection.

@@ -103,5 +103,37 @@ TEST(ContextReuse, ASecondRasterizerTakesWhatTheFirstLeftAndDrawsTheSame) {
     EXPECT_FALSE(flatReused);  // another program
 }
 
+// Rasterizer::warmUp draws clipped to one pixel and reads nothing back (what
+// sweep runs before its timed frames): the frame after it, and every render
+// after it on the thread's context, must be a plain draw's, every AOV alike.
+TEST(ContextReuse, AWarmUpLeavesTheFramesAfterItAsAPlainDrawMakesThem) {
+    auto everyAov = [](const Frame& a, const Frame& b) {
+        return sameFrame(a, b) && a.primitiveId == b.primitiveId &&
+               a.normal.size() == b.normal.size() &&
+               std::memcmp(a.normal.data(), b.normal.data(),
+                           a.normal.size() * sizeof(a.normal[0])) == 0;
+    };
+    const Scene teapot = builtin("teapot"), earth = builtin("earth");
+    for (const auto& [scene, msaa] : {std::pair{&teapot, 1}, std::pair{&earth, 4}}) {
+        SCOPED_TRACE(scene->name + ", msaa " + std::to_string(msaa));
+        RASTER_OR_SKIP(plain, *scene, options(Shading::Phong, msaa));
+        Frame frame;
+        {
+            raster::Rasterizer r(*scene, options(Shading::Phong, msaa));
+            r.warmUp(frame);
+            EXPECT_EQ(frame.width, plain.width);
+            EXPECT_EQ(frame.height, plain.height);
+            EXPECT_TRUE(frame.hasIds() && frame.hasDepth() && frame.hasNormal());
+            EXPECT_FALSE(everyAov(frame, plain));  // no readback: not the image
+            r.draw(frame);
+            EXPECT_TRUE(everyAov(frame, plain));
+            r.warmUp(frame);  // a frame of the right shape is left as it is
+            EXPECT_TRUE(everyAov(frame, plain));
+        }
+        // The next Rasterizer takes the same context: no scissor left behind.
+        EXPECT_TRUE(everyAov(raster::render(*scene, options(Shading::Phong, msaa)), plain));
+    }
+}
+
 }  // namespace
 }  // namespace shadediff
