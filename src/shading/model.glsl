@@ -139,8 +139,8 @@ SD_INLINE Real safePow(Real x, Real e) {
 // v / |v| for len = |v|, or `fallback` for a vector too short to have a
 // direction. One division and three products, not three divisions: the
 // ray tracer evaluates this several times per pixel, and a division costs
-// it about four products' time (the result differs from v / len in the last
-// bit at most).
+// it about four products' time (the result can differ from v / len by an
+// ulp: two roundings instead of one).
 SD_INLINE Vec3 normalizeByLength(Vec3 v, Real len, Vec3 fallback) {
     if (!(len > SD_MIN_LENGTH)) return fallback;
     return v * (Real(1.0) / len);
