@@ -14,9 +14,11 @@
 //    scene: only settings change) and over shading x tessellation 1, 2
 //    (6 configurations, half of them on a scene tessellated anew), repeat
 //    5: a configuration's wall time runs from the previous one's progress
-//    call to its own; its overhead is that minus repeat x its median frame:
-//    everything but the timed frames, the warm-up included (a draw clipped
-//    to one pixel: Rasterizer::warmUp). The first configuration also
+//    call to its own; its overhead is that minus its timed frames (their
+//    sum, SweepMeasured::framesTotalMs): everything but the frames, the
+//    warm-up included (a draw clipped to one pixel: Rasterizer::warmUp).
+//    Also printed: the wall minus repeat x the median frame, which adds the
+//    frames' spread around their median to the overhead. The first configuration also
 //    renders the references and is reported apart, and so is any other
 //    configuration that renders a new one (a reflection model not seen
 //    before: the references are per model).
@@ -75,6 +77,7 @@ struct SweepOverhead {
     double referencesMs = 0;         // median over the others that render new references
     std::size_t withReferences = 0;  // how many those are
     double medianMs = 0;             // median over the rest
+    double medianByMedianMs = 0;     // the same with repeat x the median frame subtracted
     double maxMs = 0;                // the largest of the others
     double medianSetupMs = 0;        // the rasterizer's setup, median over the others
     double medianFrameMs = 0;        // median frame, over the others
@@ -94,12 +97,12 @@ SweepOverhead sweepOverhead(const shadediff::Scene& scene,
     const pl::SweepResult r = pl::sweep(scene, o);
     SweepOverhead out;
     out.configs = r.configs.size();
-    std::vector<double> overheads, setups, frames, referenced;
+    std::vector<double> overheads, byMedian, setups, frames, referenced;
     // The references are per reflection model and size (pipeline/sweep.cpp).
     std::set<std::tuple<int, int, int>> seen;
     for (std::size_t i = 0; i < r.measured.size() && i < ends.size(); ++i) {
         const double wallMs = 1e3 * (ends[i] - (i ? ends[i - 1] : 0.0));
-        const double overhead = wallMs - o.repeat * r.measured[i].frameMedianMs;
+        const double overhead = wallMs - r.measured[i].framesTotalMs;
         const pl::SweepConfig& c = r.configs[i];
         const bool newReferences = seen.emplace(int(c.reflection), c.width, c.height).second;
         if (i == 0) {
@@ -111,11 +114,13 @@ SweepOverhead sweepOverhead(const shadediff::Scene& scene,
             continue;
         }
         overheads.push_back(overhead);
+        byMedian.push_back(wallMs - o.repeat * r.measured[i].frameMedianMs);
         setups.push_back(r.measured[i].setupMs);
         frames.push_back(r.measured[i].frameMedianMs);
         out.maxMs = std::max(out.maxMs, overhead);
     }
     out.medianMs = median(overheads);
+    out.medianByMedianMs = median(byMedian);
     out.withReferences = referenced.size();
     if (!referenced.empty()) out.referencesMs = median(referenced);
     out.medianSetupMs = median(setups);
@@ -210,15 +215,16 @@ int main(int argc, char** argv) {
         std::printf("    %-20s %8.1f\n", kStages[s], median(stages[s]));
     std::printf("    %-20s %8.1f   (in this process)\n", "report_ms", median(reportMs));
     std::printf(
-        "sweep teapot, raster, repeat 5: overhead per configuration = its wall - 5 x "
-        "its median frame (the warm-up is overhead)\n");
+        "sweep teapot, raster, repeat 5: overhead per configuration = its wall - its 5 "
+        "timed frames (the warm-up is overhead)\n");
     auto sweepLine = [](const char* name, const SweepOverhead& s) {
         std::printf(
             "  %-34s %2zu configs: first %.1f ms; %zu more render new references (median "
-            "%.1f ms); the rest median %.1f ms (max %.1f; setup %.1f, frame %.1f)   goal %.0f "
-            "ms: ratio %.2f\n",
+            "%.1f ms); the rest median %.1f ms (max %.1f; setup %.1f, frame %.1f; wall - 5 x "
+            "median frame %.1f)   goal %.0f ms: ratio %.2f\n",
             name, s.configs, s.firstMs, s.withReferences, s.referencesMs, s.medianMs, s.maxMs,
-            s.medianSetupMs, s.medianFrameMs, kSweepGoalMs, s.medianMs / kSweepGoalMs);
+            s.medianSetupMs, s.medianFrameMs, s.medianByMedianMs, kSweepGoalMs,
+            s.medianMs / kSweepGoalMs);
     };
     sweepLine("shading x reflection (one scene)", same);
     sweepLine("shading x tessellation 1, 2", tess);

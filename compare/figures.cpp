@@ -13,37 +13,46 @@
 namespace shadediff::compare {
 namespace {
 
+// One pixel's terms: the arithmetic of pixelDifference (compare.h) for the
+// figures sweep reports, computed once for every set the pixel is in.
+struct PixelTerms {
+    bool finite = true;
+    float squared = 0.0f, pixelError = 0.0f;
+    double absolute = 0;
+
+    template <int C>
+    [[gnu::always_inline]] static PixelTerms of(const glm::vec4& ref, const glm::vec4& test) {
+        PixelTerms t;
+        for (int c = 0; c < C; ++c) {
+            t.finite = t.finite && std::isfinite(ref[c]) && std::isfinite(test[c]);
+            const float s = test[c] - ref[c];
+            t.absolute += double(std::abs(s));
+            t.pixelError = std::max(t.pixelError, std::abs(s));
+            t.squared += s * s;
+        }
+        return t;
+    }
+};
+
 // The sums of one pixel set over one row, kept in registers.
 struct RowSums {
     std::uint64_t pixels = 0, over = 0, nonFinite = 0;
     double sumSquared = 0, sumAbs = 0, max = 0;
     float* errors;  // where the next finite pixel's error goes
 
-    // One pixel: the arithmetic of pixelDifference (compare.h) for the
-    // figures sweep reports.
     template <int C>
-    [[gnu::always_inline]] void add(const glm::vec4& ref, const glm::vec4& test, double threshold) {
+    [[gnu::always_inline]] void add(const PixelTerms& t, double threshold) {
         ++pixels;
-        bool finite = true;
-        float squared = 0.0f, pixelError = 0.0f;
-        double absolute = 0;
-        for (int c = 0; c < C; ++c) {
-            finite = finite && std::isfinite(ref[c]) && std::isfinite(test[c]);
-            const float s = test[c] - ref[c];
-            absolute += double(std::abs(s));
-            pixelError = std::max(pixelError, std::abs(s));
-            squared += s * s;
-        }
-        if (!finite) {
+        if (!t.finite) {
             ++nonFinite;
             ++over;
             return;
         }
-        sumAbs += absolute;
-        sumSquared += double(squared / float(C)) * C;
-        max = std::max(max, double(pixelError));
-        over += pixelError > threshold;
-        *errors++ = pixelError;
+        sumAbs += t.absolute;
+        sumSquared += double(t.squared / float(C)) * C;
+        max = std::max(max, double(t.pixelError));
+        over += t.pixelError > threshold;
+        *errors++ = t.pixelError;
     }
 };
 
@@ -143,7 +152,7 @@ SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold,
         const glm::vec4* s = test.rgba.data() + test.index(0, y);
         RowSums a = all.row(), b = inner.row();
         if (!ids) {
-            for (int x = 0; x < w; ++x) a.add<C>(r[x], s[x], threshold);
+            for (int x = 0; x < w; ++x) a.add<C>(PixelTerms::of<C>(r[x], s[x]), threshold);
             all.add(a);
             continue;
         }
@@ -152,9 +161,9 @@ SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold,
         const std::uint32_t* up = y > 0 ? rows.data() + std::size_t((y + 2) % 3) * w : mid;
         const std::uint32_t* down = y + 1 < h ? rows.data() + std::size_t((y + 1) % 3) * w : mid;
         for (int x = 0; x < w; ++x) {
-            a.add<C>(r[x], s[x], threshold);
-            if (mid[x] != kNoHit && up[x] == mid[x] && down[x] == mid[x])
-                b.add<C>(r[x], s[x], threshold);
+            const PixelTerms t = PixelTerms::of<C>(r[x], s[x]);
+            a.add<C>(t, threshold);
+            if (mid[x] != kNoHit && up[x] == mid[x] && down[x] == mid[x]) b.add<C>(t, threshold);
         }
         all.add(a);
         inner.add(b);

@@ -222,6 +222,7 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
     m.frameMedianMs = 1e3 * median(frames);
     m.frameMinMs = 1e3 * *std::min_element(frames.begin(), frames.end());
     m.frameMaxMs = 1e3 * *std::max_element(frames.begin(), frames.end());
+    for (double f : frames) m.framesTotalMs += 1e3 * f;
     const std::size_t high = peakResidentBytes();
     m.peakRssMiB = double(peak ? high : std::max(high, residentBytes())) / 1048576.0;
     m.rssGrowthMiB = (double(high) - double(before)) / 1048576.0;

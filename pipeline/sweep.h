@@ -94,6 +94,7 @@ struct SweepMeasured {
     std::size_t triangles = 0;
     double setupMs = 0;  // median over the timed frames
     double frameMedianMs = 0, frameMinMs = 0, frameMaxMs = 0;
+    double framesTotalMs = 0;  // the timed frames together (what the config's wall is besides)
     double peakRssMiB = 0, rssGrowthMiB = 0;  // VmHWM during the config; growth
     compare::ErrorFigures pixel;              // pixel error over all pixels
     compare::ErrorFigures interior;           // shading error over the interior
