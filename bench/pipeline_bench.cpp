@@ -18,10 +18,10 @@
 //    sum, SweepMeasured::framesTotalMs): everything but the frames, the
 //    warm-up included (a draw clipped to one pixel: Rasterizer::warmUp).
 //    Also printed: the wall minus repeat x the median frame, which adds the
-//    frames' spread around their median to the overhead. The first configuration also
-//    renders the references and is reported apart, and so is any other
-//    configuration that renders a new one (a reflection model not seen
-//    before: the references are per model).
+//    frames' spread around their median to the overhead. The first
+//    configuration also renders the references and is reported apart, and
+//    so is any other configuration that renders a new one (a reflection
+//    model not seen before: the references are per model).
 //
 // Every figure is printed with the load average of the moment: this machine
 // is shared, and wall times under load say little on their own (CPU times
