@@ -501,9 +501,9 @@ private:
             c.nn = glm::dot(c.n, c.n);
             c.inverseNn = c.nn > 0.0 ? 1.0 / c.nn : 0.0;
             c.ng = glm::cross(c.p1 - c.p0, c.p2 - c.p0);
-            const float len = glm::length(c.ng);  // as safeNormalize computes it
+            const float len = glm::length(c.ng);
             c.degenerate = !(len > SD_MIN_LENGTH);
-            c.face = c.ng * (1.0f / len);
+            c.face = normalizeByLength(c.ng, len, c.ng);  // the model's own normalisation
             c.opacity = shader_.opacity(m.materials[t]);
         }
         const glm::uvec3 tri = c.tri;
