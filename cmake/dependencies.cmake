@@ -4,6 +4,9 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(OpenImageIO REQUIRED)
+# EXR files are written with OpenEXR itself (src/frame_exr.cpp): each channel
+# read straight from a frame's planes, with no interleaved copy.
+find_package(OpenEXR CONFIG REQUIRED)
 # PLY, STL and glTF models (src/model_loader.cpp); Debian's libassimp-dev.
 find_package(assimp REQUIRED)
 # CLI11 through the CMake package Debian ships (/usr/share/cmake/CLI11):

@@ -1,12 +1,11 @@
 # shadediff::compare — metrics, masks, attribution, heatmaps, JSON. Depends on
 # core only, never on a renderer.
 find_package(Threads REQUIRED)
-find_package(ZLIB REQUIRED)
 add_library(shadediff_compare STATIC compare.cpp diff_image.cpp figures.cpp images.cpp json.cpp
-            perceptual.cpp png.cpp read.cpp select.cpp)
+            perceptual.cpp read.cpp select.cpp)
 add_library(shadediff::compare ALIAS shadediff_compare)
 shadediff_export_folder(shadediff_compare compare)
 target_link_libraries(shadediff_compare
     PUBLIC shadediff::core nlohmann_json::nlohmann_json
     PRIVATE $<BUILD_INTERFACE:shadediff::warnings> OpenImageIO::OpenImageIO
-            Threads::Threads ZLIB::ZLIB)
+            Threads::Threads)

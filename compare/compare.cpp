@@ -18,8 +18,8 @@
 #include <unordered_map>
 #include <utility>
 
-#include "compare/parallel.h"
 #include "src/error.h"
+#include "src/parallel.h"
 
 namespace shadediff::compare {
 
@@ -71,8 +71,8 @@ const char* toString(Region r) {
 
 namespace {
 
-using detail::forEachChunk;
-using detail::kChunkRows;
+using parallel::forEachChunk;
+using parallel::kChunkRows;
 
 // How a value is non-finite: 0 finite, 1 NaN, 2 +Inf, 3 -Inf.
 int finiteClass(float v) {
@@ -609,8 +609,8 @@ std::vector<Cause> attributePixels(const Frame& ref, const Frame& test,
     const int channels = options.channels;
     const bool hasIds = ref.hasIds() && test.hasIds();
     std::vector<Cause> causes(ref.pixelCount(), Cause::None);
-    const int chunks = detail::chunkCount(ref.height);
-    forEachChunk(chunks, detail::workerCount(options.threads, chunks), [&](int chunk, int) {
+    const int chunks = parallel::chunkCount(ref.height);
+    forEachChunk(chunks, parallel::workerCount(options.threads, chunks), [&](int chunk, int) {
         const int y1 = std::min(ref.height, (chunk + 1) * kChunkRows);
         for (int y = chunk * kChunkRows; y < y1; ++y)
             for (int x = 0; x < ref.width; ++x) {
@@ -631,8 +631,8 @@ CompareResult compareFrames(const Frame& ref, const Frame& test, const CompareOp
     const int channels = options.channels;
     const bool hasIds = ref.hasIds() && test.hasIds();
     const int width = ref.width, height = ref.height;
-    const int chunks = detail::chunkCount(height);
-    const int workers = detail::workerCount(options.threads, chunks);
+    const int chunks = parallel::chunkCount(height);
+    const int workers = parallel::workerCount(options.threads, chunks);
 
     std::vector<ChunkResult> results(chunks);
     std::vector<WorkerHistograms> histograms(workers);

@@ -11,9 +11,9 @@
 
 #include "compare/compare.h"
 #include "compare/encode.h"
-#include "compare/parallel.h"
 #include "src/error.h"
 #include "src/files.h"
+#include "src/parallel.h"
 
 namespace shadediff::compare {
 namespace {
@@ -69,11 +69,11 @@ void writeDifferenceImage(const Frame& ref, const Frame& test,
     std::vector<float> pixels(n * nch);
     const bool absolute = options.absolute;
     const float scale = options.scale;
-    const int chunks = detail::chunkCount(ref.height);
-    detail::forEachChunk(chunks, detail::workerCount(0, chunks), [&](int chunk, int) {
-        const std::size_t begin = std::size_t(chunk) * detail::kChunkRows * ref.width;
+    const int chunks = parallel::chunkCount(ref.height);
+    parallel::forEachChunk(chunks, parallel::workerCount(0, chunks), [&](int chunk, int) {
+        const std::size_t begin = std::size_t(chunk) * parallel::kChunkRows * ref.width;
         const std::size_t end =
-            std::size_t(std::min(ref.height, (chunk + 1) * detail::kChunkRows)) * ref.width;
+            std::size_t(std::min(ref.height, (chunk + 1) * parallel::kChunkRows)) * ref.width;
         for (std::size_t i = begin; i < end; ++i) {
             float* out = &pixels[i * nch];
             if (masked && !options.mask[i]) {

@@ -24,11 +24,11 @@
 #include <filesystem>
 #include <memory>
 
-#include "compare/parallel.h"
-#include "compare/png.h"
 #include "src/error.h"
 #include "src/files.h"
 #include "src/memory.h"
+#include "src/parallel.h"
+#include "src/png.h"
 
 namespace shadediff::compare {
 
@@ -272,42 +272,44 @@ RgbImage renderErrorPixels(const Frame& ref, const Frame& test, const CompareRes
     const bool signedMap = options.signedMap;
     const double toIndex = (kLutSize - 1) / scale;
     const int width = ref.width;
-    const int chunks = detail::chunkCount(ref.height);
-    detail::forEachChunk(chunks, detail::workerCount(options.threads, chunks), [&](int chunk, int) {
-        const int y1 = std::min(ref.height, (chunk + 1) * detail::kChunkRows);
-        for (int y = chunk * detail::kChunkRows; y < y1; ++y) {
-            std::uint8_t* out = &image.pixels[std::size_t(y) * canvasWidth * 3];
-            const glm::vec4* a = &ref.rgba[std::size_t(y) * width];
-            const glm::vec4* b = &test.rgba[std::size_t(y) * width];
-            const std::uint8_t* mask =
-                options.mask.empty() ? nullptr : &options.mask[std::size_t(y) * width];
-            for (int x = 0; x < width; ++x, out += 3) {
-                if (mask && !mask[x]) {
-                    std::copy(kMaskedColour.begin(), kMaskedColour.end(), out);
-                    continue;
+    const int chunks = parallel::chunkCount(ref.height);
+    parallel::forEachChunk(
+        chunks, parallel::workerCount(options.threads, chunks), [&](int chunk, int) {
+            const int y1 = std::min(ref.height, (chunk + 1) * parallel::kChunkRows);
+            for (int y = chunk * parallel::kChunkRows; y < y1; ++y) {
+                std::uint8_t* out = &image.pixels[std::size_t(y) * canvasWidth * 3];
+                const glm::vec4* a = &ref.rgba[std::size_t(y) * width];
+                const glm::vec4* b = &test.rgba[std::size_t(y) * width];
+                const std::uint8_t* mask =
+                    options.mask.empty() ? nullptr : &options.mask[std::size_t(y) * width];
+                for (int x = 0; x < width; ++x, out += 3) {
+                    if (mask && !mask[x]) {
+                        std::copy(kMaskedColour.begin(), kMaskedColour.end(), out);
+                        continue;
+                    }
+                    bool finite = true;
+                    float e = 0.0f;
+                    for (int c = 0; c < channels; ++c) {
+                        finite = finite && std::isfinite(a[x][c]) && std::isfinite(b[x][c]);
+                        e = std::max(e, std::abs(a[x][c] - b[x][c]));
+                    }
+                    if (!finite) {
+                        std::copy(kNonFiniteColour.begin(), kNonFiniteColour.end(), out);
+                        continue;
+                    }
+                    double t;
+                    if (signedMap)
+                        t = 0.5 * (kLutSize - 1) +
+                            0.5 * toIndex * (luminance(b[x]) - luminance(a[x]));
+                    else
+                        t = toIndex * e;
+                    const int i = t <= 0.0                    ? 0
+                                  : t >= double(kLutSize - 1) ? kLutSize - 1
+                                                              : int(t + 0.5);
+                    std::copy(lut[i].begin(), lut[i].end(), out);
                 }
-                bool finite = true;
-                float e = 0.0f;
-                for (int c = 0; c < channels; ++c) {
-                    finite = finite && std::isfinite(a[x][c]) && std::isfinite(b[x][c]);
-                    e = std::max(e, std::abs(a[x][c] - b[x][c]));
-                }
-                if (!finite) {
-                    std::copy(kNonFiniteColour.begin(), kNonFiniteColour.end(), out);
-                    continue;
-                }
-                double t;
-                if (signedMap)
-                    t = 0.5 * (kLutSize - 1) + 0.5 * toIndex * (luminance(b[x]) - luminance(a[x]));
-                else
-                    t = toIndex * e;
-                const int i = t <= 0.0                    ? 0
-                              : t >= double(kLutSize - 1) ? kLutSize - 1
-                                                          : int(t + 0.5);
-                std::copy(lut[i].begin(), lut[i].end(), out);
             }
-        }
-    });
+        });
     return image;
 }
 
@@ -584,7 +586,7 @@ void writeImage(const RgbImage& image, const std::string& path) {
         image.pixels.size() != std::size_t(image.width) * image.height * 3)
         throw Error(ExitCode::BadInput, "cannot write " + path + ": invalid image");
     if (format.oiioFormat == std::string("png")) {
-        // Deflated on every core (compare/png.h): no row filter, as heatmaps
+        // Deflated on every core (src/png.h): no row filter, as heatmaps
         // and maps are large flat or smooth areas where filtering gains
         // nothing; zlib level 1: a heatmap of noise does not compress at any
         // level, and level 1 deflates it several times faster than libpng's

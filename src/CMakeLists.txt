@@ -24,6 +24,8 @@ shadediff_embed_files(OUTPUT ${embedded_shaders_cpp} NAMESPACE shadediff::shader
                       FILES ${CMAKE_CURRENT_SOURCE_DIR}/shading/model.glsl
                             ${CMAKE_CURRENT_SOURCE_DIR}/shading/texture.glsl)
 
+find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 add_library(shadediff_core STATIC ${core_sources} ${embedded_scenes_cpp} ${embedded_schema_cpp}
             ${embedded_shaders_cpp})
 add_library(shadediff::core ALIAS shadediff_core)
@@ -32,6 +34,7 @@ target_include_directories(shadediff_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR}
 target_link_libraries(shadediff_core
     PUBLIC glm::glm
     PRIVATE $<BUILD_INTERFACE:shadediff::warnings> nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
-            assimp::assimp OpenImageIO::OpenImageIO PkgConfig::MURMURHASH)
+            assimp::assimp OpenImageIO::OpenImageIO OpenEXR::OpenEXR PkgConfig::MURMURHASH
+            Threads::Threads ZLIB::ZLIB)
 # "shadediff VERSION" (src/version.h): the EXR Software attribute.
 target_compile_definitions(shadediff_core PRIVATE SHADEDIFF_VERSION="${PROJECT_VERSION}")

@@ -1,4 +1,5 @@
-// Frame file I/O through OpenImageIO 2.4: the common parts and the writers
+// Frame file I/O (OpenEXR writes EXR, OpenImageIO 2.4 the other formats and
+// every read): the common parts and the writers
 // (the pieces: frame_parts.h).
 //
 // Conventions, shared by writeFrame and readFrame:
@@ -14,8 +15,9 @@
 // - EXR keeps everything, bit-exact but for the background depth and alpha
 //   (docs/exr.md): float32 R G B A [Z] [N.X N.Y N.Z], uint32 [id.object
 //   id.primitive id.material], [Cryptomatte layers], zip (lossless).
-// - Writes encode the whole file in memory (OIIO writes into a vector, so no
-//   writer ever needs a file name), then hand the bytes to writeOutput
+// - Writes encode the whole file in memory (OpenEXR for EXR, src/png.h for
+//   PNG, OIIO for the other formats, each into a vector, so no writer ever
+//   needs a file name), then hand the bytes to writeOutput
 //   (src/files.h): links written through, FIFOs and devices written
 //   directly, regular files replaced atomically (temporary, fsync, rename).
 #include "src/frame.h"
@@ -33,6 +35,7 @@
 #include "src/error.h"
 #include "src/files.h"
 #include "src/frame_parts.h"
+#include "src/png.h"
 
 #ifndef SHADEDIFF_VERSION
 #error "SHADEDIFF_VERSION is set by src/CMakeLists.txt"
@@ -182,6 +185,14 @@ const OutputFormat& outputFormat(const std::string& path) {
                                      fs::path(path).extension().string() + "\" (use .exr or .png)");
 }
 
+// PNGs (src/png.h: alpha stored as it is, never premultiplied): zlib level
+// 1, as the EXRs.
+PngOptions pngOptions() {
+    PngOptions o;
+    o.level = 1;
+    return o;
+}
+
 // The bytes to hand to writeOutput.
 void writeBytes(const std::string& path, const std::vector<unsigned char>& encoded) {
     writeOutput(path,
@@ -202,6 +213,10 @@ void writeImage8(const std::string& path, int width, int height, int channels,
         throw writeError(path, "invalid image");
     const std::string extension = lowerCase(fs::path(path).extension().string());
     if (extension.size() < 2) throw writeError(path, "no file extension to choose a format by");
+    if (extension == ".png" && channels != 2) {
+        writeBytes(path, encodePng(pixels, width, height, channels, pngOptions()));
+        return;
+    }
     ImageSpec spec(width, height, channels, TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", "sRGB");
     std::vector<unsigned char> encoded;
@@ -214,28 +229,37 @@ void writeFrame(const Frame& frame, const std::string& path, const FrameInfo& in
     const OutputFormat& format = outputFormat(path);
     checkFrame(frame, info, path);
 
+    if (format.aovs) {
+        std::vector<unsigned char> encoded;
+        try {
+            encoded = encodeExr(frame, info);
+        } catch (const std::exception& e) {
+            throw writeError(path, oneLine(e.what()));
+        }
+        writeBytes(path, encoded);
+        return;
+    }
+
     // Pixels in the file's layout.
     const std::size_t n = frame.pixelCount();
     const int nch = format.channels;
     ImageSpec spec;
-    ExrImage exr;
     std::vector<float> floats;
     std::vector<std::uint8_t> bytes;
     const void* pixels = nullptr;
-    if (format.aovs) {
-        exr = exrImage(frame, info);
-        spec = exr.spec;
-        pixels = exr.words.data();
-    } else if (format.srgb8) {
-        spec = ImageSpec(frame.width, frame.height, nch, OIIO::TypeUInt8);
-        spec.attribute("oiio:ColorSpace", "sRGB");
-        spec.attribute("oiio:UnassociatedAlpha", 1);
-        spec.attribute("png:compressionLevel", 1);  // zlib level 1, as the EXRs
+    if (format.srgb8) {
         bytes.resize(n * nch);
         for (std::size_t i = 0; i < n; ++i) {
             for (int c = 0; c < 3; ++c) bytes[i * nch + c] = encodeByte(frame.rgba[i][c]);
             if (nch == 4) bytes[i * nch + 3] = linearByte(frame.rgba[i].a);
         }
+        if (format.extension == std::string(".png")) {
+            writeBytes(path, encodePng(bytes.data(), frame.width, frame.height, nch, pngOptions()));
+            return;
+        }
+        spec = ImageSpec(frame.width, frame.height, nch, OIIO::TypeUInt8);
+        spec.attribute("oiio:ColorSpace", "sRGB");
+        spec.attribute("oiio:UnassociatedAlpha", 1);
         pixels = bytes.data();
     } else {
         spec = ImageSpec(frame.width, frame.height, nch, OIIO::TypeFloat);

@@ -1,14 +1,26 @@
 // The EXR layout (frame_parts.h; docs/exr.md for users): channels, alpha as
 // coverage, the background depth, Cryptomatte layers and header attributes.
+// Written with OpenEXR itself, each channel read straight from the frame's
+// planes; read back through OIIO (frame_read.cpp).
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <limits>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
+#include <OpenEXR/ImfMatrixAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
 #include <nlohmann/json.hpp>
 
 #include "src/cryptomatte.h"
@@ -18,7 +30,6 @@ namespace shadediff::frame_detail {
 namespace {
 
 using OIIO::ImageSpec;
-using OIIO::TypeDesc;
 
 // Cryptomatte layer names, as Arnold, Blender and others call them.
 constexpr const char* kCryptoObject = "CryptoObject";
@@ -32,21 +43,13 @@ constexpr const char* kSceneAttribute = "shadediff/scene";
 constexpr const char* kFingerprintAttribute = "shadediff/sceneFingerprint";
 constexpr const char* kObjectsAttribute = "shadediff/objects";      // JSON array, by id
 constexpr const char* kMaterialsAttribute = "shadediff/materials";  // JSON array, by id
-// OIIO's names for OpenEXR's worldToCamera and worldToNDC (OIIO maps the
-// first, passes the second through).
-constexpr const char* kWorldToCamera = "worldtocamera";
+// OpenEXR's standard camera attributes (m44f) and capture date (string,
+// "YYYY:MM:DD HH:MM:SS", local time, as OIIO's "DateTime" reads it).
+constexpr const char* kWorldToCamera = "worldToCamera";
 constexpr const char* kWorldToNdc = "worldToNDC";
-
-// The channel list being built: name and format of each, in file order.
-struct Channels {
-    std::vector<std::string> names;
-    std::vector<TypeDesc> formats;
-    int add(const std::string& name, TypeDesc format) {
-        names.push_back(name);
-        formats.push_back(format);
-        return int(names.size()) - 1;
-    }
-};
+constexpr const char* kCaptureDate = "capDate";
+// What OIIO calls the first when it reads a file (it maps the name).
+constexpr const char* kOiioWorldToCamera = "worldtocamera";
 
 // True when the frame has object ids but no coverage in its alpha (1
 // everywhere): the EXR's alpha is then 0 where no object was hit.
@@ -63,47 +66,79 @@ std::string jsonArray(const std::vector<std::string>& names) {
     return nlohmann::json(names).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
+// The file in memory: OpenEXR writes the pixels, then seeks back to fill in
+// the table of line-block offsets.
+class MemoryStream : public Imf::OStream {
+public:
+    MemoryStream() : Imf::OStream("memory") {}
+    void write(const char c[], int n) override {
+        const std::size_t end = position_ + std::size_t(n);
+        if (end > bytes.size()) bytes.resize(end);
+        std::memcpy(bytes.data() + position_, c, std::size_t(n));
+        position_ = end;
+    }
+    std::uint64_t tellp() override { return position_; }
+    void seekp(std::uint64_t pos) override { position_ = std::size_t(pos); }
+
+    std::vector<unsigned char> bytes;
+
+private:
+    std::size_t position_ = 0;
+};
+
 // One Cryptomatte layer: rank 0 is the pixel's id with coverage `coverage`,
 // rank 1 is empty (the frames hold one id per pixel).
 struct CryptoLayer {
     const char* type;
     const std::vector<std::uint32_t>* ids;  // per pixel, kNoHit: nothing
     const std::vector<std::string>* names;  // by id
-    int firstChannel = -1;                  // TYPE00.R; .G .B .A follow
 };
 
-// Fills the layer's four channels, and adds its attributes to `spec`.
-void writeCryptoLayer(const CryptoLayer& layer, const std::vector<float>& coverage, std::size_t nch,
-                      std::vector<std::uint32_t>& words, ImageSpec& spec) {
+// The layer's rank-0 planes (float id, coverage) into `id` and `cover`, and
+// its attributes into `header`.
+void cryptoLayer(const CryptoLayer& layer, const std::vector<float>& coverage,
+                 std::vector<float>& id, std::vector<float>& cover, Imf::Header& header) {
     std::vector<std::string> manifestNames = *layer.names;
     std::unordered_map<std::uint32_t, float> idCache;
-    auto idFor = [&](std::uint32_t id) {
-        auto [it, inserted] = idCache.emplace(id, 0.0f);
+    auto idFor = [&](std::uint32_t i) {
+        auto [it, inserted] = idCache.emplace(i, 0.0f);
         if (inserted) {
-            const std::string name = nameOf(*layer.names, id);
-            if (id >= layer.names->size()) manifestNames.push_back(name);
+            const std::string name = nameOf(*layer.names, i);
+            if (i >= layer.names->size()) manifestNames.push_back(name);
             it->second = cryptomatte::idOf(name);
         }
         return it->second;
     };
-    for (std::size_t i = 0; i < layer.ids->size(); ++i) {
-        std::uint32_t* w = &words[i * nch + std::size_t(layer.firstChannel)];
-        const std::uint32_t id = (*layer.ids)[i];
-        const bool hit = id != kNoHit;
-        w[0] = std::bit_cast<std::uint32_t>(hit ? idFor(id) : 0.0f);
-        w[1] = std::bit_cast<std::uint32_t>(hit ? coverage[i] : 0.0f);
-        w[2] = w[3] = 0;  // rank 1: id 0, coverage 0
+    const std::size_t n = layer.ids->size();
+    id.resize(n);
+    cover.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t v = (*layer.ids)[i];
+        const bool hit = v != kNoHit;
+        id[i] = hit ? idFor(v) : 0.0f;
+        cover[i] = hit ? coverage[i] : 0.0f;
     }
     const std::string prefix =
         std::string("cryptomatte/") + cryptomatte::layerKey(layer.type) + "/";
-    spec.attribute(prefix + "name", layer.type);
-    spec.attribute(prefix + "hash", "MurmurHash3_32");
-    spec.attribute(prefix + "conversion", "uint32_to_float32");
-    spec.attribute(prefix + "manifest", cryptomatte::manifest(manifestNames));
+    header.insert(prefix + "name", Imf::StringAttribute(layer.type));
+    header.insert(prefix + "hash", Imf::StringAttribute("MurmurHash3_32"));
+    header.insert(prefix + "conversion", Imf::StringAttribute("uint32_to_float32"));
+    header.insert(prefix + "manifest", Imf::StringAttribute(cryptomatte::manifest(manifestNames)));
 }
 
-void addAttributes(const FrameInfo& info, ImageSpec& spec) {
-    spec.attribute("Software", softwareName());
+// Local time as EXR's capDate writes it.
+std::string captureDate() {
+    const std::time_t now = std::time(nullptr);
+    std::tm local{};
+    localtime_r(&now, &local);
+    char s[32];
+    std::strftime(s, sizeof s, "%Y:%m:%d %H:%M:%S", &local);
+    return s;
+}
+
+void addAttributes(const FrameInfo& info, Imf::Header& header) {
+    header.insert("Software", Imf::StringAttribute(softwareName()));
+    header.insert(kCaptureDate, Imf::StringAttribute(captureDate()));
     const std::pair<const char*, const std::string*> strings[] = {
         {kRendererAttribute, &info.renderer},
         {kShadingAttribute, &info.shading},
@@ -111,97 +146,123 @@ void addAttributes(const FrameInfo& info, ImageSpec& spec) {
         {kSceneAttribute, &info.sceneName},
         {kFingerprintAttribute, &info.sceneFingerprint}};
     for (const auto& [name, value] : strings)
-        if (!value->empty()) spec.attribute(name, *value);
+        if (!value->empty()) header.insert(name, Imf::StringAttribute(*value));
     if (info.hasCamera) {
         // glm's column-major storage of a column-vector transform is Imath's
         // row-major storage of the same row-vector transform.
-        spec.attribute(kWorldToCamera, OIIO::TypeMatrix44, &info.cameraFromWorld[0][0]);
-        spec.attribute(kWorldToNdc, OIIO::TypeMatrix44, &info.ndcFromWorld[0][0]);
+        auto matrix = [](const glm::mat4& m) {
+            Imath::M44f out;
+            std::memcpy(&out[0][0], &m[0][0], sizeof(float) * 16);
+            return Imf::M44fAttribute(out);
+        };
+        header.insert(kWorldToCamera, matrix(info.cameraFromWorld));
+        header.insert(kWorldToNdc, matrix(info.ndcFromWorld));
     }
-    if (!info.objectNames.empty()) spec.attribute(kObjectsAttribute, jsonArray(info.objectNames));
+    if (!info.objectNames.empty())
+        header.insert(kObjectsAttribute, Imf::StringAttribute(jsonArray(info.objectNames)));
     if (!info.materialNames.empty())
-        spec.attribute(kMaterialsAttribute, jsonArray(info.materialNames));
+        header.insert(kMaterialsAttribute, Imf::StringAttribute(jsonArray(info.materialNames)));
 }
 
-// The channels of `frame` (and of `info`'s material ids and names), in file
-// order: R G B A, then each AOV present, then the Cryptomatte layers.
-Channels exrChannels(const Frame& frame, const FrameInfo& info, bool cryptoObject,
-                     bool cryptoMaterial, int firstCrypto[2]) {
-    Channels ch;
-    for (const char* c : {"R", "G", "B", "A"}) ch.add(c, OIIO::TypeFloat);
-    if (frame.hasDepth()) ch.add(kDepthChannel, OIIO::TypeFloat);
-    if (frame.hasNormal())
-        for (const char* c : kNormalChannels) ch.add(c, OIIO::TypeFloat);
-    if (!frame.objectId.empty()) ch.add(kObjectIdChannel, OIIO::TypeUInt32);
-    if (!frame.primitiveId.empty()) ch.add(kPrimitiveIdChannel, OIIO::TypeUInt32);
-    if (!info.materialId.empty()) ch.add(kMaterialIdChannel, OIIO::TypeUInt32);
-    const bool wanted[2] = {cryptoObject, cryptoMaterial};
-    const char* types[2] = {kCryptoObject, kCryptoMaterial};
-    for (int k = 0; k < 2; ++k) {
-        firstCrypto[k] = -1;
-        if (!wanted[k]) continue;
-        for (const char* c : {"R", "G", "B", "A"}) {
-            const int index = ch.add(std::string(types[k]) + "00." + c, OIIO::TypeFloat);
-            if (firstCrypto[k] < 0) firstCrypto[k] = index;
-        }
-    }
-    return ch;
+// OpenEXR's worker threads compress the line blocks: one per core, set once.
+void startExrThreads() {
+    static const bool started = [] {
+        Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency())));
+        return true;
+    }();
+    (void)started;
 }
 
 }  // namespace
 
-ExrImage exrImage(const Frame& frame, const FrameInfo& info) {
+std::vector<unsigned char> encodeExr(const Frame& frame, const FrameInfo& info) {
     const std::size_t n = frame.pixelCount();
+    const int w = frame.width;
     const bool cryptoObject = !frame.objectId.empty() && !info.objectNames.empty();
     const bool cryptoMaterial = info.materialId.size() == n && !info.materialNames.empty();
-    int firstCrypto[2];
-    const Channels ch = exrChannels(frame, info, cryptoObject, cryptoMaterial, firstCrypto);
-    const std::size_t nch = ch.names.size();
 
-    ExrImage out;
-    out.spec = ImageSpec(frame.width, frame.height, int(nch), OIIO::TypeFloat);
-    out.spec.channelnames = ch.names;
-    out.spec.alpha_channel = 3;
-    out.spec.z_channel = frame.hasDepth() ? 4 : -1;
-    if (std::any_of(ch.formats.begin(), ch.formats.end(),
-                    [](TypeDesc t) { return t != OIIO::TypeFloat; }))
-        out.spec.channelformats = ch.formats;
-    // zip (lossless, per 16 scanlines) at zlib level 1: run writes eight
-    // of these, and level 1 took ~0.5 s of CPU off `run teapot` (with PNGs
-    // at level 1 too, README Performance) for a run folder 7% larger.
-    out.spec.attribute("compression", "zip:1");
-    addAttributes(info, out.spec);
-    if (frame.hasDepth()) out.spec.attribute(kBackgroundDepthAttribute, kExrBackgroundDepth);
+    Imf::Header header(frame.width, frame.height);
+    // zip (lossless, per 16 scanlines) at zlib level 1: run writes nine of
+    // these, and level 1 took ~0.5 s of CPU off `run teapot` (with PNGs at
+    // level 1 too, README Performance) for a run folder 7% larger.
+    header.compression() = Imf::ZIP_COMPRESSION;
+    header.zipCompressionLevel() = 1;
+    addAttributes(info, header);
+    if (frame.hasDepth())
+        header.insert(kBackgroundDepthAttribute, Imf::FloatAttribute(kExrBackgroundDepth));
+
+    // Each channel is a slice: a base pointer and strides, in bytes, into
+    // the frame's own planes where the file holds them as they are, and
+    // into planes made here where it does not (derived alpha, background
+    // depth, Cryptomatte). Rank 1 of each Cryptomatte layer is zero: one
+    // row of zeros read for every row (a y stride of 0; OpenEXR steps
+    // through a row by its x stride, which must not be 0).
+    Imf::FrameBuffer slices;
+    auto add = [&](const std::string& name, Imf::PixelType type, const void* base,
+                   std::size_t xStride) {
+        header.channels().insert(name, Imf::Channel(type));
+        slices.insert(name, Imf::Slice(type, static_cast<char*>(const_cast<void*>(base)), xStride,
+                                       xStride * std::size_t(w)));
+    };
+    const float* rgba = &frame.rgba[0][0];
+    const char* rgb[3] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c) add(rgb[c], Imf::FLOAT, rgba + c, sizeof(glm::vec4));
 
     // Alpha as written, which is also the Cryptomatte coverage.
     const bool derived = alphaFromIds(frame);
     std::vector<float> alpha(n);
     for (std::size_t i = 0; i < n; ++i)
         alpha[i] = derived ? (frame.objectId[i] != kNoHit ? 1.0f : 0.0f) : frame.rgba[i].a;
+    add("A", Imf::FLOAT, alpha.data(), sizeof(float));
 
-    out.words.resize(n * nch);
-    for (std::size_t i = 0; i < n; ++i) {
-        std::uint32_t* w = &out.words[i * nch];
-        for (int c = 0; c < 3; ++c) *w++ = std::bit_cast<std::uint32_t>(frame.rgba[i][c]);
-        *w++ = std::bit_cast<std::uint32_t>(alpha[i]);
-        if (frame.hasDepth()) {
+    std::vector<float> depth;
+    if (frame.hasDepth()) {
+        depth.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
             const float d = frame.depth[i];
-            *w++ = std::bit_cast<std::uint32_t>(
-                d == std::numeric_limits<float>::infinity() ? kExrBackgroundDepth : d);
+            depth[i] = d == std::numeric_limits<float>::infinity() ? kExrBackgroundDepth : d;
         }
-        if (frame.hasNormal())
-            for (int c = 0; c < 3; ++c) *w++ = std::bit_cast<std::uint32_t>(frame.normal[i][c]);
-        if (!frame.objectId.empty()) *w++ = frame.objectId[i];
-        if (!frame.primitiveId.empty()) *w++ = frame.primitiveId[i];
-        if (!info.materialId.empty()) *w++ = info.materialId[i];
+        add(kDepthChannel, Imf::FLOAT, depth.data(), sizeof(float));
     }
-    if (cryptoObject)
-        writeCryptoLayer({kCryptoObject, &frame.objectId, &info.objectNames, firstCrypto[0]}, alpha,
-                         nch, out.words, out.spec);
-    if (cryptoMaterial)
-        writeCryptoLayer({kCryptoMaterial, &info.materialId, &info.materialNames, firstCrypto[1]},
-                         alpha, nch, out.words, out.spec);
-    return out;
+    if (frame.hasNormal())
+        for (int c = 0; c < 3; ++c)
+            add(kNormalChannels[c], Imf::FLOAT, &frame.normal[0][c], sizeof(glm::vec3));
+    if (!frame.objectId.empty())
+        add(kObjectIdChannel, Imf::UINT, frame.objectId.data(), sizeof(std::uint32_t));
+    if (!frame.primitiveId.empty())
+        add(kPrimitiveIdChannel, Imf::UINT, frame.primitiveId.data(), sizeof(std::uint32_t));
+    if (!info.materialId.empty())
+        add(kMaterialIdChannel, Imf::UINT, info.materialId.data(), sizeof(std::uint32_t));
+
+    const std::vector<float> zeroRow(std::size_t(w), 0.0f);
+    std::vector<float> cryptoPlanes[2][2];  // [object, material][id, coverage]
+    const CryptoLayer layers[2] = {{kCryptoObject, &frame.objectId, &info.objectNames},
+                                   {kCryptoMaterial, &info.materialId, &info.materialNames}};
+    const bool wanted[2] = {cryptoObject, cryptoMaterial};
+    for (int k = 0; k < 2; ++k) {
+        if (!wanted[k]) continue;
+        cryptoLayer(layers[k], alpha, cryptoPlanes[k][0], cryptoPlanes[k][1], header);
+        const std::string type = layers[k].type;
+        add(type + "00.R", Imf::FLOAT, cryptoPlanes[k][0].data(), sizeof(float));
+        add(type + "00.G", Imf::FLOAT, cryptoPlanes[k][1].data(), sizeof(float));
+        for (const char* c : {"00.B", "00.A"}) {
+            header.channels().insert(type + c, Imf::Channel(Imf::FLOAT));
+            slices.insert(
+                type + c,
+                Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(zeroRow.data())),
+                           sizeof(float), 0));
+        }
+    }
+
+    startExrThreads();
+    MemoryStream stream;
+    stream.bytes.reserve(n * 16);  // about what zip keeps of a rendered frame's channels
+    {
+        Imf::OutputFile file(stream, header);
+        file.setFrameBuffer(slices);
+        file.writePixels(frame.height);
+    }  // the destructor writes the line-block offsets
+    return std::move(stream.bytes);
 }
 
 namespace {
@@ -231,7 +292,7 @@ void readExrInfo(const ImageSpec& spec, FrameInfo& info) {
     info.reflection = spec.get_string_attribute(kReflectionAttribute);
     info.sceneName = spec.get_string_attribute(kSceneAttribute);
     info.sceneFingerprint = spec.get_string_attribute(kFingerprintAttribute);
-    info.hasCamera = readMatrix(spec, kWorldToCamera, info.cameraFromWorld) &&
+    info.hasCamera = readMatrix(spec, kOiioWorldToCamera, info.cameraFromWorld) &&
                      readMatrix(spec, kWorldToNdc, info.ndcFromWorld);
     info.objectNames = namesFromJson(spec.get_string_attribute(kObjectsAttribute));
     info.materialNames = namesFromJson(spec.get_string_attribute(kMaterialsAttribute));

@@ -1,7 +1,7 @@
 // The pieces of frame I/O (frame.h), one concern per file:
 //   frame.cpp            Frame, sRGB, the output formats, writeFrame, writeImage8
 //   frame_exr.cpp        the EXR layout: channels, Cryptomatte layers and
-//                        attributes written, and the attributes read back
+//                        attributes written (OpenEXR), and the attributes read back
 //   frame_container.cpp  PNG and EXR container checks made before OIIO opens
 //                        a file (fuzz findings)
 //   frame_read.cpp       readFrame: open, map channels, decode (three paths)
@@ -37,13 +37,9 @@ std::string oneLine(std::string reason);
 Error writeError(const std::string& path, const std::string& reason);
 Error readError(const std::string& path, const std::string& reason);
 
-// The whole EXR in OIIO's terms: the spec (channels, formats, attributes)
-// and the pixels, interleaved, every channel 4 bytes (float32 or uint32).
-struct ExrImage {
-    OIIO::ImageSpec spec;
-    std::vector<std::uint32_t> words;
-};
-ExrImage exrImage(const Frame& frame, const FrameInfo& info);
+// The whole EXR file of `frame`, in memory (OpenEXR, zip at zlib level 1).
+// Throws what OpenEXR throws (std::exception) when it cannot encode.
+std::vector<unsigned char> encodeExr(const Frame& frame, const FrameInfo& info);
 
 // The attributes exrImage writes, read back from a file's spec.
 void readExrInfo(const OIIO::ImageSpec& spec, FrameInfo& info);

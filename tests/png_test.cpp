@@ -1,7 +1,7 @@
-// Tests of compare/png.h: the multithreaded PNG encoder. Every file is read
+// Tests of src/png.h: the multithreaded PNG encoder. Every file is read
 // back by OIIO (libpng), pixel for pixel; the bytes do not depend on the
 // number of threads; the chunks are what a PNG reader expects.
-#include "compare/png.h"
+#include "src/png.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>

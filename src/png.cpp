@@ -1,4 +1,4 @@
-#include "compare/png.h"
+#include "src/png.h"
 
 #include <zlib.h>
 
@@ -6,10 +6,10 @@
 #include <cstring>
 #include <string>
 
-#include "compare/parallel.h"
 #include "src/error.h"
+#include "src/parallel.h"
 
-namespace shadediff::compare {
+namespace shadediff {
 
 namespace {
 
@@ -85,7 +85,7 @@ std::vector<unsigned char> encodePng(const std::uint8_t* pixels, int width, int 
     const int strips = (height + rowsPerStrip - 1) / rowsPerStrip;
     const int level = std::clamp(options.level, 0, 9);
     std::vector<Strip> deflated(strips);
-    detail::forEachChunk(strips, detail::workerCount(options.threads, strips), [&](int k, int) {
+    parallel::forEachChunk(strips, parallel::workerCount(options.threads, strips), [&](int k, int) {
         const int y0 = k * rowsPerStrip;
         const int y1 = std::min(height, y0 + rowsPerStrip);
         deflated[k] = deflateStrip(pixels, rowBytes, y0, y1, k + 1 == strips, level);
@@ -128,4 +128,4 @@ std::vector<unsigned char> encodePng(const std::uint8_t* pixels, int width, int 
     return out;
 }
 
-}  // namespace shadediff::compare
+}  // namespace shadediff

@@ -1,4 +1,4 @@
-// Internal to shadediff::compare: a fixed partition of the rows into chunks
+// Internal to shadediff (core, compare): a fixed partition of the rows into chunks
 // and a small pool of std::threads that takes chunks in any order. Results
 // are kept per chunk and merged in chunk order by the callers, so they do
 // not depend on the number of threads.
@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-namespace shadediff::compare::detail {
+namespace shadediff::parallel {
 
 inline constexpr int kChunkRows = 16;  // rows per chunk: 256 chunks for a 4096-row image
 
@@ -48,4 +48,4 @@ void forEachChunk(int chunks, int workers, Fn&& fn) {
     if (failure) std::rethrow_exception(failure);
 }
 
-}  // namespace shadediff::compare::detail
+}  // namespace shadediff::parallel

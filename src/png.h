@@ -1,5 +1,6 @@
-// PNG encoding of compare's 8-bit pictures (heatmaps, maps, side by side),
-// deflated on several threads: internal to the compare module.
+// PNG encoding of 8-bit pictures (compare's heatmaps, maps and side by side,
+// writeFrame's PNG views), deflated on several threads. Internal to
+// shadediff's modules (core and compare).
 //
 // libpng deflates one zlib stream on one thread, which made writing a
 // 4096x4096 heatmap of noise most of a compare's serial time (issue 17). The
@@ -13,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace shadediff::compare {
+namespace shadediff {
 
 struct PngOptions {
     int level = 1;    // zlib level, 0 (store) to 9
@@ -28,4 +29,4 @@ struct PngOptions {
 std::vector<unsigned char> encodePng(const std::uint8_t* pixels, int width, int height,
                                      int channels, const PngOptions& options = {});
 
-}  // namespace shadediff::compare
+}  // namespace shadediff
