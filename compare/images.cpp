@@ -1,15 +1,20 @@
 // Heatmap, side-by-side and attribution pictures.
 //
 // The colour maps are OIIO's (ImageBufAlgo::color_map, which returns linear
-// values for its named maps: they are sRGB-encoded here once) sampled into a
-// 1024-entry table. Applying the table is fused with computing each pixel's
-// error, straight into 8-bit: no float error image is ever allocated (on a
-// 4096 x 4096 frame that would be 64 MB for the error plus 192 MB for
-// color_map's float RGB result, and first-touching memory is what a large
-// comparison spends most of its time on).
+// values for its named maps: they are sRGB-encoded), sampled into
+// 1024-entry tables at build time (compare/colormaps.h). Applying a table is
+// fused with computing each pixel's error, straight into 8-bit: no float
+// error image is ever allocated (on a 4096 x 4096 frame that would be 64 MB
+// for the error plus 192 MB for color_map's float RGB result, and
+// first-touching memory is what a large comparison spends most of its time
+// on). Text is compare/text.h's (FreeType, as OIIO draws it). The heatmap
+// and the attribution map need no OIIO call; the side-by-side's scaling
+// (ImageBufAlgo::resize) and the other output formats do.
 #include "compare/images.h"
 
+#include "compare/colormaps.h"
 #include "compare/encode.h"
+#include "compare/text.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
@@ -52,10 +57,9 @@ using OIIO::ImageSpec;
 using OIIO::ROI;
 namespace IBA = OIIO::ImageBufAlgo;
 
-constexpr int kLutSize = 1024;
-using Lut = std::array<Colour, kLutSize>;
+constexpr int kLutSize = kColormapSize;
+using Lut = ColormapTable;
 
-constexpr const char* kFont = "DejaVuSans";
 constexpr float kTextColour[3] = {0.92f, 0.92f, 0.92f};
 constexpr std::uint8_t kHeatmapBackground = 24;      // grey level around the heatmap
 constexpr std::uint8_t kAttributionBackground = 48;  // lighter: the "none" swatch is black
@@ -63,72 +67,28 @@ constexpr int kMinHeatmapWidth = 320;
 constexpr int kMinAttributionWidth = 420;
 constexpr int kPngCompressionLevel = 1;
 
-// Moreland's "cool to warm" diverging map (Diverging Color Maps for
-// Scientific Visualization, 2009), sRGB 8-bit, at 0, 1/8, ..., 1.
-constexpr float kCoolWarm[9][3] = {{59, 76, 192},   {98, 130, 234},  {141, 176, 254},
-                                   {184, 208, 249}, {221, 221, 221}, {245, 196, 173},
-                                   {244, 154, 123}, {222, 96, 77},   {180, 4, 38}};
-
-std::uint8_t toByte(float v) {
-    if (!(v > 0.0f)) return 0;
-    if (v >= 1.0f) return 255;
-    return std::uint8_t(std::lround(255.0f * v));
-}
-
 // A linear value as an sRGB-encoded byte, clamped to [0, 1] (NaN: 0).
 std::uint8_t encodeByte(float linear) {
     if (!(linear > 0.0f)) return 0;
     if (linear >= 1.0f) return 255;
-    return toByte(srgbEncode(linear));
+    return std::uint8_t(std::lround(255.0f * srgbEncode(linear)));
 }
 
 Error drawError(const std::string& what, const std::string& reason) {
     return Error(ExitCode::RenderFailure, "compare: cannot draw " + what + ": " + reason);
 }
 
-// Samples a colour map (OIIO's by name, whose values are linear, or sRGB
-// knots) at kLutSize evenly spaced points in [0, 1].
-Lut sampleColormap(const char* oiioName) {
-    ImageBuf ramp(ImageSpec(kLutSize, 1, 1, OIIO::TypeFloat));
-    for (int i = 0; i < kLutSize; ++i) {
-        const float t = float(i) / float(kLutSize - 1);
-        ramp.setpixel(i, 0, &t, 1);
-    }
-    ImageBuf mapped;
-    if (oiioName) {
-        mapped = IBA::color_map(ramp, 0, oiioName);
-    } else {
-        std::vector<float> knots;
-        for (const auto& k : kCoolWarm)
-            for (float v : k) knots.push_back(v / 255.0f);
-        mapped = IBA::color_map(ramp, 0, 9, 3, knots);
-    }
-    if (mapped.has_error() || mapped.nchannels() < 3)
-        throw drawError("colour map", oiioName ? oiioName : "cool-warm");
-    Lut lut;
-    for (int i = 0; i < kLutSize; ++i) {
-        float rgb[3];
-        mapped.getpixel(i, 0, rgb, 3);
-        for (int c = 0; c < 3; ++c) lut[i][c] = oiioName ? encodeByte(rgb[c]) : toByte(rgb[c]);
-    }
-    return lut;
-}
-
 const Lut& lutFor(const HeatmapOptions& o) {
-    static const Lut magma = sampleColormap("magma");
-    static const Lut viridis = sampleColormap("viridis");
-    static const Lut turbo = sampleColormap("turbo");
-    static const Lut coolWarm = sampleColormap(nullptr);
-    if (o.signedMap) return coolWarm;
+    if (o.signedMap) return kCoolWarmTable;
     switch (o.colormap) {
         case Colormap::Viridis:
-            return viridis;
+            return kViridisTable;
         case Colormap::Turbo:
-            return turbo;
+            return kTurboTable;
         case Colormap::Magma:
             break;
     }
-    return magma;
+    return kMagmaTable;
 }
 
 int lutIndex(double t) {
@@ -160,51 +120,43 @@ RgbImage blank(int width, int height, std::uint8_t grey) {
     return image;
 }
 
-void fillRect(ImageBuf& buf, int x0, int y0, int x1, int y1, Colour c) {
-    const float v[3] = {c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f};
-    if (x1 <= x0 || y1 <= y0) return;
-    if (!IBA::fill(buf, v, ROI(x0, x1, y0, y1, 0, 1, 0, 3)))
-        throw drawError("a rectangle", buf.geterror());
-}
-
-// The width of `text` in pixels at `size`.
-int textWidth(const std::string& text, int size) {
-    const ROI extent = IBA::text_size(text, size, kFont);
-    if (!extent.defined()) throw drawError("text", "font " + std::string(kFont) + " not found");
-    return extent.width();
+// Fills [x0, x1) x [y0, y1), clipped to the image.
+void fillRect(RgbImage& image, int x0, int y0, int x1, int y1, Colour c) {
+    x0 = std::max(x0, 0), y0 = std::max(y0, 0);
+    x1 = std::min(x1, image.width), y1 = std::min(y1, image.height);
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x)
+            std::copy(c.begin(), c.end(), &image.pixels[(std::size_t(y) * image.width + x) * 3]);
 }
 
 // The largest font size <= fontSize (down to 8 px) at which every line fits
 // in maxWidth pixels. A line's width grows about in proportion to the size,
 // so the search starts at the proportional guess and steps from there (a
-// few text_size calls per line instead of one per size tried).
+// few measurements per line instead of one per size tried).
 int fittingFont(const std::vector<std::string>& lines, int fontSize, int maxWidth) {
     int size = fontSize;
-    for (const std::string& text : lines) {
+    for (const std::string& line : lines) {
         if (size <= 8) break;
-        const int width = textWidth(text, size);
+        const int width = text::width(line, size);
         if (width <= maxWidth) continue;
         const int bound = size;  // does not fit
         size = std::clamp(int(double(size) * maxWidth / width), 8, bound - 1);
-        while (size > 8 && textWidth(text, size) > maxWidth) --size;
-        while (size + 1 < bound && textWidth(text, size + 1) <= maxWidth) ++size;
+        while (size > 8 && text::width(line, size) > maxWidth) --size;
+        while (size + 1 < bound && text::width(line, size + 1) <= maxWidth) ++size;
     }
     return size;
 }
 
-// Draws `text` in a line whose top is y (baseline at 0.8 of the size, so
+// Draws `line` in a line whose top is y (baseline at 0.8 of the size, so
 // lines drawn at the same y align whatever their letters), shrinking the
 // font until it fits in maxWidth. align: -1 left of x, 0 centred on x, 1 right of x.
-void drawText(ImageBuf& buf, int x, int y, const std::string& text, int fontSize, int maxWidth,
+void drawText(RgbImage& image, int x, int y, const std::string& line, int fontSize, int maxWidth,
               int align = -1) {
-    const int size = fittingFont({text}, fontSize, maxWidth);
-    const auto alignX = align < 0    ? IBA::TextAlignX::Left
-                        : align == 0 ? IBA::TextAlignX::Center
-                                     : IBA::TextAlignX::Right;
-    const int baseline = y + int(std::lround(0.8 * size));
-    if (!IBA::render_text(buf, x, baseline, text, size, kFont, kTextColour, alignX,
-                          IBA::TextAlignY::Baseline))
-        throw drawError("text \"" + text + "\"", buf.geterror());
+    const int size = fittingFont({line}, fontSize, maxWidth);
+    const text::Align a = align < 0    ? text::Align::Left
+                          : align == 0 ? text::Align::Centre
+                                       : text::Align::Right;
+    text::draw(image, x, y + int(std::lround(0.8 * size)), line, size, kTextColour, a);
 }
 
 std::string formatValue(double v) {
@@ -222,14 +174,14 @@ std::string channelList(int channels) { return channels == 3 ? "R G B" : "R G B 
 
 // The bar, its ticks and labels and a caption, in a box at (x, y) of the given width:
 // bar `font` high, ticks, labels, caption. Returns the height used.
-int drawScaleBar(ImageBuf& buf, int x, int y, int width, int font, int margin,
+int drawScaleBar(RgbImage& image, int x, int y, int width, int font, int margin,
                  const HeatmapOptions& options, double scale, const std::string& caption) {
     const Lut& lut = lutFor(options);
     const int barHeight = font;
     for (int i = 0; i < width; ++i) {
         const double t = width > 1 ? double(i) / double(width - 1) : 0.0;
         const Colour c = lut[lutIndex(t)];
-        fillRect(buf, x + i, y, x + i + 1, y + barHeight, c);
+        fillRect(image, x + i, y, x + i + 1, y + barHeight, c);
     }
     const int tick = std::max(2, font / 4);
     const Colour tickColour = {235, 235, 235};
@@ -237,16 +189,16 @@ int drawScaleBar(ImageBuf& buf, int x, int y, int width, int font, int margin,
     for (int k = 0; k <= 4; ++k) {
         const double t = k / 4.0;
         const int tx = x + int(std::lround(t * (width - 1)));
-        fillRect(buf, std::max(x, tx - 0), y + barHeight, std::min(x + width, tx + 1),
+        fillRect(image, std::max(x, tx - 0), y + barHeight, std::min(x + width, tx + 1),
                  y + barHeight + tick, tickColour);
         const double value = options.signedMap ? (2.0 * t - 1.0) * scale : t * scale;
         std::string label = formatValue(value);
         if (options.signedMap && value > 0) label = "+" + label;
         const int align = k == 0 ? -1 : k == 4 ? 1 : 0;
-        drawText(buf, tx, labelsTop, label, font, width / 5, align);
+        drawText(image, tx, labelsTop, label, font, width / 5, align);
     }
     const int captionTop = labelsTop + font + margin / 2;
-    drawText(buf, x, captionTop, caption, font, width);
+    drawText(image, x, captionTop, caption, font, width);
     return captionTop + font - y;
 }
 
@@ -395,9 +347,8 @@ RgbImage renderHeatmap(const Frame& ref, const Frame& test, const CompareResult&
     const HeatmapLayout l = heatmapLayout(ref.width, ref.height);
     const double scale = heatmapScale(result, options);
     RgbImage image = renderErrorPixels(ref, test, result, options, scale, l.width, l.height);
-    ImageBuf buf = wrap(image);
     const int margin = std::max(6, l.fontSize / 2);
-    drawScaleBar(buf, l.barX, l.barY, l.barWidth, l.fontSize, margin, options, scale,
+    drawScaleBar(image, l.barX, l.barY, l.barWidth, l.fontSize, margin, options, scale,
                  heatmapCaption(result, options));
     return image;
 }
@@ -412,9 +363,8 @@ RgbImage renderScaleBar(const CompareResult& result, const HeatmapOptions& optio
     // The layout of a heatmap `width` wide, less the map above the bar.
     const HeatmapLayout l = heatmapLayout(width, 0);
     RgbImage image = blank(l.width, l.height, kHeatmapBackground);
-    ImageBuf buf = wrap(image);
     const int margin = std::max(6, l.fontSize / 2);
-    drawScaleBar(buf, l.barX, l.barY, l.barWidth, l.fontSize, margin, options,
+    drawScaleBar(image, l.barX, l.barY, l.barWidth, l.fontSize, margin, options,
                  heatmapScale(result, options), heatmapCaption(result, options));
     return image;
 }
@@ -449,21 +399,23 @@ RgbImage renderSideBySide(const Frame& ref, const Frame& test, const CompareResu
     } else {
         heatShown.copy(heatBuf);
     }
-    ImageBuf buf = wrap(canvas);
     const int heatX = 3 * margin + 2 * pw;
-    if (!IBA::paste(buf, heatX, panelsTop, 0, 0, heatShown))
-        throw drawError("the heatmap panel", buf.geterror());
+    {
+        ImageBuf buf = wrap(canvas);
+        if (!IBA::paste(buf, heatX, panelsTop, 0, 0, heatShown))
+            throw drawError("the heatmap panel", buf.geterror());
+    }
 
     const std::string refName = result.referenceLabel.empty()
                                     ? "reference"
                                     : "reference: " + fileName(result.referenceLabel);
     const std::string testName =
         result.testLabel.empty() ? "test" : "test: " + fileName(result.testLabel);
-    drawText(buf, margin, captionTop, refName, font, pw);
-    drawText(buf, 2 * margin + pw, captionTop, testName, font, pw);
-    drawText(buf, heatX, captionTop,
+    drawText(canvas, margin, captionTop, refName, font, pw);
+    drawText(canvas, 2 * margin + pw, captionTop, testName, font, pw);
+    drawText(canvas, heatX, captionTop,
              options.signedMap ? "heatmap: luminance error" : "heatmap: pixel error", font, pw);
-    drawScaleBar(buf, heatX, barTop, pw, font, margin, options, scale,
+    drawScaleBar(canvas, heatX, barTop, pw, font, margin, options, scale,
                  heatmapCaption(result, options));
 
     char summary[512];
@@ -473,7 +425,7 @@ RgbImage renderSideBySide(const Frame& ref, const Frame& test, const CompareResu
                   result.meanError, result.rmsError, result.psnr, result.max.value, result.max.x,
                   result.max.y, channelName(result.max.channel), result.overFail.threshold,
                   result.overFail.percent, toString(result.verdict));
-    drawText(buf, margin, summaryTop, summary, font, canvasW - 2 * margin);
+    drawText(canvas, margin, summaryTop, summary, font, canvasW - 2 * margin);
     return canvas;
 }
 
@@ -516,7 +468,6 @@ RgbImage renderAttributionMap(const Frame& ref, const Frame& test, const Compare
             const Colour c = causeColour(causes[std::size_t(y) * w + x]);
             std::copy(c.begin(), c.end(), &canvas.pixels[(std::size_t(y) * canvasW + x) * 3]);
         }
-    ImageBuf buf = wrap(canvas);
     static const char* descriptions[kCauseCount] = {
         "none: no difference",
         "quantization: under half an 8-bit sRGB step",
@@ -537,12 +488,12 @@ RgbImage renderAttributionMap(const Frame& ref, const Frame& test, const Compare
     const int textFont = fittingFont(lines, font, canvasW - 3 * margin - font);
     for (int k = 0; k < kCauseCount; ++k) {
         const int y = legendTop + k * rowHeight;
-        fillRect(buf, margin, y, margin + font, y + font, causeColour(Cause(k)));
-        drawText(buf, margin + font + margin, y + (font - textFont) / 2, lines[k], textFont,
+        fillRect(canvas, margin, y, margin + font, y + font, causeColour(Cause(k)));
+        drawText(canvas, margin + font + margin, y + (font - textFont) / 2, lines[k], textFont,
                  canvasW - 3 * margin - font);
     }
     if (!result.hasIds)
-        drawText(buf, margin, legendTop + kCauseCount * rowHeight,
+        drawText(canvas, margin, legendTop + kCauseCount * rowHeight,
                  "no object/primitive ids in both images: causes limited to none, "
                  "quantization, other",
                  font, canvasW - 2 * margin);
