@@ -1,26 +1,31 @@
 # Benchmarks: speed is measured here, never in tests. bench/run runs them all.
 add_executable(raytrace_bench raytrace_bench.cpp)
+shadediff_uses_imageio(raytrace_bench)
 target_link_libraries(raytrace_bench PRIVATE shadediff::core shadediff::raytrace shadediff::warnings)
 target_compile_definitions(raytrace_bench PRIVATE
     SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
 
 add_executable(raster_bench raster_bench.cpp)
+shadediff_uses_imageio(raster_bench)
 target_link_libraries(raster_bench PRIVATE shadediff::core shadediff::raster shadediff_glad
                       shadediff::warnings)
 target_compile_definitions(raster_bench PRIVATE
     SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
 
 add_executable(compare_bench compare_bench.cpp)
+shadediff_uses_imageio(compare_bench)
 target_link_libraries(compare_bench PRIVATE shadediff::core shadediff::warnings)
 target_compile_definitions(compare_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
 add_dependencies(compare_bench shadediff)
 
 add_executable(scaling_bench scaling_bench.cpp)
+shadediff_uses_imageio(scaling_bench)
 target_link_libraries(scaling_bench PRIVATE shadediff::core shadediff::raster shadediff::raytrace
                       shadediff::report shadediff::warnings)
 
 # Model loading: loadModel against tinyobjloader alone (linked directly).
 add_executable(model_bench model_bench.cpp)
+shadediff_uses_imageio(model_bench)
 target_link_libraries(model_bench PRIVATE shadediff::core tinyobjloader::tinyobjloader
                       shadediff::warnings)
 target_compile_definitions(model_bench PRIVATE
@@ -29,6 +34,7 @@ target_compile_definitions(model_bench PRIVATE
 # The main job (issue 19): `shadediff run teapot` as a process, the report and
 # sweep's per-configuration overhead in this one.
 add_executable(pipeline_bench pipeline_bench.cpp)
+shadediff_uses_imageio(pipeline_bench)
 target_link_libraries(pipeline_bench PRIVATE shadediff::core shadediff::pipeline shadediff::report
                       nlohmann_json::nlohmann_json shadediff::warnings)
 target_compile_definitions(pipeline_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")

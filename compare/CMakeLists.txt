@@ -24,5 +24,4 @@ add_library(shadediff::compare ALIAS shadediff_compare)
 shadediff_export_folder(shadediff_compare compare)
 target_link_libraries(shadediff_compare
     PUBLIC shadediff::core nlohmann_json::nlohmann_json
-    PRIVATE $<BUILD_INTERFACE:shadediff::warnings> OpenImageIO::OpenImageIO Freetype::Freetype
-            Threads::Threads)
+    PRIVATE $<BUILD_INTERFACE:shadediff::warnings> Freetype::Freetype Threads::Threads)

@@ -1,12 +1,8 @@
 #include "compare/diff_image.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <memory>
 #include <vector>
 
 #include "compare/compare.h"
@@ -30,13 +26,10 @@ std::string formatFor(const std::string& path) {
     const std::string ext = extensionOf(path);
     if (ext.size() < 2)
         throw Error(ExitCode::Usage, "cannot write " + path + ": no file extension (use .exr)");
-    std::unique_ptr<OIIO::ImageOutput> probe = OIIO::ImageOutput::create(ext.substr(1));
-    if (!probe) {
-        OIIO::geterror();  // clear OIIO's per-thread error
+    if (!imageio::backend().canWrite(ext.substr(1)))
         throw Error(ExitCode::Usage, "cannot write " + path + ": unknown image format \"" +
                                          std::filesystem::path(path).extension().string() +
                                          "\" (use .exr)");
-    }
     return ext.substr(1);
 }
 
@@ -90,20 +83,27 @@ void writeDifferenceImage(const Frame& ref, const Frame& test,
         }
     });
 
-    OIIO::ImageSpec spec(ref.width, ref.height, nch, OIIO::TypeFloat);
-    spec.channelnames = {"R", "G", "B"};
-    if (colour == 4) spec.channelnames.push_back("A");
-    if (options.luminance) spec.channelnames.push_back("Y");
+    imageio::EncodeRequest r;
+    r.format = format;
+    r.extension = "." + format;
+    r.width = ref.width;
+    r.height = ref.height;
+    r.channels = nch;
+    r.floats = true;
+    r.pixels = pixels.data();
+    r.channelNames = {"R", "G", "B"};
+    if (colour == 4) r.channelNames.push_back("A");
+    if (options.luminance) r.channelNames.push_back("Y");
     // The difference is no colour: the alpha channel is data like the others.
-    spec.alpha_channel = -1;
-    spec.attribute("oiio:ColorSpace", "linear");
-    spec.attribute("compression", "zip");
-    spec.attribute("Software", softwareName());
-    spec.attribute("ImageDescription",
-                   std::string(absolute ? "|test - ref|" : "ref - test") + " per channel" +
-                       (options.luminance ? ", Y: luminance difference" : "") +
-                       (scale != 1.0f ? ", scaled by " + std::to_string(scale) : ""));
-    encodeAndWrite(path, format, "." + format, spec, pixels.data());
+    r.noAlpha = true;
+    r.strings = {{"oiio:ColorSpace", "linear"},
+                 {"compression", "zip"},
+                 {"Software", softwareName()},
+                 {"ImageDescription",
+                  std::string(absolute ? "|test - ref|" : "ref - test") + " per channel" +
+                      (options.luminance ? ", Y: luminance difference" : "") +
+                      (scale != 1.0f ? ", scaled by " + std::to_string(scale) : "")}};
+    encodeAndWrite(path, r);
 }
 
 }  // namespace shadediff::compare

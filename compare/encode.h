@@ -2,19 +2,17 @@
 // diff_image.cpp): internal to the compare module.
 #pragma once
 
-#include <OpenImageIO/imageio.h>
-
 #include <string>
+
+#include "src/imageio.h"
 
 namespace shadediff::compare {
 
-// Encodes `pixels` (laid out as `spec` says: size, channels, spec.format) as
-// OIIO's format `oiioFormat` in memory, then writes the bytes to `path`
-// through writeOutput (through links, into devices, `-` is stdout; a regular
-// file is replaced atomically), so no half-written file is left. `extension`
-// (".png") names the in-memory file for the encoder. Throws Error(BadInput)
+// Encodes `request` in memory through OIIO (the image I/O module,
+// src/imageio.h), then writes the bytes to `path` through writeOutput
+// (through links, into devices, `-` is stdout; a regular file is replaced
+// atomically), so no half-written file is left. Throws Error(BadInput)
 // naming `path` when encoding fails.
-void encodeAndWrite(const std::string& path, const std::string& oiioFormat,
-                    const std::string& extension, const OIIO::ImageSpec& spec, const void* pixels);
+void encodeAndWrite(const std::string& path, const imageio::EncodeRequest& request);
 
 }  // namespace shadediff::compare

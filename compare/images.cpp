@@ -16,11 +16,6 @@
 #include "compare/encode.h"
 #include "compare/text.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -52,10 +47,6 @@ const char* toString(Colormap m) {
 namespace {
 
 using Colour = RgbImage::Colour;
-using OIIO::ImageBuf;
-using OIIO::ImageSpec;
-using OIIO::ROI;
-namespace IBA = OIIO::ImageBufAlgo;
 
 constexpr int kLutSize = kColormapSize;
 using Lut = ColormapTable;
@@ -103,10 +94,6 @@ double niceCeil(double v) {
     for (double m : {1.0, 2.0, 5.0, 10.0})
         if (m * p >= v * (1.0 - 1e-12)) return m * p;
     return 10.0 * p;
-}
-
-ImageBuf wrap(RgbImage& image) {
-    return ImageBuf(ImageSpec(image.width, image.height, 3, OIIO::TypeUInt8), image.pixels.data());
 }
 
 RgbImage blank(int width, int height, std::uint8_t grey) {
@@ -290,22 +277,30 @@ std::string fileName(const std::string& label) {
     return name.empty() ? label : name;
 }
 
+// `pixels` (w x h, `channels`; float32 or uint8 as `floats`) scaled to nw x
+// nh by OIIO's resize (the image I/O module), same type.
+std::vector<unsigned char> resized(const void* pixels, bool floats, int w, int h, int channels,
+                                   int nw, int nh, int threads, const std::string& what) {
+    std::vector<unsigned char> out;
+    const std::string why =
+        imageio::backend().resize(pixels, floats, w, h, channels, nw, nh, threads, out);
+    if (!why.empty()) throw drawError(what, why);
+    return out;
+}
+
 // A frame's colour, scaled to width x height (OIIO resize when smaller),
 // sRGB-encoded, into `canvas` at (x0, y0).
 void pasteFrame(RgbImage& canvas, int x0, int y0, const Frame& frame, int width, int height,
                 int threads) {
-    ImageBuf src(ImageSpec(frame.width, frame.height, 4, OIIO::TypeFloat),
-                 const_cast<glm::vec4*>(frame.rgba.data()));
-    ImageBuf scaled;
-    const ImageBuf* shown = &src;
+    std::vector<unsigned char> scaled;
+    const float* shown = &frame.rgba[0][0];
     if (width != frame.width || height != frame.height) {
-        scaled = IBA::resize(src, "", 0.0f, ROI(0, width, 0, height, 0, 1, 0, 4), threads);
-        if (scaled.has_error()) throw drawError("a panel", scaled.geterror());
-        shown = &scaled;
+        scaled =
+            resized(shown, true, frame.width, frame.height, 4, width, height, threads, "a panel");
+        shown = reinterpret_cast<const float*>(scaled.data());
     }
-    std::vector<float> row(std::size_t(width) * 4);
     for (int y = 0; y < height; ++y) {
-        shown->get_pixels(ROI(0, width, y, y + 1, 0, 1, 0, 4), OIIO::TypeFloat, row.data());
+        const float* row = shown + std::size_t(y) * width * 4;
         std::uint8_t* out = &canvas.pixels[(std::size_t(y0 + y) * canvas.width + x0) * 3];
         for (int x = 0; x < width; ++x)
             for (int c = 0; c < 3; ++c) *out++ = encodeByte(row[std::size_t(x) * 4 + c]);
@@ -391,20 +386,14 @@ RgbImage renderSideBySide(const Frame& ref, const Frame& test, const CompareResu
 
     const double scale = heatmapScale(result, options);
     RgbImage heat = renderErrorPixels(ref, test, result, options, scale, w, h);
-    ImageBuf heatBuf = wrap(heat);
-    ImageBuf heatShown;
-    if (pw != w || ph != h) {
-        heatShown = IBA::resize(heatBuf, "", 0.0f, ROI(0, pw, 0, ph, 0, 1, 0, 3), options.threads);
-        if (heatShown.has_error()) throw drawError("the heatmap panel", heatShown.geterror());
-    } else {
-        heatShown.copy(heatBuf);
-    }
+    std::vector<unsigned char> heatShown = heat.pixels;
+    if (pw != w || ph != h)
+        heatShown = resized(heat.pixels.data(), false, w, h, 3, pw, ph, options.threads,
+                            "the heatmap panel");
     const int heatX = 3 * margin + 2 * pw;
-    {
-        ImageBuf buf = wrap(canvas);
-        if (!IBA::paste(buf, heatX, panelsTop, 0, 0, heatShown))
-            throw drawError("the heatmap panel", buf.geterror());
-    }
+    for (int y = 0; y < ph; ++y)
+        std::copy_n(&heatShown[std::size_t(y) * pw * 3], std::size_t(pw) * 3,
+                    &canvas.pixels[(std::size_t(panelsTop + y) * canvas.width + heatX) * 3]);
 
     const std::string refName = result.referenceLabel.empty()
                                     ? "reference"
@@ -500,26 +489,9 @@ RgbImage renderAttributionMap(const Frame& ref, const Frame& test, const Compare
     return canvas;
 }
 
-void encodeAndWrite(const std::string& path, const std::string& oiioFormat,
-                    const std::string& extension, const OIIO::ImageSpec& spec, const void* pixels) {
+void encodeAndWrite(const std::string& path, const imageio::EncodeRequest& request) {
     std::vector<unsigned char> encoded;
-    std::string reason;
-    {
-        OIIO::Filesystem::IOVecOutput memory(encoded);  // outlives `out`
-        std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(oiioFormat);
-        if (!out) {
-            reason = OIIO::geterror();
-        } else if (!out->set_ioproxy(&memory)) {
-            reason = "cannot encode in memory";
-        } else if (!out->open("image" + extension, spec)) {
-            reason = out->geterror();
-        } else {
-            bool ok = out->write_image(spec.format, pixels);
-            ok = out->close() && ok;
-            const std::string err = out->geterror();
-            if (!ok) reason = err.empty() ? "encoding failed" : err;
-        }
-    }
+    const std::string reason = imageio::backend().encode(request, encoded);
     if (!reason.empty()) throw Error(ExitCode::BadInput, "cannot write " + path + ": " + reason);
     writeOutput(path,
                 std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
@@ -552,9 +524,15 @@ void writeImage(const RgbImage& image, const std::string& path) {
                     OutputKind::Binary);
         return;
     }
-    ImageSpec spec(image.width, image.height, 3, OIIO::TypeUInt8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    encodeAndWrite(path, format.oiioFormat, format.extension, spec, image.pixels.data());
+    imageio::EncodeRequest r;
+    r.format = format.oiioFormat;
+    r.extension = format.extension;
+    r.width = image.width;
+    r.height = image.height;
+    r.channels = 3;
+    r.pixels = image.pixels.data();
+    r.strings = {{"oiio:ColorSpace", "sRGB"}};
+    encodeAndWrite(path, r);
 }
 
 }  // namespace shadediff::compare

@@ -1,11 +1,9 @@
 #include "compare/perceptual.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <string>
 
 #include "src/error.h"
+#include "src/imageio.h"
 
 namespace shadediff::compare {
 
@@ -19,9 +17,6 @@ PerceptualResult perceptualCompare(const Frame& ref, const Frame& test,
     const std::size_t n = ref.pixelCount();
     if (!options.mask.empty() && options.mask.size() != n)
         throw Error(ExitCode::SizeMismatch, "compare: the mask does not have the images' size");
-    const OIIO::ImageSpec spec(ref.width, ref.height, 4, OIIO::TypeFloat);
-    // Wrapped without a copy; the test copied only where a mask replaces pixels.
-    OIIO::ImageBuf a(spec, const_cast<glm::vec4*>(ref.rgba.data()));
     Frame masked;
     const Frame* shown = &test;
     std::uint64_t compared = n;
@@ -38,20 +33,18 @@ PerceptualResult perceptualCompare(const Frame& ref, const Frame& test,
         }
         shown = &masked;
     }
-    OIIO::ImageBuf b(spec, const_cast<glm::vec4*>(shown->rgba.data()));
-    OIIO::ImageBufAlgo::CompareResults cr;
-    const int failures = OIIO::ImageBufAlgo::compare_Yee(a, b, cr, options.luminance,
-                                                         options.fieldOfView, {}, options.threads);
-    // (cr.error is not looked at: OIIO 2.4 sets it whenever a pixel fails.)
-    if (failures < 0 || a.has_error() || b.has_error())
-        throw Error(ExitCode::RenderFailure, "compare: perceptual metric: " + a.geterror() +
-                                                 b.geterror() + OIIO::geterror());
+    // OIIO's compare_Yee, in the image I/O module (src/imageio.h).
+    imageio::YeeResult yee;
+    const std::string why =
+        imageio::backend().yee(&ref.rgba[0][0], &shown->rgba[0][0], ref.width, ref.height,
+                               options.luminance, options.fieldOfView, options.threads, yee);
+    if (!why.empty()) throw Error(ExitCode::RenderFailure, "compare: perceptual metric: " + why);
     PerceptualResult r;
-    r.failures = std::uint64_t(failures);
+    r.failures = yee.failures;
     r.percent = compared ? 100.0 * double(r.failures) / double(compared) : 0.0;
-    r.maxError = cr.maxerror;
-    r.maxX = cr.maxx;
-    r.maxY = cr.maxy;
+    r.maxError = yee.maxError;
+    r.maxX = yee.maxX;
+    r.maxY = yee.maxY;
     return r;
 }
 

@@ -34,7 +34,38 @@ target_include_directories(shadediff_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR}
 target_link_libraries(shadediff_core
     PUBLIC glm::glm
     PRIVATE $<BUILD_INTERFACE:shadediff::warnings> nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
-            assimp::assimp OpenImageIO::OpenImageIO OpenEXR::OpenEXR PkgConfig::MURMURHASH
-            Threads::Threads ZLIB::ZLIB)
+            assimp::assimp OpenEXR::OpenEXR PkgConfig::MURMURHASH Threads::Threads ZLIB::ZLIB
+            ${CMAKE_DL_LIBS})
+# Also linked into the image I/O module below, a shared object.
+set_target_properties(shadediff_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # "shadediff VERSION" (src/version.h): the EXR Software attribute.
 target_compile_definitions(shadediff_core PRIVATE SHADEDIFF_VERSION="${PROJECT_VERSION}")
+
+# The image I/O module (src/imageio.h): everything that needs OpenImageIO,
+# opened with dlopen on first use, so that a process that reads no image
+# and writes only EXR and PNG never loads OIIO's 261 libraries. It carries
+# its own copy of the core functions it calls (RTLD_LOCAL). Built where an
+# executable one folder below the build tree finds it as an installed one
+# finds it from bin/: SHADEDIFF_IMAGEIO_RELATIVE from the executable's folder.
+include(GNUInstallDirs)
+set(imageio_install_dir ${CMAKE_INSTALL_LIBDIR}/shadediff)
+file(RELATIVE_PATH imageio_relative ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBDIR}/shadediff)
+add_library(shadediff_imageio MODULE imageio/backend.cpp imageio/exr_info.cpp
+            imageio/frame_read.cpp)
+target_link_libraries(shadediff_imageio PRIVATE shadediff::core OpenImageIO::OpenImageIO
+                      nlohmann_json::nlohmann_json $<BUILD_INTERFACE:shadediff::warnings>)
+get_filename_component(imageio_build_dir ${PROJECT_BINARY_DIR}/bin/${imageio_relative} ABSOLUTE)
+set_target_properties(shadediff_imageio PROPERTIES
+    PREFIX "lib"
+    LIBRARY_OUTPUT_DIRECTORY ${imageio_build_dir}
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(shadediff_core PRIVATE
+    SHADEDIFF_IMAGEIO_RELATIVE="${imageio_relative}/libshadediff_imageio.so"
+    SHADEDIFF_IMAGEIO_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/shadediff/libshadediff_imageio.so")
+install(TARGETS shadediff_imageio LIBRARY DESTINATION ${imageio_install_dir})
+
+# Every executable that may read an image depends on the module being built.
+function(shadediff_uses_imageio target)
+    add_dependencies(${target} shadediff_imageio)
+endfunction()

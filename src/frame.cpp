@@ -1,5 +1,6 @@
-// Frame file I/O (OpenEXR writes EXR, OpenImageIO 2.4 the other formats and
-// every read): the common parts and the writers
+// Frame file I/O (OpenEXR writes EXR, src/png.h PNG; OpenImageIO 2.4, in the
+// image I/O module src/imageio.h, the other formats and every read): the
+// common parts and the writers
 // (the pieces: frame_parts.h).
 //
 // Conventions, shared by writeFrame and readFrame:
@@ -22,9 +23,6 @@
 //   directly, regular files replaced atomically (temporary, fsync, rename).
 #include "src/frame.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -35,6 +33,7 @@
 #include "src/error.h"
 #include "src/files.h"
 #include "src/frame_parts.h"
+#include "src/imageio.h"
 #include "src/png.h"
 
 #ifndef SHADEDIFF_VERSION
@@ -103,8 +102,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace frame_detail;
-using OIIO::ImageSpec;
-using OIIO::TypeDesc;
 
 // How a file format is written.
 struct OutputFormat {
@@ -150,26 +147,21 @@ void checkFrame(const Frame& frame, const FrameInfo& info, const std::string& pa
                                    " material ids for " + std::to_string(n) + " pixels");
 }
 
-// Encodes `pixels` (interleaved, in the spec's per-channel native formats) as
-// a file of the format named by `extension`, in memory. Returns the empty
-// string or OIIO's reason for the failure.
-//
-// In memory because OIIO 2.4's PNG writer ignores failed writes (a full disk
-// gives a truncated file and success); writeOutput checks every write.
-std::string encodeImage(const std::string& extension, const ImageSpec& spec, const void* pixels,
-                        std::vector<unsigned char>& encoded) {
-    OIIO::Filesystem::IOVecOutput memory(encoded);  // outlives `out`
-    std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(extension.substr(1));
-    if (!out) return oneLine(OIIO::geterror());
-    if (!out->set_ioproxy(&memory)) return "cannot encode " + extension + " in memory";
-    if (!out->open("image" + extension, spec)) return oneLine(out->geterror());
-    // TypeUnknown: the buffer is in the native per-channel formats.
-    bool ok = out->write_image(TypeDesc::UNKNOWN, pixels);
-    ok = out->close() && ok;
-    // Always fetched: OIIO also leaves messages after success, e.g. the TIFF
-    // writer's "failed TIFFWriteCustomDirectory() of the Exif data".
-    const std::string reason = out->geterror();
-    return ok ? std::string() : oneLine(reason);
+// The bytes to hand to writeOutput.
+void writeBytes(const std::string& path, const std::vector<unsigned char>& encoded) {
+    writeOutput(path,
+                std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
+                OutputKind::Binary);
+}
+
+// Encodes `request` (format named by its extension) through OIIO, in the
+// image I/O module (src/imageio.h), and hands the bytes to writeOutput.
+void encodeWithOiio(const std::string& path, imageio::EncodeRequest request) {
+    request.format = request.extension.substr(1);
+    std::vector<unsigned char> encoded;
+    const std::string reason = imageio::backend().encode(request, encoded);
+    if (!reason.empty()) throw writeError(path, reason);
+    writeBytes(path, encoded);
 }
 
 // The format `path`'s extension names; throws for an unknown one.
@@ -193,13 +185,6 @@ PngOptions pngOptions() {
     return o;
 }
 
-// The bytes to hand to writeOutput.
-void writeBytes(const std::string& path, const std::vector<unsigned char>& encoded) {
-    writeOutput(path,
-                std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
-                OutputKind::Binary);
-}
-
 }  // namespace
 
 void checkOutputPath(const std::string& path) {
@@ -217,12 +202,14 @@ void writeImage8(const std::string& path, int width, int height, int channels,
         writeBytes(path, encodePng(pixels, width, height, channels, pngOptions()));
         return;
     }
-    ImageSpec spec(width, height, channels, TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    std::vector<unsigned char> encoded;
-    const std::string reason = encodeImage(extension, spec, pixels, encoded);
-    if (!reason.empty()) throw writeError(path, reason);
-    writeBytes(path, encoded);
+    imageio::EncodeRequest r;
+    r.extension = extension;
+    r.width = width;
+    r.height = height;
+    r.channels = channels;
+    r.pixels = pixels;
+    r.strings = {{"oiio:ColorSpace", "sRGB"}};
+    encodeWithOiio(path, std::move(r));
 }
 
 void writeFrame(const Frame& frame, const std::string& path, const FrameInfo& info) {
@@ -243,10 +230,13 @@ void writeFrame(const Frame& frame, const std::string& path, const FrameInfo& in
     // Pixels in the file's layout.
     const std::size_t n = frame.pixelCount();
     const int nch = format.channels;
-    ImageSpec spec;
+    imageio::EncodeRequest r;
+    r.extension = format.extension;
+    r.width = frame.width;
+    r.height = frame.height;
+    r.channels = nch;
     std::vector<float> floats;
     std::vector<std::uint8_t> bytes;
-    const void* pixels = nullptr;
     if (format.srgb8) {
         bytes.resize(n * nch);
         for (std::size_t i = 0; i < n; ++i) {
@@ -257,25 +247,23 @@ void writeFrame(const Frame& frame, const std::string& path, const FrameInfo& in
             writeBytes(path, encodePng(bytes.data(), frame.width, frame.height, nch, pngOptions()));
             return;
         }
-        spec = ImageSpec(frame.width, frame.height, nch, OIIO::TypeUInt8);
-        spec.attribute("oiio:ColorSpace", "sRGB");
-        spec.attribute("oiio:UnassociatedAlpha", 1);
-        pixels = bytes.data();
+        r.strings = {{"oiio:ColorSpace", "sRGB"}};
+        r.pixels = bytes.data();
     } else {
-        spec = ImageSpec(frame.width, frame.height, nch, OIIO::TypeFloat);
-        spec.attribute("oiio:ColorSpace", "linear");
-        spec.attribute("oiio:UnassociatedAlpha", 1);
-        spec.attribute("compression", "zip:1");  // as frame_exr.cpp
+        r.floats = true;
+        r.strings = {{"oiio:ColorSpace", "linear"}, {"compression", "zip:1"}};  // zip as the EXRs
         floats.resize(n * nch);
         for (std::size_t i = 0; i < n; ++i)
             for (int c = 0; c < nch; ++c) floats[i * nch + c] = frame.rgba[i][c];
-        pixels = floats.data();
+        r.pixels = floats.data();
     }
+    r.ints = {{"oiio:UnassociatedAlpha", 1}};
+    encodeWithOiio(path, std::move(r));
+}
 
-    std::vector<unsigned char> encoded;
-    const std::string reason = encodeImage(format.extension, spec, pixels, encoded);
-    if (!reason.empty()) throw writeError(path, reason);
-    writeBytes(path, encoded);
+// In the image I/O module (src/imageio.h, imageio/frame_read.cpp).
+Frame readFrame(const std::string& path, FrameInfo* info) {
+    return imageio::backend().readFrame(path, info);
 }
 
 }  // namespace shadediff

@@ -1,7 +1,7 @@
 // The EXR layout (frame_parts.h; docs/exr.md for users): channels, alpha as
 // coverage, the background depth, Cryptomatte layers and header attributes.
 // Written with OpenEXR itself, each channel read straight from the frame's
-// planes; read back through OIIO (frame_read.cpp).
+// planes; read back through OIIO (imageio/frame_read.cpp, imageio/exr_info.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -29,27 +29,9 @@
 namespace shadediff::frame_detail {
 namespace {
 
-using OIIO::ImageSpec;
-
 // Cryptomatte layer names, as Arnold, Blender and others call them.
 constexpr const char* kCryptoObject = "CryptoObject";
 constexpr const char* kCryptoMaterial = "CryptoMaterial";
-
-// Header attributes (strings unless said otherwise).
-constexpr const char* kRendererAttribute = "shadediff/renderer";
-constexpr const char* kShadingAttribute = "shadediff/shading";
-constexpr const char* kReflectionAttribute = "shadediff/reflection";
-constexpr const char* kSceneAttribute = "shadediff/scene";
-constexpr const char* kFingerprintAttribute = "shadediff/sceneFingerprint";
-constexpr const char* kObjectsAttribute = "shadediff/objects";      // JSON array, by id
-constexpr const char* kMaterialsAttribute = "shadediff/materials";  // JSON array, by id
-// OpenEXR's standard camera attributes (m44f) and capture date (string,
-// "YYYY:MM:DD HH:MM:SS", local time, as OIIO's "DateTime" reads it).
-constexpr const char* kWorldToCamera = "worldToCamera";
-constexpr const char* kWorldToNdc = "worldToNDC";
-constexpr const char* kCaptureDate = "capDate";
-// What OIIO calls the first when it reads a file (it maps the name).
-constexpr const char* kOiioWorldToCamera = "worldtocamera";
 
 // True when the frame has object ids but no coverage in its alpha (1
 // everywhere): the EXR's alpha is then 0 where no object was hit.
@@ -263,47 +245,6 @@ std::vector<unsigned char> encodeExr(const Frame& frame, const FrameInfo& info) 
         file.writePixels(frame.height);
     }  // the destructor writes the line-block offsets
     return std::move(stream.bytes);
-}
-
-namespace {
-
-std::vector<std::string> namesFromJson(const std::string& text) {
-    std::vector<std::string> names;
-    const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-    if (!j.is_array()) return names;
-    for (const nlohmann::json& e : j) names.push_back(e.is_string() ? e.get<std::string>() : "");
-    return names;
-}
-
-// A 4x4 float matrix attribute into `m`; false when absent or of another type.
-bool readMatrix(const ImageSpec& spec, const char* name, glm::mat4& m) {
-    const OIIO::ParamValue* p = spec.find_attribute(name, OIIO::TypeMatrix44);
-    if (!p) return false;
-    std::memcpy(&m[0][0], p->data(), sizeof(float) * 16);
-    return true;
-}
-
-}  // namespace
-
-void readExrInfo(const ImageSpec& spec, FrameInfo& info) {
-    info.software = spec.get_string_attribute("Software");
-    info.renderer = spec.get_string_attribute(kRendererAttribute);
-    info.shading = spec.get_string_attribute(kShadingAttribute);
-    info.reflection = spec.get_string_attribute(kReflectionAttribute);
-    info.sceneName = spec.get_string_attribute(kSceneAttribute);
-    info.sceneFingerprint = spec.get_string_attribute(kFingerprintAttribute);
-    info.hasCamera = readMatrix(spec, kOiioWorldToCamera, info.cameraFromWorld) &&
-                     readMatrix(spec, kWorldToNdc, info.ndcFromWorld);
-    info.objectNames = namesFromJson(spec.get_string_attribute(kObjectsAttribute));
-    info.materialNames = namesFromJson(spec.get_string_attribute(kMaterialsAttribute));
-}
-
-void restoreBackgroundDepth(const ImageSpec& spec, std::vector<float>& depth) {
-    const OIIO::ParamValue* p = spec.find_attribute(kBackgroundDepthAttribute, OIIO::TypeFloat);
-    if (!p) return;
-    const float background = p->get_float();
-    for (float& d : depth)
-        if (d == background) d = std::numeric_limits<float>::infinity();
 }
 
 }  // namespace shadediff::frame_detail

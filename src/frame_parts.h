@@ -12,8 +12,6 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imageio.h>
-
 #include "src/error.h"
 #include "src/frame.h"
 
@@ -25,6 +23,22 @@ inline constexpr const char* kNormalChannels[3] = {"N.X", "N.Y", "N.Z"};
 inline constexpr const char* kObjectIdChannel = "id.object";
 inline constexpr const char* kPrimitiveIdChannel = "id.primitive";
 inline constexpr const char* kMaterialIdChannel = "id.material";
+
+// Header attributes (strings unless said otherwise).
+inline constexpr const char* kRendererAttribute = "shadediff/renderer";
+inline constexpr const char* kShadingAttribute = "shadediff/shading";
+inline constexpr const char* kReflectionAttribute = "shadediff/reflection";
+inline constexpr const char* kSceneAttribute = "shadediff/scene";
+inline constexpr const char* kFingerprintAttribute = "shadediff/sceneFingerprint";
+inline constexpr const char* kObjectsAttribute = "shadediff/objects";      // JSON array, by id
+inline constexpr const char* kMaterialsAttribute = "shadediff/materials";  // JSON array, by id
+// OpenEXR's standard camera attributes (m44f) and capture date (string,
+// "YYYY:MM:DD HH:MM:SS", local time, as OIIO's "DateTime" reads it).
+inline constexpr const char* kWorldToCamera = "worldToCamera";
+inline constexpr const char* kWorldToNdc = "worldToNDC";
+inline constexpr const char* kCaptureDate = "capDate";
+// What OIIO calls the first when it reads a file (it maps the name).
+inline constexpr const char* kOiioWorldToCamera = "worldtocamera";
 
 // EXR attribute naming the depth written where nothing was hit.
 inline constexpr const char* kBackgroundDepthAttribute = "shadediff/backgroundDepth";
@@ -41,14 +55,9 @@ Error readError(const std::string& path, const std::string& reason);
 // Throws what OpenEXR throws (std::exception) when it cannot encode.
 std::vector<unsigned char> encodeExr(const Frame& frame, const FrameInfo& info);
 
-// The attributes exrImage writes, read back from a file's spec.
-void readExrInfo(const OIIO::ImageSpec& spec, FrameInfo& info);
-
-// Depth values equal to the file's background depth become +inf.
-void restoreBackgroundDepth(const OIIO::ImageSpec& spec, std::vector<float>& depth);
-
 // Checks a file that claims to be a PNG or an EXR before OIIO opens it
-// (frame_container.cpp); any other file is left to OIIO.
+// (frame_container.cpp, called by imageio/frame_read.cpp); any other file is
+// left to OIIO.
 void checkContainer(const std::string& path);
 
 }  // namespace shadediff::frame_detail

@@ -4,6 +4,7 @@ include(GoogleTest)
 # One test program; each tests/*_test.cpp holds the tests of one module part.
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(shadediff_tests ${test_sources})
+shadediff_uses_imageio(shadediff_tests)
 shadediff_export_folder(shadediff_tests tests)
 target_link_libraries(shadediff_tests PRIVATE shadediff::core shadediff::raytrace shadediff::raster
                       shadediff::compare shadediff::pipeline shadediff::report shadediff::warnings
@@ -13,6 +14,7 @@ target_compile_definitions(shadediff_tests PRIVATE
     SHADEDIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models"
     SHADEDIFF_CLI="$<TARGET_FILE:shadediff>"
+    SHADEDIFF_IMAGEIO_BUILT="$<TARGET_FILE:shadediff_imageio>"
     $<$<BOOL:${SHADEDIFF_SANITIZE}>:SHADEDIFF_SANITIZED=1>)
 add_dependencies(shadediff_tests shadediff)
 # A test that calls GTEST_SKIP (no GL context on the machine) is reported by

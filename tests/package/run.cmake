@@ -16,6 +16,7 @@ endfunction()
 
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 foreach(f bin/shadediff lib/libshadediff_core.a lib/libshadediff_compare.a
+          lib/shadediff/libshadediff_imageio.so
           include/shadediff/src/frame.h include/shadediff/compare/compare.h
           lib/cmake/shadediff/shadediffConfig.cmake lib/cmake/shadediff/shadediffTargets.cmake
           share/man/man1/shadediff.1 share/bash-completion/completions/shadediff)
@@ -36,6 +37,15 @@ endforeach()
 run(${prefix}/bin/shadediff --version)
 if(NOT run_output MATCHES "^shadediff ${VERSION}")
     message(FATAL_ERROR "--version printed \"${run_output}\", expected shadediff ${VERSION}")
+endif()
+
+# The installed binary finds its installed image I/O module (src/imageio.h):
+# it writes a PNG without it, then reads it back with it.
+file(MAKE_DIRECTORY ${consumer})
+run(${prefix}/bin/shadediff render builtin:teapot.json --size 16x12 -o ${consumer}/t.png)
+run(${prefix}/bin/shadediff compare ${consumer}/t.png ${consumer}/t.png)
+if(NOT run_output MATCHES "PASS")
+    message(FATAL_ERROR "the installed compare printed \"${run_output}\"")
 endif()
 
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/package/consumer -B ${consumer}

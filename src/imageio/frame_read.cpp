@@ -1,5 +1,5 @@
-// readFrame (frame.h): open the file (built-in bytes or a checked file),
-// find which channel is what, then decode by one of three paths:
+// readFrame (frame.h), in the image I/O module (src/imageio.h): open the file (built-in bytes or a
+// checked file), find which channel is what, then decode by one of three paths:
 // - direct: a linear file of exactly R G B [A] is read into Frame::rgba;
 // - native: what writeFrame writes (float32 channels, uint32 ids) is read in
 //   chunks of rows in its own types;
@@ -18,7 +18,7 @@
 
 #include "src/error.h"
 #include "src/files.h"
-#include "src/frame_parts.h"
+#include "src/imageio/oiio_parts.h"
 #include "src/memory.h"
 
 namespace shadediff {
@@ -346,7 +346,7 @@ void readConverted(OIIO::ImageInput& in, const ChannelMap& m, Frame& frame,
 // when it is "GammaCorrected<gamma>" (PNG gAMA); not at all when it is
 // "linear". Alpha is never decoded, and is 1 when the file has none. Only
 // subimage 0 is read.
-Frame readFrame(const std::string& path, FrameInfo* info) {
+Frame imageio::readFrameWithOiio(const std::string& path, FrameInfo* info) {
     OpenImage image = openImage(path);
     OIIO::ImageInput& in = *image.in;
     const ImageSpec spec = in.spec();
