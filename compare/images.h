@@ -1,9 +1,10 @@
 // Pictures of a comparison, for eyes: the error heatmap with its scale bar,
 // reference | test | heatmap side by side, and the attribution map with its
 // legend. Each is rendered into plain 8-bit data first (so the report can
-// place them) and written with writeImage. The colour maps come from OIIO's
-// ImageBufAlgo::color_map; captions from ImageBufAlgo::render_text with the
-// DejaVuSans font (Debian fonts-dejavu-core).
+// place them) and written with writeImage. The colour maps are OIIO's
+// ImageBufAlgo::color_map, sampled at build time (compare/colormaps.h); the
+// captions are drawn as ImageBufAlgo::render_text draws them, with FreeType
+// and the DejaVuSans font (Debian fonts-dejavu-core; compare/text.h).
 #pragma once
 
 #include <array>
