@@ -21,6 +21,7 @@
 #include "compare/read.h"
 #include "fuzz/fuzz_files.h"
 #include "src/error.h"
+#include "src/imageio.h"
 
 namespace {
 
@@ -65,6 +66,11 @@ void exercise(const std::string& path) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    // The image I/O module (src/imageio.h) must load: without it every
+    // input would end in the same Error and nothing of OIIO would be fuzzed.
+    // Its failure to load is thrown out of here, a finding.
+    static const bool loaded = (shadediff::imageio::backend(), true);
+    (void)loaded;
     const std::string_view bytes(reinterpret_cast<const char*>(data), size);
     const std::string path = shadediff::fuzz::scratchDirectory() + "/fuzz" + extensionFor(bytes);
     shadediff::fuzz::writeScratchFile(path, bytes);
