@@ -103,8 +103,10 @@ void checkOutputPath(const std::string& path);
 // Built-in paths ("builtin:...") are read from the binary. With `info`, the
 // attributes writeFrame writes and the id.material channel are read back
 // into it (what the file lacks stays empty). Depth equal to the file's
-// "shadediff/backgroundDepth" becomes +inf again.
-// Throws Error(BadInput) "cannot read PATH: reason".
+// "shadediff/backgroundDepth" becomes +inf again. Runs in the image I/O
+// module (src/imageio.h): the first read in a process loads OIIO.
+// Throws Error(BadInput) "cannot read PATH: reason"; Error(RenderFailure)
+// when the module cannot be loaded.
 Frame readFrame(const std::string& path, FrameInfo* info = nullptr);
 
 // The sRGB transfer function (IEC 61966-2-1), linear -> encoded, for [0, 1].

@@ -69,7 +69,8 @@ const Backend& backend() {
     std::call_once(once, [] { table = load(why); });
     if (!table)
         throw Error(ExitCode::RenderFailure,
-                    "cannot load the image I/O module (OpenImageIO): " + why);
+                    "cannot load the image I/O module (OpenImageIO): " + why +
+                        " (SHADEDIFF_IMAGEIO may name libshadediff_imageio.so's path)");
     return *table;
 }
 
