@@ -10,7 +10,6 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <array>
-#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -20,23 +19,6 @@
 #include "src/frame.h"
 
 namespace shadediff::compare::colormap_sampling {
-
-namespace detail {
-
-inline std::uint8_t toByte(float v) {
-    if (!(v > 0.0f)) return 0;
-    if (v >= 1.0f) return 255;
-    return std::uint8_t(std::lround(255.0f * v));
-}
-
-// A linear value as an sRGB-encoded byte, clamped to [0, 1] (NaN: 0).
-inline std::uint8_t encodeByte(float linear) {
-    if (!(linear > 0.0f)) return 0;
-    if (linear >= 1.0f) return 255;
-    return toByte(srgbEncode(linear));
-}
-
-}  // namespace detail
 
 // OIIO's map `oiioName` (whose values are linear: sRGB-encoded here), or,
 // with nullopt, Moreland's cool-warm knots (already sRGB). nullopt when OIIO
@@ -61,8 +43,7 @@ inline std::optional<ColormapTable> sample(const char* oiioName) {
     for (int i = 0; i < kColormapSize; ++i) {
         float rgb[3];
         mapped.getpixel(i, 0, rgb, 3);
-        for (int c = 0; c < 3; ++c)
-            table[i][c] = oiioName ? detail::encodeByte(rgb[c]) : detail::toByte(rgb[c]);
+        for (int c = 0; c < 3; ++c) table[i][c] = oiioName ? srgbByte(rgb[c]) : linearByte(rgb[c]);
     }
     return table;
 }

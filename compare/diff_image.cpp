@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "compare/compare.h"
-#include "compare/encode.h"
 #include "src/error.h"
 #include "src/files.h"
+#include "src/imageio.h"
 #include "src/parallel.h"
 
 namespace shadediff::compare {
@@ -103,7 +103,7 @@ void writeDifferenceImage(const Frame& ref, const Frame& test,
                   std::string(absolute ? "|test - ref|" : "ref - test") + " per channel" +
                       (options.luminance ? ", Y: luminance difference" : "") +
                       (scale != 1.0f ? ", scaled by " + std::to_string(scale) : "")}};
-    encodeAndWrite(path, r);
+    imageio::writeEncoded(path, r);
 }
 
 }  // namespace shadediff::compare

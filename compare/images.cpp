@@ -13,7 +13,6 @@
 #include "compare/images.h"
 
 #include "compare/colormaps.h"
-#include "compare/encode.h"
 #include "compare/text.h"
 
 #include <algorithm>
@@ -26,6 +25,7 @@
 
 #include "src/error.h"
 #include "src/files.h"
+#include "src/imageio.h"
 #include "src/memory.h"
 #include "src/parallel.h"
 #include "src/png.h"
@@ -57,13 +57,6 @@ constexpr std::uint8_t kAttributionBackground = 48;  // lighter: the "none" swat
 constexpr int kMinHeatmapWidth = 320;
 constexpr int kMinAttributionWidth = 420;
 constexpr int kPngCompressionLevel = 1;
-
-// A linear value as an sRGB-encoded byte, clamped to [0, 1] (NaN: 0).
-std::uint8_t encodeByte(float linear) {
-    if (!(linear > 0.0f)) return 0;
-    if (linear >= 1.0f) return 255;
-    return std::uint8_t(std::lround(255.0f * srgbEncode(linear)));
-}
 
 Error drawError(const std::string& what, const std::string& reason) {
     return Error(ExitCode::RenderFailure, "compare: cannot draw " + what + ": " + reason);
@@ -303,7 +296,7 @@ void pasteFrame(RgbImage& canvas, int x0, int y0, const Frame& frame, int width,
         const float* row = shown + std::size_t(y) * width * 4;
         std::uint8_t* out = &canvas.pixels[(std::size_t(y0 + y) * canvas.width + x0) * 3];
         for (int x = 0; x < width; ++x)
-            for (int c = 0; c < 3; ++c) *out++ = encodeByte(row[std::size_t(x) * 4 + c]);
+            for (int c = 0; c < 3; ++c) *out++ = srgbByte(row[std::size_t(x) * 4 + c]);
     }
 }
 
@@ -489,15 +482,6 @@ RgbImage renderAttributionMap(const Frame& ref, const Frame& test, const Compare
     return canvas;
 }
 
-void encodeAndWrite(const std::string& path, const imageio::EncodeRequest& request) {
-    std::vector<unsigned char> encoded;
-    const std::string reason = imageio::backend().encode(request, encoded);
-    if (!reason.empty()) throw Error(ExitCode::BadInput, "cannot write " + path + ": " + reason);
-    writeOutput(path,
-                std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
-                OutputKind::Binary);
-}
-
 void checkImagePath(const std::string& path) {
     imageFormat(path);
     resolveOutput(path, OutputKind::Binary);
@@ -532,7 +516,7 @@ void writeImage(const RgbImage& image, const std::string& path) {
     r.channels = 3;
     r.pixels = image.pixels.data();
     r.strings = {{"oiio:ColorSpace", "sRGB"}};
-    encodeAndWrite(path, r);
+    imageio::writeEncoded(path, r);
 }
 
 }  // namespace shadediff::compare

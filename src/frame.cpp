@@ -61,6 +61,18 @@ float srgbEncode(float linear) {
     return float(1.055 * std::pow(x, 1.0 / 2.4) - 0.055);
 }
 
+std::uint8_t srgbByte(float linear) {
+    if (!(linear > 0.0f)) return 0;
+    if (linear >= 1.0f) return 255;
+    return std::uint8_t(std::lround(255.0f * srgbEncode(linear)));
+}
+
+std::uint8_t linearByte(float v) {
+    if (!(v > 0.0f)) return 0;
+    if (v >= 1.0f) return 255;
+    return std::uint8_t(std::lround(255.0f * v));
+}
+
 float srgbDecode(float encoded) {
     const double e = encoded;
     if (e <= 0.04045) return float(e / 12.92);
@@ -118,21 +130,6 @@ constexpr OutputFormat kOutputFormats[] = {
     {".jpeg", true, 3, false},
 };
 
-// A linear value as an sRGB-encoded byte: clamped to [0, 1] (NaN -> 0), then
-// round(255 * srgbEncode(v)).
-std::uint8_t encodeByte(float v) {
-    if (!(v > 0.0f)) return 0;
-    if (v >= 1.0f) return 255;
-    return std::uint8_t(std::lround(255.0f * srgbEncode(v)));
-}
-
-// A linear (alpha) value as a byte: clamped to [0, 1] (NaN -> 0), not encoded.
-std::uint8_t linearByte(float v) {
-    if (!(v > 0.0f)) return 0;
-    if (v >= 1.0f) return 255;
-    return std::uint8_t(std::lround(255.0f * v));
-}
-
 void checkFrame(const Frame& frame, const FrameInfo& info, const std::string& path) {
     const std::size_t n = frame.pixelCount();
     auto planeOk = [n](std::size_t size) { return size == 0 || size == n; };
@@ -154,14 +151,10 @@ void writeBytes(const std::string& path, const std::vector<unsigned char>& encod
                 OutputKind::Binary);
 }
 
-// Encodes `request` (format named by its extension) through OIIO, in the
-// image I/O module (src/imageio.h), and hands the bytes to writeOutput.
+// Encodes `request` (format named by its extension) through OIIO and writes it.
 void encodeWithOiio(const std::string& path, imageio::EncodeRequest request) {
     request.format = request.extension.substr(1);
-    std::vector<unsigned char> encoded;
-    const std::string reason = imageio::backend().encode(request, encoded);
-    if (!reason.empty()) throw writeError(path, reason);
-    writeBytes(path, encoded);
+    imageio::writeEncoded(path, request);
 }
 
 // The format `path`'s extension names; throws for an unknown one.
@@ -240,7 +233,7 @@ void writeFrame(const Frame& frame, const std::string& path, const FrameInfo& in
     if (format.srgb8) {
         bytes.resize(n * nch);
         for (std::size_t i = 0; i < n; ++i) {
-            for (int c = 0; c < 3; ++c) bytes[i * nch + c] = encodeByte(frame.rgba[i][c]);
+            for (int c = 0; c < 3; ++c) bytes[i * nch + c] = srgbByte(frame.rgba[i][c]);
             if (nch == 4) bytes[i * nch + 3] = linearByte(frame.rgba[i].a);
         }
         if (format.extension == std::string(".png")) {

@@ -113,4 +113,9 @@ Frame readFrame(const std::string& path, FrameInfo* info = nullptr);
 float srgbEncode(float linear);
 float srgbDecode(float encoded);
 
+// A linear value as an 8-bit byte, clamped to [0, 1] (NaN -> 0): sRGB-encoded
+// (round(255 * srgbEncode(v))), or not (alpha: round(255 * v)).
+std::uint8_t srgbByte(float linear);
+std::uint8_t linearByte(float v);
+
 }  // namespace shadediff

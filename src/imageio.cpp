@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "src/error.h"
+#include "src/files.h"
 
 #if !defined(SHADEDIFF_IMAGEIO_RELATIVE) || !defined(SHADEDIFF_IMAGEIO_INSTALLED)
 #error "SHADEDIFF_IMAGEIO_RELATIVE and SHADEDIFF_IMAGEIO_INSTALLED are set by src/CMakeLists.txt"
@@ -72,6 +73,15 @@ const Backend& backend() {
                     "cannot load the image I/O module (OpenImageIO): " + why +
                         " (SHADEDIFF_IMAGEIO may name libshadediff_imageio.so's path)");
     return *table;
+}
+
+void writeEncoded(const std::string& path, const EncodeRequest& request) {
+    std::vector<unsigned char> encoded;
+    const std::string reason = backend().encode(request, encoded);
+    if (!reason.empty()) throw Error(ExitCode::BadInput, "cannot write " + path + ": " + reason);
+    writeOutput(path,
+                std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()),
+                OutputKind::Binary);
 }
 
 }  // namespace shadediff::imageio

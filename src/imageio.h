@@ -69,4 +69,10 @@ inline constexpr int kBackendVersion = 1;
 // looked when the module cannot be loaded.
 const Backend& backend();
 
+// Encodes `request` with backend().encode, then writes the bytes to `path`
+// through writeOutput (src/files.h: through links, into devices and FIFOs,
+// `-` is stdout, a regular file replaced atomically). Throws
+// Error(BadInput) "cannot write PATH: reason" when encoding fails.
+void writeEncoded(const std::string& path, const EncodeRequest& request);
+
 }  // namespace shadediff::imageio
