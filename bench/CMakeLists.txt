@@ -3,14 +3,14 @@ add_executable(raytrace_bench raytrace_bench.cpp)
 shadediff_uses_imageio(raytrace_bench)
 target_link_libraries(raytrace_bench PRIVATE shadediff::core shadediff::raytrace shadediff::warnings)
 target_compile_definitions(raytrace_bench PRIVATE
-    SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
+    SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
 add_executable(raster_bench raster_bench.cpp)
 shadediff_uses_imageio(raster_bench)
 target_link_libraries(raster_bench PRIVATE shadediff::core shadediff::raster shadediff_glad
                       shadediff::warnings)
 target_compile_definitions(raster_bench PRIVATE
-    SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
+    SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
 add_executable(compare_bench compare_bench.cpp)
 shadediff_uses_imageio(compare_bench)
@@ -29,7 +29,7 @@ shadediff_uses_imageio(model_bench)
 target_link_libraries(model_bench PRIVATE shadediff::core tinyobjloader::tinyobjloader
                       shadediff::warnings)
 target_compile_definitions(model_bench PRIVATE
-    SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
+    SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
 # The main job (issue 19): `shadediff run teapot` as a process, the report and
 # sweep's per-configuration overhead in this one.

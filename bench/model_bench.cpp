@@ -6,7 +6,7 @@
 // the whole scene a bare model gets (loadScene: framing, the rig).
 // Figures are milliseconds per million triangles, medians of kRuns.
 //
-// Usage: model_bench [MODELS_DIR]   (default: ../shared/models beside the source)
+// Usage: model_bench [MODELS_DIR]   (default: models/ of the source tree)
 // Prints a table and, as its last line, one JSON object for bench/run.
 #include <unistd.h>
 

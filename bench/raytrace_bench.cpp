@@ -13,7 +13,7 @@
 // scene, 1024x1024, 1 spp, 2 threads, one run: the cost of the exact
 // reference (goal: no worse than 2x slower).
 //
-// Usage: raytrace_bench [MODELS_DIR]   (default: ../shared/models beside the source)
+// Usage: raytrace_bench [MODELS_DIR]   (default: models/ of the source tree)
 //        raytrace_bench --teapot       (the teapot figures alone)
 //        raytrace_bench --viewer [MODELS_DIR]  (bunny and Cornell box against the viewer alone)
 // Prints a table and, as its last line, one JSON object for bench/run.

@@ -47,6 +47,7 @@ struct CompareArgs {
     std::string channels, mask;
     bool perceptual = false, quiet = false, verbose = false;
     int threads = 0;
+    compare::RegionRule regions;
 };
 
 const char* kChannels[4] = {"R", "G", "B", "A"};
@@ -56,9 +57,12 @@ void printValues(const glm::vec4& v, int channels) {
 }
 
 void printSet(const char* name, const compare::SetStats& s) {
-    std::printf("  %-11s %9llu px  mean %.6g  RMS %.6g  max %.6g  over fail %llu\n", name,
-                static_cast<unsigned long long>(s.pixels), s.meanError, s.rmsError, s.maxError,
-                static_cast<unsigned long long>(s.overFail));
+    std::printf("  %-14s %9llu px", name, static_cast<unsigned long long>(s.pixels));
+    if (s.finite == 0)
+        std::printf("  %s\n", s.pixels ? "no finite pixels" : "no pixels");
+    else
+        std::printf("  mean %.6g  RMS %.6g  max %.6g  over fail %llu\n", s.meanError, s.rmsError,
+                    s.maxError, static_cast<unsigned long long>(s.overFail));
 }
 
 void printResult(const compare::CompareResult& r) {
@@ -102,9 +106,13 @@ void printResult(const compare::CompareResult& r) {
             static_cast<unsigned long long>(r.nonFinite.reference),
             static_cast<unsigned long long>(r.nonFinite.test),
             static_cast<unsigned long long>(r.nonFinite.mismatched));
-    if (r.hasIds)
+    if (r.hasIds) {
+        std::printf("  regions by %s\n",
+                    compare::describeRule(r.regionRule, r.regionsUseDepth).c_str());
         for (int k = 0; k < compare::kRegionCount; ++k)
-            printSet(compare::toString(compare::Region(k)), r.regions[k]);
+            if (compare::Region(k) != compare::Region::PrimitiveEdge || r.regionRule.twin)
+                printSet(compare::regionWords(compare::Region(k)), r.regions[k]);
+    }
     std::printf("  causes     ");
     for (int k = 0; k < compare::kCauseCount; ++k)
         std::printf(" %s %llu%s", compare::toString(compare::Cause(k)),
@@ -160,6 +168,7 @@ compare::CompareOptions compareOptions(const CompareArgs& a, compare::ImageFile&
         channelMask ? compare::loopChannels(channelMask) : compare::comparedChannels(ref, test);
     options.channelMask = channelMask;
     options.threads = a.threads;
+    options.regions = a.regions;
     options.referenceLabel = a.reference;
     return options;
 }
@@ -356,6 +365,13 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
     cmd->add_option("--mask", a->mask,
                     "Compare only the pixels where this image (REF's size) is non-zero in R, G "
                     "or B");
+    cmd->add_option("--silhouette-depth", a->regions.silhouetteDepth,
+                    "Two neighbouring pixels lie on one surface when their depths differ by at "
+                    "most this fraction of the larger (default 0.02)")
+        ->check(CLI::Range(0.0, 0.999999));
+    cmd->add_flag("--twin", a->regions.twin,
+                  "The images render the same mesh: a pixel whose centre hits different "
+                  "primitives is a tie-break (primitive-edge), not interior");
     cmd->add_flag("-p,--perceptual", a->perceptual,
                   "Also count the pixels Yee's perceptual metric finds visible (OIIO "
                   "compare_Yee, as idiff -p); more than --fail-percent of them fail");
@@ -391,7 +407,7 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
     cmd->add_option("--attribution", a->attribution,
                     "Write the attribution map: the cause of each pixel's difference (.png)");
     cmd->add_option("--json", a->json,
-                    "Write every figure as JSON (schema shadediff-compare/1; - is stdout)");
+                    "Write every figure as JSON (schema shadediff-compare/2; - is stdout)");
     cmd->add_option("--aovs", a->aovs,
                     "A shadediff EXR of the same view whose ids, depth and normals both images "
                     "use (masks and attribution for a test image from elsewhere)");

@@ -52,6 +52,8 @@ int runJob(const RunArgs& a) {
     std::fputs(report::runSummary(r).c_str(), stdout);
     namespace fs = std::filesystem;
     std::printf("report: %s\n", fs::absolute(fs::path(options.dir) / "report.html").c_str());
+    for (const pipeline::ModeRun& e : r.modes)
+        if (!e.gateError.empty()) std::fprintf(stderr, "shadediff: run: %s\n", e.gateError.c_str());
     if (r.failed) {
         std::fprintf(stderr, "shadediff: run: the gate failed (see the gate column)\n");
         return int(ExitCode::Fail);
@@ -71,6 +73,10 @@ std::vector<Command> registerRunCommands(CLI::App& app) {
     cmd->add_option("SCENE", a->scene, kSceneArgumentHelp)->default_str("teapot");
     cmd->add_option("-o,--output", o.dir, "Output folder")->default_str("out/run");
     cmd->add_option("--size", a->size, "Image size WxH (default: the scene's)");
+    cmd->add_option("--silhouette-depth", o.silhouetteDepth,
+                    "Neighbouring pixels lie on one surface when their depths differ by at most "
+                    "this fraction of the larger (default 0.02)")
+        ->check(CLI::Range(0.0, 0.999999));
     cmd->add_option("--threshold", o.threshold,
                     "Pixel error counted as differing in the summary (linear units)")
         ->check(CLI::PositiveNumber)

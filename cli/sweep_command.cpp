@@ -149,6 +149,10 @@ std::vector<Command> registerSweepCommands(CLI::App& app) {
                     "Tessellation factor of the references' scene (exact surfaces do not depend "
                     "on it); default 1")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--silhouette-depth", o.silhouetteDepth,
+                    "Neighbouring pixels lie on one surface when their depths differ by at most "
+                    "this fraction of the larger (default 0.02): the interior's rule")
+        ->check(CLI::Range(0.0, 0.999999));
     cmd->add_option("--threshold", o.threshold, "Pixel error counted in % over (linear units)")
         ->check(CLI::PositiveNumber)
         ->default_str("0.01");

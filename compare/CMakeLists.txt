@@ -19,7 +19,7 @@ add_custom_command(OUTPUT ${colormaps_cpp}
     COMMENT "Sampling OIIO's colour maps into colormaps.cpp")
 
 add_library(shadediff_compare STATIC compare.cpp diff_image.cpp figures.cpp images.cpp json.cpp
-            perceptual.cpp read.cpp select.cpp text.cpp ${colormaps_cpp})
+            perceptual.cpp read.cpp regions.cpp select.cpp text.cpp ${colormaps_cpp})
 add_library(shadediff::compare ALIAS shadediff_compare)
 shadediff_export_folder(shadediff_compare compare)
 target_link_libraries(shadediff_compare

@@ -55,20 +55,6 @@ const char* toString(Cause c) {
     return "?";
 }
 
-const char* toString(Region r) {
-    switch (r) {
-        case Region::Coverage:
-            return "coverage";
-        case Region::Edge:
-            return "edge";
-        case Region::Interior:
-            return "interior";
-        case Region::Background:
-            return "background";
-    }
-    return "?";
-}
-
 namespace {
 
 using parallel::forEachChunk;
@@ -152,29 +138,6 @@ bool withinHalfStep(const glm::vec4& a, const glm::vec4& b, int channels) {
     return true;
 }
 
-// True when the 3x3 neighbourhood of (x, y) holds another (object,
-// primitive) id than the centre. Pixels outside the frame are ignored.
-bool onBoundary(const Frame& f, int x, int y) {
-    const std::size_t i = f.index(x, y);
-    const std::uint32_t o = f.objectId[i], p = f.primitiveId[i];
-    const int x0 = std::max(0, x - 1), x1 = std::min(f.width - 1, x + 1);
-    const int y0 = std::max(0, y - 1), y1 = std::min(f.height - 1, y + 1);
-    for (int yy = y0; yy <= y1; ++yy) {
-        const std::size_t row = std::size_t(yy) * f.width;
-        for (int xx = x0; xx <= x1; ++xx)
-            if (f.objectId[row + xx] != o || f.primitiveId[row + xx] != p) return true;
-    }
-    return false;
-}
-
-Region regionOf(const Frame& ref, const Frame& test, int x, int y) {
-    const std::size_t i = ref.index(x, y);
-    if (ref.objectId[i] != test.objectId[i]) return Region::Coverage;
-    if (onBoundary(ref, x, y) || onBoundary(test, x, y)) return Region::Edge;
-    if (ref.objectId[i] == kNoHit) return Region::Background;
-    return Region::Interior;
-}
-
 // True when both frames hit something at pixel i and either's nearest surface
 // is a transparent object. Different ids count too: the rasterizer's ids are
 // those of the last transparent surface it blended, the ray tracer's the
@@ -197,7 +160,8 @@ Cause causeOf(bool finite, float pixelError, const glm::vec4& a, const glm::vec4
     if (transparent) return Cause::Transparency;
     switch (region) {
         case Region::Coverage:
-        case Region::Edge:
+        case Region::Silhouette:
+        case Region::PrimitiveEdge:
             return Cause::Geometry;
         case Region::Interior:
             return Cause::Interpolation;
@@ -296,9 +260,11 @@ struct ChunkResult {
     std::vector<std::pair<std::uint32_t, SetAccumulator>> objects;  // in order of appearance
 };
 
-// Histograms of one worker.
+// Histograms of one worker, and the memory its chunks' regions are drawn in.
 struct WorkerHistograms {
     std::vector<std::uint32_t> pixelError, luminance;
+    std::vector<Region> regions;
+    std::vector<std::uint8_t> regionScratch;
     WorkerHistograms() : pixelError(kCoarseBins, 0), luminance(kCoarseBins, 0) {}
 };
 
@@ -312,7 +278,7 @@ void checkInputs(const Frame& ref, const Frame& test, const CompareOptions& opti
         const std::size_t n = f->pixelCount();
         auto planeOk = [n](std::size_t size) { return size == 0 || size == n; };
         if (f->width < 0 || f->height < 0 || f->rgba.size() != n || !planeOk(f->objectId.size()) ||
-            !planeOk(f->primitiveId.size()))
+            !planeOk(f->primitiveId.size()) || !planeOk(f->depth.size()))
             throw Error(ExitCode::BadInput,
                         std::string("compare: invalid ") + (f == &ref ? "reference" : "test") +
                             " frame: a pixel plane does not have width*height entries");
@@ -333,6 +299,7 @@ void checkInputs(const Frame& ref, const Frame& test, const CompareOptions& opti
             throw Error(ExitCode::Usage, std::string("compare: ") + what + " must be >= 0, got " +
                                              std::to_string(v));
     };
+    checkRule(options.regions);
     nonNegative(options.warnThreshold, "warn threshold");
     nonNegative(options.failThreshold, "fail threshold");
     nonNegative(options.hardWarn, "hard warn threshold");
@@ -411,6 +378,7 @@ struct ScanInputs {
     float warnThreshold, failThreshold;  // compared as float, as idiff does
     const std::vector<bool>& transparentObjects;
     const std::uint8_t* mask;  // nullptr: every pixel
+    const RegionRule& regions;
 };
 
 // Pass 1 over rows [y0, y1): C compared channels, with or without ids. The
@@ -436,6 +404,13 @@ void scanRows(const ScanInputs& in, int y0, int y1, ChunkResult& r, WorkerHistog
     std::uint32_t lastObject = kNoHit;
     std::size_t lastSlot = std::size_t(-1);
 
+    const Region* regionRows = nullptr;
+    if constexpr (kIds) {
+        h.regions.resize(std::size_t(y1 - y0) * width);
+        classifyRows(ref, test, in.regions, y0, y1, h.regions.data(), h.regionScratch,
+                     in.transparentObjects);
+        regionRows = h.regions.data();
+    }
     const std::uint8_t* mask = in.mask;
     for (int y = y0; y < y1; ++y) {
         for (int x = 0; x < width; ++x) {
@@ -499,7 +474,7 @@ void scanRows(const ScanInputs& in, int y0, int y1, ChunkResult& r, WorkerHistog
             add(all, s);
             Region region = Region::Background;
             if constexpr (kIds) {
-                region = regionOf(ref, test, x, y);
+                region = regionRows[std::size_t(y - y0) * width + x];
                 add(r.regions[int(region)], s);
                 const std::uint32_t id = ref.objectId[i];
                 if (id != lastObject || lastSlot == std::size_t(-1)) {
@@ -609,6 +584,10 @@ std::vector<Cause> attributePixels(const Frame& ref, const Frame& test,
     const int channels = options.channels;
     const bool hasIds = ref.hasIds() && test.hasIds();
     std::vector<Cause> causes(ref.pixelCount(), Cause::None);
+    const std::vector<Region> regions =
+        hasIds ? classifyRegions(ref, test, options.regions, options.threads,
+                                 options.transparentObjects)
+               : std::vector<Region>();
     const int chunks = parallel::chunkCount(ref.height);
     forEachChunk(chunks, parallel::workerCount(options.threads, chunks), [&](int chunk, int) {
         const int y1 = std::min(ref.height, (chunk + 1) * kChunkRows);
@@ -617,7 +596,7 @@ std::vector<Cause> attributePixels(const Frame& ref, const Frame& test,
                 const std::size_t i = ref.index(x, y);
                 if (!options.mask.empty() && !options.mask[i]) continue;  // Cause::None
                 const PixelDifference d = pixelDifference(ref.rgba[i], test.rgba[i], channels);
-                const Region region = hasIds ? regionOf(ref, test, x, y) : Region::Background;
+                const Region region = hasIds ? regions[i] : Region::Background;
                 causes[i] = causeOf(
                     d.finite, d.pixelError, ref.rgba[i], test.rgba[i], channels, hasIds, region,
                     hasIds && transparentAt(options.transparentObjects, ref, test, i));
@@ -644,7 +623,8 @@ CompareResult compareFrames(const Frame& ref, const Frame& test, const CompareOp
                         float(options.warnThreshold),
                         float(options.failThreshold),
                         options.transparentObjects,
-                        mask};
+                        mask,
+                        options.regions};
     forEachChunk(chunks, workers, [&](int chunk, int worker) {
         const int y0 = chunk * kChunkRows, y1 = std::min(height, y0 + kChunkRows);
         ChunkResult& r = results[chunk];
@@ -665,6 +645,8 @@ CompareResult compareFrames(const Frame& ref, const Frame& test, const CompareOp
     out.channelMask = comparedChannelMask(options);
     const int counted = std::popcount(out.channelMask);  // the means' channel count
     out.hasIds = hasIds;
+    out.regionRule = options.regions;
+    out.regionsUseDepth = hasIds && regionsUseDepth(ref, test);
     SetAccumulator all;
     std::array<SetAccumulator, kRegionCount> regions{};
     std::map<std::uint32_t, SetAccumulator> objects;

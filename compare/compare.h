@@ -25,6 +25,7 @@
 
 #include <glm/glm.hpp>
 
+#include "compare/regions.h"
 #include "src/frame.h"
 
 namespace shadediff::compare {
@@ -39,8 +40,8 @@ enum class Cause : std::uint8_t {
     Quantization,   // differs, but every compared channel encodes to within half an 8-bit
                     // step: |enc(test) - enc(ref)| < 0.5/255, enc = sRGB (alpha: linear),
                     // after clamping to [0, 1]
-    Geometry,       // coverage mismatch or edge band: silhouette, tessellation
-    Interpolation,  // interior pixel: shading (Gouraud, flat faceting, normal interpolation)
+    Geometry,       // coverage, silhouette or primitive-edge region (compare/regions.h)
+    Interpolation,  // interior region: shading (Gouraud, flat faceting, normal interpolation)
     Other,          // background pixels that differ, or frames without ids (no attribution)
     NonFinite,      // a compared channel is NaN or infinite in either frame
     Transparency,   // differs where both frames hit and the nearest surface in either is
@@ -51,17 +52,6 @@ enum class Cause : std::uint8_t {
 inline constexpr int kCauseCount = 7;
 const char* toString(Cause c);  // "none", "quantization", "geometry", "interpolation", ...,
                                 // "transparency"
-
-// The masks (a partition of the pixels when both frames carry ids).
-enum class Region : int {
-    Coverage = 0,  // object ids differ (different object, or one hit and one miss)
-    Edge,          // ids agree, but the 3x3 neighbourhood has another (object, primitive) id in
-                   // either frame: a primitive or silhouette boundary
-    Interior,      // same object in both, both hit, not edge
-    Background,    // both miss, not edge
-};
-inline constexpr int kRegionCount = 4;
-const char* toString(Region r);  // "coverage", "edge", "interior", "background"
 
 struct CompareOptions {
     // Pass rule (docs/compare.md): thresholds on the pixel error, linear units.
@@ -91,6 +81,9 @@ struct CompareOptions {
     // with d < 1. Differing pixels whose nearest surface is such an object are
     // attributed to Cause::Transparency.
     std::vector<bool> transparentObjects;
+    // How the regions are drawn (compare/regions.h): the silhouette's depth
+    // jump, and whether the frames are twins (renders of the same mesh).
+    RegionRule regions;
 };
 
 // Nearest-rank percentiles: the smallest value v such that at least p% of
@@ -185,6 +178,8 @@ struct CompareResult {
 
     // Masks and per-object statistics: only when both frames carry ids.
     bool hasIds = false;
+    RegionRule regionRule;         // from CompareOptions
+    bool regionsUseDepth = false;  // both frames carried depth, so silhouettes include depth jumps
     std::array<SetStats, kRegionCount> regions{};  // indexed by int(Region)
     std::vector<ObjectStats> objects;              // ascending object id, background last
     std::vector<MaterialStats> materials;          // by name; empty without objectMaterials

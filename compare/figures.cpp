@@ -9,6 +9,7 @@
 
 #include "compare/compare.h"
 #include "src/error.h"
+#include "src/parallel.h"
 
 namespace shadediff::compare {
 namespace {
@@ -86,6 +87,9 @@ struct Accumulator {
         f.pixels = pixels;
         f.nonFinite = nonFinite;
         const double n = double(kept) * channels;
+        // A set without finite pixels has no figures: NaN, never 0.
+        constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+        f.rmse = f.meanAbs = f.p99 = kNone;
         if (n > 0) {
             f.rmse = std::sqrt(sumSquared / n);
             f.meanAbs = sumAbs / n;
@@ -93,8 +97,8 @@ struct Accumulator {
             const std::size_t rank = std::size_t(std::ceil(0.99 * double(kept)));
             f.p99 = select(std::max<std::size_t>(rank, 1));
         }
-        f.max = max;
-        f.percentOver = pixels ? 100.0 * double(over) / double(pixels) : 0.0;
+        f.max = n > 0 ? max : kNone;
+        f.percentOver = pixels ? 100.0 * double(over) / double(pixels) : kNone;
         return f;
     }
 
@@ -119,34 +123,16 @@ struct Accumulator {
 
 template <int C>
 SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold,
-                        SweepScratch& scratch) {
-    const bool ids = ref.objectId.size() == ref.rgba.size() &&
-                     test.objectId.size() == test.rgba.size() && !ref.rgba.empty();
+                        const RegionRule& rule, SweepScratch& scratch) {
+    const bool ids = ref.hasIds() && test.hasIds() && !ref.rgba.empty();
     const int w = ref.width, h = ref.height;
     Accumulator all(scratch.all, scratch.histogram, ref.rgba.size());
     Accumulator inner(scratch.interior, scratch.histogram, ids ? ref.rgba.size() : 0);
 
-    // The interior: pixels whose 3x3 neighbourhood (inside the frame) hits
-    // one object in both frames. `across` holds, per row, the object id of
-    // pixels whose row neighbours agree with them and between the frames,
-    // kNoHit elsewhere; a pixel is interior when its `across` is an object
-    // and the same as the rows above and below. Three rows are kept, and
-    // the row of agreed ids they are made from.
-    std::vector<std::uint32_t> rows(ids ? 4 * std::size_t(w) : 0);
-    auto across = [&](int y) {
-        std::uint32_t* out = rows.data() + std::size_t(y % 3) * w;
-        std::uint32_t* agreed = rows.data() + 3 * std::size_t(w);
-        const std::uint32_t* r = ref.objectId.data() + ref.index(0, y);
-        const std::uint32_t* s = test.objectId.data() + test.index(0, y);
-        // Branch-free loops, which the compiler vectorises; a pixel whose
-        // frames disagree is kNoHit, and so is every pixel beside it.
-        for (int x = 0; x < w; ++x) agreed[x] = r[x] == s[x] ? r[x] : kNoHit;
-        for (int x = 1; x + 1 < w; ++x)
-            out[x] = agreed[x - 1] == agreed[x] && agreed[x + 1] == agreed[x] ? agreed[x] : kNoHit;
-        out[0] = w == 1 || agreed[1] == agreed[0] ? agreed[0] : kNoHit;
-        if (w > 1) out[w - 1] = agreed[w - 2] == agreed[w - 1] ? agreed[w - 1] : kNoHit;
-    };
-    if (ids && h > 0) across(0);
+    // The interior is compare's (compare/regions.h), drawn a chunk of rows
+    // at a time into memory the scratch keeps.
+    const int band = parallel::kChunkRows;
+    if (ids) scratch.regions.resize(std::size_t(band) * w);
     for (int y = 0; y < h; ++y) {
         const glm::vec4* r = ref.rgba.data() + ref.index(0, y);
         const glm::vec4* s = test.rgba.data() + test.index(0, y);
@@ -156,14 +142,14 @@ SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold,
             all.add(a);
             continue;
         }
-        if (y + 1 < h) across(y + 1);
-        const std::uint32_t* mid = rows.data() + std::size_t(y % 3) * w;
-        const std::uint32_t* up = y > 0 ? rows.data() + std::size_t((y + 2) % 3) * w : mid;
-        const std::uint32_t* down = y + 1 < h ? rows.data() + std::size_t((y + 1) % 3) * w : mid;
+        if (y % band == 0)
+            classifyRows(ref, test, rule, y, std::min(h, y + band), scratch.regions.data(),
+                         scratch.regionRows);
+        const Region* region = scratch.regions.data() + std::size_t(y % band) * w;
         for (int x = 0; x < w; ++x) {
             const PixelTerms t = PixelTerms::of<C>(r[x], s[x]);
             a.add<C>(t, threshold);
-            if (mid[x] != kNoHit && up[x] == mid[x] && down[x] == mid[x]) b.add<C>(t, threshold);
+            if (region[x] == Region::Interior) b.add<C>(t, threshold);
         }
         all.add(a);
         inner.add(b);
@@ -174,7 +160,7 @@ SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold,
 }  // namespace
 
 SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold, int channels,
-                        SweepScratch* scratch) {
+                        SweepScratch* scratch, const RegionRule& rule) {
     if (ref.width != test.width || ref.height != test.height)
         throw Error(ExitCode::SizeMismatch,
                     "compare: image sizes differ: reference " + std::to_string(ref.width) + "x" +
@@ -182,10 +168,11 @@ SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold, i
                         std::to_string(test.height));
     if (channels != 3 && channels != 4)
         throw Error(ExitCode::Usage, "compare: channels must be 3 or 4");
+    checkRule(rule);
     SweepScratch local;
     SweepScratch& s = scratch ? *scratch : local;
-    return channels == 3 ? sweepErrors<3>(ref, test, threshold, s)
-                         : sweepErrors<4>(ref, test, threshold, s);
+    return channels == 3 ? sweepErrors<3>(ref, test, threshold, rule, s)
+                         : sweepErrors<4>(ref, test, threshold, rule, s);
 }
 
 LogLogFit fitLogLog(const std::vector<glm::dvec2>& points) {

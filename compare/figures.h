@@ -9,10 +9,13 @@
 
 #include <glm/glm.hpp>
 
+#include "compare/regions.h"
 #include "src/frame.h"
 
 namespace shadediff::compare {
 
+// Over a set without finite pixels every figure is NaN (no figure, never 0);
+// percentOver is NaN only without pixels (non-finite ones count as over).
 struct ErrorFigures {
     std::uint64_t pixels = 0;     // pixels in the set (finite ones enter the figures)
     double rmse = 0;              // sqrt(mean over finite pixels x channels of (test - ref)^2)
@@ -26,10 +29,9 @@ struct ErrorFigures {
 
 struct SweepErrors {
     ErrorFigures all;       // every pixel
-    ErrorFigures interior;  // pixels whose 3x3 neighbourhood hits one and the same object in
-                            // both frames: no silhouette, no coverage difference, but triangle
-                            // edges inside an object stay in (tessellation shading error is
-                            // what the interior measures)
+    ErrorFigures interior;  // the interior region (compare/regions.h): same object, no
+                            // silhouette or depth jump nearby, triangle edges inside an object
+                            // kept (tessellation shading error is what the interior measures)
 };
 
 // Memory sweepErrors works in, kept by a caller that compares many frames:
@@ -39,13 +41,16 @@ struct SweepErrors {
 struct SweepScratch {
     std::vector<float> all, interior;
     std::vector<std::uint32_t> histogram;
+    std::vector<Region> regions;
+    std::vector<std::uint8_t> regionRows;
 };
 
 // Throws Error(SizeMismatch) when the sizes differ, Error(Usage) for channels
-// other than 3 or 4. The interior needs object ids in both frames; without
-// them it is empty. The figures do not depend on `scratch` (nullptr: its own).
+// other than 3 or 4, or for a bad rule. The interior needs object ids in both
+// frames; without them it is empty. The figures do not depend on `scratch`
+// (nullptr: its own).
 SweepErrors sweepErrors(const Frame& ref, const Frame& test, double threshold, int channels = 3,
-                        SweepScratch* scratch = nullptr);
+                        SweepScratch* scratch = nullptr, const RegionRule& rule = {});
 
 // The least-squares line through (log10 x, log10 y) of the points with
 // positive finite coordinates: y ~ x^slope (a convergence order, a growth

@@ -453,7 +453,7 @@ RgbImage renderAttributionMap(const Frame& ref, const Frame& test, const Compare
     static const char* descriptions[kCauseCount] = {
         "none: no difference",
         "quantization: under half an 8-bit sRGB step",
-        "geometry: coverage or edge (silhouette, tessellation)",
+        "geometry: coverage or silhouette (object boundary, depth jump)",
         "interpolation: interior shading (Gouraud, flat, normals)",
         "other: differing background, or no ids",
         "non-finite: NaN or Inf in either image",

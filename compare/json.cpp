@@ -24,16 +24,20 @@ json vec(const glm::vec4& v, int channels) {
     return a;
 }
 
+// A set without finite pixels has no mean, RMS or maximum: null, never 0.
 json setStats(const SetStats& s) {
-    return {{"pixels", s.pixels},
-            {"finite", s.finite},
-            {"differing", s.differing},
-            {"mean", s.meanError},
-            {"rms", s.rmsError},
-            {"max", {{"value", s.maxError}, {"x", s.maxX}, {"y", s.maxY}}},
-            {"mean_luminance", s.meanLuminanceError},
-            {"over_warn", s.overWarn},
-            {"over_fail", s.overFail}};
+    const bool any = s.finite > 0;
+    auto figure = [any](double v) { return any ? json(v) : json(nullptr); };
+    return {
+        {"pixels", s.pixels},
+        {"finite", s.finite},
+        {"differing", s.differing},
+        {"mean", figure(s.meanError)},
+        {"rms", figure(s.rmsError)},
+        {"max", any ? json({{"value", s.maxError}, {"x", s.maxX}, {"y", s.maxY}}) : json(nullptr)},
+        {"mean_luminance", figure(s.meanLuminanceError)},
+        {"over_warn", s.overWarn},
+        {"over_fail", s.overFail}};
 }
 
 json percentiles(const Percentiles& p) {
@@ -42,6 +46,16 @@ json percentiles(const Percentiles& p) {
 
 json thresholdCount(const ThresholdCount& t) {
     return {{"threshold", t.threshold}, {"count", t.count}, {"percent", t.percent}};
+}
+
+json regionsJson(const CompareResult& r) {
+    json out = {{"rule",
+                 {{"definition", describeRule(r.regionRule, r.regionsUseDepth)},
+                  {"silhouette_depth", r.regionRule.silhouetteDepth},
+                  {"uses_depth", r.regionsUseDepth},
+                  {"twin", r.regionRule.twin}}}};
+    for (int k = 0; k < kRegionCount; ++k) out[toString(Region(k))] = setStats(r.regions[k]);
+    return out;
 }
 
 json path(const std::string& p) { return p.empty() ? json(nullptr) : json({{"path", p}}); }
@@ -55,12 +69,11 @@ nlohmann::ordered_json toJson(const CompareResult& r, const OutputFiles& outputs
     json attribution = json::object();
     for (int k = 0; k < kCauseCount; ++k) attribution[toString(Cause(k))] = r.causes[k];
 
-    json masks = nullptr;
+    json regions = nullptr;
     json objects = json::array();
     json materials = json::array();
     if (r.hasIds) {
-        masks = json::object();
-        for (int k = 0; k < kRegionCount; ++k) masks[toString(Region(k))] = setStats(r.regions[k]);
+        regions = regionsJson(r);
         for (const ObjectStats& o : r.objects)
             objects.push_back(
                 {{"object_id", o.objectId == kNoHit ? json(nullptr) : json(o.objectId)},
@@ -125,7 +138,7 @@ nlohmann::ordered_json toJson(const CompareResult& r, const OutputFiles& outputs
           {"either", r.nonFinite.either},
           {"mismatched", r.nonFinite.mismatched}}},
         {"attribution", attribution},
-        {"masks", masks},
+        {"regions", regions},
         {"objects", objects},
         {"materials", materials},
         {"outputs",

@@ -1,5 +1,5 @@
 // The comparison as JSON: every figure of CompareResult, in the schema
-// compare/compare_result.schema.json ("shadediff-compare/1"), documented in
+// compare/compare_result.schema.json ("shadediff-compare/2"), documented in
 // docs/compare.md. Numbers that are infinite (PSNR of equal images, absent
 // hard thresholds) are written as null.
 #pragma once
@@ -12,7 +12,7 @@
 
 namespace shadediff::compare {
 
-inline constexpr const char* kJsonSchemaVersion = "shadediff-compare/1";
+inline constexpr const char* kJsonSchemaVersion = "shadediff-compare/2";
 
 // The pictures written beside the JSON, so a report can find and label them.
 struct OutputFiles {

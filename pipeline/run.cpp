@@ -189,8 +189,12 @@ std::string positionsName(const std::vector<glm::vec2>& positions) {
     return "the GL's " + std::to_string(positions.size()) + " MSAA positions";
 }
 
-double interiorMax(const compare::CompareResult& c) {
-    return c.hasIds ? c.regions[int(compare::Region::Interior)].maxError : c.max.value;
+// The gate's figure: the largest error over the interior, or over every
+// pixel for frames without ids; nullopt over no finite pixel.
+std::optional<double> interiorMax(const compare::CompareResult& c) {
+    if (!c.hasIds) return c.pixels > c.nonFinite.either ? std::optional(c.max.value) : std::nullopt;
+    const compare::SetStats& in = c.regions[int(compare::Region::Interior)];
+    return in.finite > 0 ? std::optional(in.maxError) : std::nullopt;
 }
 
 }  // namespace
@@ -230,8 +234,8 @@ RunResult run(const Scene& scene, const RunOptions& options) {
     RunTimings& times = r.timings;
     Accumulated sum;
 
-    const compare::CompareOptions copt =
-        compareOptionsFor(scene, options.threshold, options.threads);
+    compare::CompareOptions copt = compareOptionsFor(scene, options.threshold, options.threads);
+    copt.regions.silhouetteDepth = options.silhouetteDepth;
     RenderJob base;
     base.render = scene.render;
     if (options.msaa > 0) base.render.msaa = options.msaa;
@@ -282,9 +286,10 @@ RunResult run(const Scene& scene, const RunOptions& options) {
     };
     // Compares `test` with `refFrame` into `slot`, each labelled by its EXR.
     auto compareTask = [&](const Frame& refFrame, const RunImage& refImage, const Frame& test,
-                           const RunImage& testImage, const std::string& stem,
-                           RunComparison& slot) {
+                           const RunImage& testImage, const std::string& stem, RunComparison& slot,
+                           bool twin = false) {
         compare::CompareOptions o = copt;
+        o.regions.twin = twin;
         o.referenceLabel = refImage.exr;
         o.testLabel = testImage.exr;
         outputs.run([&, a = &refFrame, b = &test, c = &slot, o, stem] {
@@ -355,7 +360,7 @@ RunResult run(const Scene& scene, const RunOptions& options) {
         e.twin = imageNames("twin-" + m);
         write(tj, twins[i], e.twin);
         advance();
-        compareTask(twins[i], e.twin, raster, e.raster, m + "-vs-twin", e.vsTwin);
+        compareTask(twins[i], e.twin, raster, e.raster, m + "-vs-twin", e.vsTwin, true);
     }
     times.twins = since(t);
 
@@ -376,10 +381,24 @@ RunResult run(const Scene& scene, const RunOptions& options) {
     for (ModeRun& e : r.modes) {
         e.twinInteriorMax = interiorMax(e.vsTwin.result);
         e.referenceInteriorMax = interiorMax(e.vsReference.result);
-        e.twinFails = e.twinInteriorMax > options.failTwin;
-        for (const auto& [mode, bound] : options.failReference)
-            if (mode == e.mode && e.referenceInteriorMax > bound) e.referenceFails = true;
-        r.failed = r.failed || e.twinFails || e.referenceFails;
+        const std::string size = std::to_string(r.width) + "x" + std::to_string(r.height);
+        auto undecided = [&](const RunComparison& c, const char* gate) {
+            if (!e.gateError.empty()) e.gateError += "; ";
+            e.gateError += c.stem + " has no interior pixels at " + size + ", so " + gate +
+                           " cannot be decided (a larger --size, or a larger --silhouette-depth)";
+        };
+        if (!e.twinInteriorMax)
+            undecided(e.vsTwin, "--fail-twin");
+        else
+            e.twinFails = *e.twinInteriorMax > options.failTwin;
+        for (const auto& [mode, bound] : options.failReference) {
+            if (mode != e.mode) continue;
+            if (!e.referenceInteriorMax)
+                undecided(e.vsReference, "--fail-reference");
+            else if (*e.referenceInteriorMax > bound)
+                e.referenceFails = true;
+        }
+        r.failed = r.failed || e.twinFails || e.referenceFails || !e.gateError.empty();
     }
     findSweep(dir, r.fingerprint, r);
     times.total = since(start);

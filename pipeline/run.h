@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ struct RunOptions {
     // exceeds that (both: max over the interior, linear units).
     double failTwin = kDefaultFailTwin;
     std::vector<std::pair<Shading, double>> failReference;
+    // Two neighbouring pixels lie on one surface when their depths differ by
+    // at most this fraction of the larger (compare/regions.h).
+    double silhouetteDepth = compare::kDefaultSilhouetteDepth;
     // Called with the finished fraction in [0, 1]: after the reference,
     // each render and each comparison, and the report (the caller's last step).
     std::function<void(double)> progress;
@@ -72,9 +76,12 @@ struct ModeRun {
     RunComparison vsPixelReference;
     RunComparison vsTwin;  // the raster image against its ray-traced twin
     // The gate for this mode: the interior maxima against the twin and the
-    // reference, and whether either is over its bound.
-    double twinInteriorMax = 0, referenceInteriorMax = 0;
+    // reference (nullopt: the interior has no finite pixel), and whether
+    // either is over its bound. A gated comparison whose interior is empty
+    // cannot be decided: `gateError` says so, and the run has failed.
+    std::optional<double> twinInteriorMax, referenceInteriorMax;
     bool twinFails = false, referenceFails = false;
+    std::string gateError;
 };
 
 // Where run()'s time went (seconds of wall time, each part timed by the

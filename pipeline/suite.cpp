@@ -112,7 +112,7 @@ void judge(const SuiteCase& c, const compare::CompareResult& r, CaseResult& out)
     f.allMax = r.max.value;
     f.allRms = r.rmsError;
     f.psnr = r.psnr;
-    f.interiorMax = r.hasIds ? in.maxError : 0;
+    f.interiorMax = r.hasIds && in.finite ? in.maxError : std::nan("");
     if (interior) {
         f.pixels = in.pixels;
         f.over = in.overFail;
@@ -137,7 +137,8 @@ void judge(const SuiteCase& c, const compare::CompareResult& r, CaseResult& out)
         out.errorCode = int(ExitCode::BadInput);
         out.message = "the interior mask has no pixels at " + std::to_string(r.width) + "x" +
                       std::to_string(r.height) +
-                      " (every pixel is near an edge): use \"mask\": \"all\" or a larger size";
+                      " (every pixel of an object lies on a silhouette or a coverage difference): "
+                      "use \"mask\": \"all\" or a larger size";
         return;
     }
     const bool fails = double(f.over) > c.failPercent / 100.0 * double(f.pixels);
@@ -249,6 +250,8 @@ CaseResult runCase(const SuiteCase& c, Shared& shared) {
 
     const Clock::time_point t = Clock::now();
     compare::CompareOptions copt = compareOptionsFor(*scene, c.fail, shared.threads);
+    // A twin or a golden renders the same mesh: centres on other triangles are tie-breaks.
+    copt.regions.twin = c.against != Against::Exact;
     copt.referenceLabel = out.referenceKind;
     copt.testLabel = c.name;
     const compare::CompareResult r = compare::compareFrames(*reference, test.frame, copt);

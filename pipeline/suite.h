@@ -48,7 +48,7 @@ struct CaseFigures {
     int maxX = 0, maxY = 0;             // where max is
     double allMax = 0, allRms = 0;      // every pixel
     double psnr = 0;                    // dB, every pixel; +inf for equal images
-    double interiorMax = 0;             // interior pixels (0 without ids)
+    double interiorMax = 0;             // interior pixels; NaN without ids or interior pixels
 };
 
 struct CaseTimings {

@@ -232,11 +232,13 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
     const Frame& pixelReference = refs.pixel(c.width, c.height, c.reflection);
     const Frame& shadingReference =
         refs.shading(c.width, c.height, c.reflection, positions, positionsName);
+    compare::RegionRule rule;
+    rule.silhouetteDepth = o.silhouetteDepth;
     std::future<compare::SweepErrors> pixel = std::async(std::launch::async, [&] {
-        return compare::sweepErrors(pixelReference, frame, o.threshold, 3, &scratch[0]);
+        return compare::sweepErrors(pixelReference, frame, o.threshold, 3, &scratch[0], rule);
     });
     const compare::SweepErrors s =
-        compare::sweepErrors(shadingReference, frame, o.threshold, 3, &scratch[1]);
+        compare::sweepErrors(shadingReference, frame, o.threshold, 3, &scratch[1], rule);
     m.pixel = pixel.get().all;
     m.interior = s.interior;
     m.shading = s.all;
@@ -435,6 +437,7 @@ SweepResult sweep(const Scene& base, const SweepOptions& o) {
     r.fingerprint = fingerprint(base);
     r.repeat = o.repeat;
     r.threshold = o.threshold;
+    r.silhouetteDepth = o.silhouetteDepth;
     r.referenceSpp = o.referenceSpp;
     if (o.repeat < 1) throw Error(ExitCode::Usage, "sweep: --repeat must be at least 1");
 

@@ -83,6 +83,9 @@ struct SweepOptions {
     double referenceTessellation = 0;  // of the references' scene; 0: 1 (exact surfaces do
                                        // not depend on it; meshes have none)
     double threshold = 0.01;           // pixel error counted in percent-over (linear units)
+    // Neighbouring pixels lie on one surface when their depths differ by at
+    // most this fraction of the larger (the interior: compare/regions.h).
+    double silhouetteDepth = compare::kDefaultSilhouetteDepth;
     raster::Backend backend = raster::Backend::OSMesa;
     int threads = 0;                    // ray tracer threads; 0 = all cores
     std::optional<double> targetError;  // find the cheapest config with metric <= this
@@ -143,6 +146,7 @@ struct SweepResult {
     int skipped = 0;  // raster + exact combinations dropped
     int repeat = 5;
     double threshold = 0.01;
+    double silhouetteDepth = compare::kDefaultSilhouetteDepth;  // the interior's rule
     int referenceSpp = 16;
     double referenceTessellation = 1;
     std::optional<SweepTarget> target;

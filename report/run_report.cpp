@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <future>
+#include <optional>
 #include <vector>
 
 #include <kainjow/mustache.hpp>
@@ -30,6 +31,10 @@ using pipeline::RunComparison;
 using pipeline::RunResult;
 
 std::string num(double v) { return formatNumber(v); }
+
+// A figure of a set: "–" when the set has no finite pixel (never 0).
+std::string figure(const compare::SetStats& s, double v) { return s.finite ? num(v) : "–"; }
+json figureJson(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
 double count(const compare::CompareResult& c, compare::Cause cause) {
     return double(c.causes[int(cause)]);
@@ -76,23 +81,22 @@ data comparisonView(const RunComparison& rc) {
     data regions = data::type::list;
     std::string interiorMax = "n/a";
     if (c.hasIds) {
-        // By name, as run.json lists them.
-        std::vector<std::pair<std::string, int>> names;
-        for (int k = 0; k < compare::kRegionCount; ++k)
-            names.emplace_back(compare::toString(compare::Region(k)), k);
-        std::sort(names.begin(), names.end());
-        for (const auto& [name, k] : names) {
+        // In the order of compare/regions.h; primitive-edge only for twins.
+        for (int k = 0; k < compare::kRegionCount; ++k) {
+            const compare::Region region = compare::Region(k);
+            if (region == compare::Region::PrimitiveEdge && !c.regionRule.twin) continue;
             const compare::SetStats& r = c.regions[k];
             data row;
-            row.set("name", name);
+            row.set("name", compare::regionWords(region));
             row.set("pixels", num(double(r.pixels)));
             row.set("differing", num(double(r.differing)));
-            row.set("mean", num(r.meanError));
-            row.set("rms", num(r.rmsError));
-            row.set("max", num(r.maxError));
-            if (compare::Region(k) == compare::Region::Interior) interiorMax = num(r.maxError);
+            row.set("mean", figure(r, r.meanError));
+            row.set("rms", figure(r, r.rmsError));
+            row.set("max", figure(r, r.maxError));
+            if (region == compare::Region::Interior) interiorMax = figure(r, r.maxError);
             regions.push_back(row);
         }
+        d.set("regionRule", compare::describeRule(c.regionRule, c.regionsUseDepth));
     }
     d.set("regions", regions);
     d.set("interiorMax", interiorMax);
@@ -127,10 +131,11 @@ json modeJson(const RunResult& r, const ModeRun& e) {
                                {"stated", formatNumber(f.value)}});
         entry["claims"].push_back({{"sentence", c.text}, {"figures", figures}});
     }
-    entry["gate"] = {{"twin_interior_max", e.twinInteriorMax},
+    entry["gate"] = {{"twin_interior_max", figureJson(e.twinInteriorMax)},
                      {"twin_fails", e.twinFails},
-                     {"reference_interior_max", e.referenceInteriorMax},
-                     {"reference_fails", e.referenceFails}};
+                     {"reference_interior_max", figureJson(e.referenceInteriorMax)},
+                     {"reference_fails", e.referenceFails},
+                     {"error", e.gateError.empty() ? json(nullptr) : json(e.gateError)}};
     return entry;
 }
 
@@ -304,10 +309,13 @@ std::vector<Claim> explanation(const pipeline::RunResult& run, const pipeline::M
         const compare::SetStats& in = c.regions[int(Region::Interior)];
         const double pct = percent(double(in.overFail), double(in.pixels));
         const std::vector<ClaimFigure> figures = {
-            {"/vs_reference/masks/interior/over_fail", "/vs_reference/masks/interior/pixels", pct},
-            {"/vs_reference/masks/interior/max/value", "", in.maxError}};
-        if (in.pixels == 0)
-            add("No pixel lies in the interior of an object at this size.", {});
+            {"/vs_reference/regions/interior/over_fail", "/vs_reference/regions/interior/pixels",
+             pct},
+            {"/vs_reference/regions/interior/max/value", "", in.maxError}};
+        if (in.finite == 0)
+            add("No interior pixels: every pixel of an object lies on a silhouette or a coverage "
+                "difference at this size, so no shading error is measured.",
+                {});
         else if (in.overFail > 0)
             add("In the interior of objects " + formatNumber(pct) +
                     "% of the pixels differ from the exact reference by more than " + T +
@@ -321,10 +329,16 @@ std::vector<Claim> explanation(const pipeline::RunResult& run, const pipeline::M
                     ").",
                 figures);
     }
+    const double interpolation = percent(count(c, Cause::Interpolation), double(c.pixels));
     const double geometry = percent(count(c, Cause::Geometry), double(c.pixels));
-    add(formatNumber(geometry) +
-            "% of all pixels differ on edges and silhouettes (attributed to geometry).",
-        {{"/vs_reference/attribution/geometry", "/vs_reference/pixels", geometry}});
+    if (c.hasIds)
+        add(formatNumber(interpolation) +
+                "% of all pixels differ inside objects (attributed to interpolation), " +
+                formatNumber(geometry) +
+                "% on silhouettes and where the two see different objects (attributed to "
+                "geometry).",
+            {{"/vs_reference/attribution/interpolation", "/vs_reference/pixels", interpolation},
+             {"/vs_reference/attribution/geometry", "/vs_reference/pixels", geometry}});
     if (count(c, Cause::Transparency) > 0) {
         const double t = percent(count(c, Cause::Transparency), double(c.pixels));
         add(formatNumber(t) +
@@ -371,17 +385,22 @@ std::string runSummary(const RunResult& r) {
         const compare::CompareResult& s = e.vsReference.result;
         const compare::CompareResult& p = e.vsPixelReference.result;
         const compare::SetStats& in = s.regions[int(compare::Region::Interior)];
-        const double pct = in.pixels ? 100.0 * double(in.overFail) / double(in.pixels) : 0.0;
-        SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", toString(e.mode),
-                  formatNumber(in.maxError).c_str(), formatNumber(pct).c_str(),
-                  formatNumber(p.rmsError).c_str(), formatNumber(p.max.value).c_str(),
-                  formatNumber(e.twinInteriorMax).c_str(),
-                  e.twinFails || e.referenceFails ? "FAIL" : "pass",
+        // An empty interior prints "-" (ASCII, so that printf's widths align).
+        const std::string none = "-";
+        const std::string max = in.finite ? num(in.maxError) : none;
+        const std::string pct =
+            in.finite ? num(100.0 * double(in.overFail) / double(in.pixels)) : none;
+        const std::string twin = e.twinInteriorMax ? num(*e.twinInteriorMax) : none;
+        SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", toString(e.mode), max.c_str(),
+                  pct.c_str(), formatNumber(p.rmsError).c_str(), formatNumber(p.max.value).c_str(),
+                  twin.c_str(),
+                  e.twinFails || e.referenceFails || !e.gateError.empty() ? "FAIL" : "pass",
                   formatNumber(1e3 * e.rasterTimings.drawSeconds).c_str());
     }
     SD_APPEND(
         "shading error: against the exact reference at %s; pixel error: against %d "
-        "samples per pixel; interior: away from edges and silhouettes\n",
+        "samples per pixel; interior: same object, away from silhouettes and depth jumps; "
+        "-: no interior pixels\n",
         r.referencePositions.c_str(), r.pixelReferenceSpp);
     return out;
 }

@@ -1,5 +1,5 @@
 // shadediff::report — what `shadediff run` leaves for people and tools:
-// STEM.json per comparison, run.json (schema shadediff-run/1) and
+// STEM.json per comparison, run.json (schema shadediff-run/2) and
 // report.html, all from a pipeline::RunResult; every sentence of the report
 // is generated from the numbers it states.
 #pragma once
@@ -12,7 +12,7 @@
 
 namespace shadediff::report {
 
-inline constexpr const char* kRunSchema = "shadediff-run/1";
+inline constexpr const char* kRunSchema = "shadediff-run/2";
 
 // "1.234e-05", "0.0123", "12.5", "114467": the report's number format
 // (whole numbers print whole, measurements with 4 significant digits).

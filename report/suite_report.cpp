@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string_view>
 
 #include <kainjow/mustache.hpp>
 
@@ -30,9 +31,12 @@ using pipeline::SuiteResult;
 using plot::xmlEscape;
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+// null stands for +inf (PSNR of equal images, an update's max) except for
+// interior_max, where it is a figure over no pixels (NaN).
 double numberOf(const nlohmann::json& j, const char* key) {
-    return j.contains(key) && j[key].is_number() ? j[key].get<double>()
-                                                 : std::numeric_limits<double>::infinity();
+    if (j.contains(key) && j[key].is_number()) return j[key].get<double>();
+    return std::string_view(key) == "interior_max" ? std::numeric_limits<double>::quiet_NaN()
+                                                   : std::numeric_limits<double>::infinity();
 }
 
 std::string fmt(const char* f, double v) {

@@ -1,5 +1,5 @@
 // shadediff::report — what `shadediff suite` leaves in its folder, from a
-// pipeline::SuiteResult: suite.json (schema shadediff-suite/1, docs/suite.md;
+// pipeline::SuiteResult: suite.json (schema shadediff-suite/2, docs/suite.md;
 // read back by `suite merge`), junit.xml (one testcase per case, as Jenkins,
 // GitLab and GitHub test reporters read it) and index.html (a row per case,
 // failing first, sortable, linking each case's images and comparison).
@@ -13,12 +13,12 @@
 
 namespace shadediff::report {
 
-inline constexpr const char* kSuiteSchema = "shadediff-suite/1";
+inline constexpr const char* kSuiteSchema = "shadediff-suite/2";
 
 nlohmann::ordered_json suiteJson(const pipeline::SuiteResult& result,
                                  const std::string& commandLine);
 // suite.json back into a result (paths as written: relative to its folder).
-// Throws Error(BadInput) "FILE: not a shadediff-suite/1 file: ..." .
+// Throws Error(BadInput) "FILE: not a shadediff-suite/2 file: ..." .
 pipeline::SuiteResult readSuiteJson(const std::string& path);
 
 // JUnit XML: <testsuites><testsuite> with a <testcase> per case; a failing

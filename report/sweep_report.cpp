@@ -28,13 +28,21 @@ std::string num(double v, const char* format = "%.4g") {
 
 json orNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+// The rule the interior figures were measured with.
+compare::RegionRule rule(const SweepResult& r) {
+    compare::RegionRule rule;
+    rule.silhouetteDepth = r.silhouetteDepth;
+    return rule;
+}
+
+// Figures over no finite pixel are NaN (compare/figures.h): null here.
 json figuresJson(const compare::ErrorFigures& f) {
     return {{"pixels", f.pixels},
-            {"rmse", f.rmse},
-            {"mean_abs", f.meanAbs},
-            {"p99", f.p99},
-            {"max", f.max},
-            {"percent_over", f.percentOver},
+            {"rmse", orNull(f.rmse)},
+            {"mean_abs", orNull(f.meanAbs)},
+            {"p99", orNull(f.p99)},
+            {"max", orNull(f.max)},
+            {"percent_over", orNull(f.percentOver)},
             {"non_finite", f.nonFinite}};
 }
 
@@ -44,7 +52,8 @@ void writeCsv(const SweepResult& r, const std::string& path) {
         "frame_ms_median,frame_ms_min,frame_ms_max,peak_rss_mib,rss_growth_mib,rmse,mean_abs,p99,"
         "max,percent_over,interior_pixels,interior_rmse,interior_mean_abs,interior_p99,"
         "interior_max,interior_percent_over,shading_rmse,shading_max,pareto\n";
-    auto field = [](double v) { return num(v, "%.6g"); };
+    // An empty CSV field for a figure over no pixels.
+    auto field = [](double v) { return std::isnan(v) ? std::string() : num(v, "%.6g"); };
     for (std::size_t i = 0; i < r.configs.size(); ++i) {
         const SweepConfig& c = r.configs[i];
         const SweepMeasured& m = r.measured[i];
@@ -73,6 +82,8 @@ json sweepJson(const SweepResult& r, const std::string& commandLine) {
                     {"fingerprint", pipeline::fingerprintText(r.fingerprint)}};
     out["threshold"] = r.threshold;
     out["repeat"] = r.repeat;
+    out["regions"] = {{"definition", compare::describeRule(rule(r), true)},
+                      {"silhouette_depth", r.silhouetteDepth}};
     out["errors"] = {
         {"error", "pixel error over all pixels: against the supersampled exact reference (" +
                       std::to_string(r.referenceSpp) + " stratified samples, box filter)"},
@@ -235,15 +246,19 @@ std::string sweepTable(const SweepResult& r) {
     for (std::size_t i = 0; i < r.configs.size(); ++i) {
         const SweepConfig& c = r.configs[i];
         const SweepMeasured& m = r.measured[i];
-        SD_APPEND("%-8s %-7s %-11s %6g %4d %4d %9s %9zu %10.3g %10.3g %10.3g %10.3g %9.3g %s\n",
+        // "-" for a figure over no pixels.
+        auto cell = [](double v) { return std::isnan(v) ? std::string("-") : num(v, "%.3g"); };
+        SD_APPEND("%-8s %-7s %-11s %6g %4d %4d %9s %9zu %10.3g %10.3g %10s %10s %9s %s\n",
                   toString(c.renderer), toString(c.shading), toString(c.reflection), c.tessellation,
                   c.msaa, c.spp, (std::to_string(c.width) + "x" + std::to_string(c.height)).c_str(),
-                  m.triangles, m.setupMs, m.frameMedianMs, m.pixel.rmse, m.interior.rmse,
-                  m.pixel.percentOver, m.pareto ? "*" : "");
+                  m.triangles, m.setupMs, m.frameMedianMs, cell(m.pixel.rmse).c_str(),
+                  cell(m.interior.rmse).c_str(), cell(m.pixel.percentOver).c_str(),
+                  m.pareto ? "*" : "");
     }
     SD_APPEND(
         "RMSE: pixel error against the supersampled reference (all pixels); int. RMSE: "
-        "shading error at the same sample positions (interior)\n");
+        "shading error at the same sample positions (interior: %s; -: no pixels)\n",
+        compare::describeRule(rule(r), true).c_str());
     auto slope = [](double s) { return std::isfinite(s) ? std::to_string(s).substr(0, 5) : "n/a"; };
     for (const pipeline::SweepSeries& s : r.series)
         SD_APPEND(

@@ -1,5 +1,5 @@
 // shadediff::report — what `shadediff sweep` leaves: sweep.csv, sweep.json
-// (schema shadediff-sweep/2) and the plots (sweep.svg/png: error against
+// (schema shadediff-sweep/3) and the plots (sweep.svg/png: error against
 // frame time with the Pareto front; sweep-convergence.svg/png: error
 // against tessellation with the fitted slopes), from a pipeline::SweepResult.
 // docs/sweep.md documents every column and key.
@@ -11,7 +11,7 @@
 
 namespace shadediff::report {
 
-inline constexpr const char* kSweepSchema = "shadediff-sweep/2";
+inline constexpr const char* kSweepSchema = "shadediff-sweep/3";
 
 // Writes the files into `dir`; `commandLine` is recorded in sweep.json.
 void writeSweepReport(const pipeline::SweepResult& result, const std::string& dir,

@@ -12,7 +12,7 @@ target_link_libraries(shadediff_tests PRIVATE shadediff::core shadediff::raytrac
 target_include_directories(shadediff_tests SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
 target_compile_definitions(shadediff_tests PRIVATE
     SHADEDIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models"
+    SHADEDIFF_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
     SHADEDIFF_CLI="$<TARGET_FILE:shadediff>"
     SHADEDIFF_IMAGEIO_BUILT="$<TARGET_FILE:shadediff_imageio>"
     $<$<BOOL:${SHADEDIFF_SANITIZE}>:SHADEDIFF_SANITIZED=1>)

@@ -140,13 +140,13 @@ TEST(CliCompare, WritesEveryOutputAndNoTemporaries) {
     EXPECT_EQ(heat.spec().height, 8);
     std::ifstream in(dir.file("r.json"));
     const nlohmann::json j = nlohmann::json::parse(in);
-    EXPECT_EQ(j["schema"], "shadediff-compare/1");
+    EXPECT_EQ(j["schema"], "shadediff-compare/2");
     EXPECT_EQ(j["reference"]["label"], dir.file("ref.exr"));
     EXPECT_EQ(j["error"]["max"]["x"], 3);
     EXPECT_EQ(j["outputs"]["heatmap"]["path"], dir.file("h.png"));
     EXPECT_EQ(j["outputs"]["heatmap"]["colormap"], "viridis");
     EXPECT_EQ(j["outputs"]["attribution_map"]["path"], dir.file("a.png"));
-    EXPECT_TRUE(j["masks"].is_null());  // writeFrame's EXRs here have no ids
+    EXPECT_TRUE(j["regions"].is_null());  // writeFrame's EXRs here have no ids
 }
 
 TEST(CliCompare, MasksWhenBothFilesCarryIds) {
@@ -169,8 +169,11 @@ TEST(CliCompare, MasksWhenBothFilesCarryIds) {
     EXPECT_NE(r.out.find("  interior"), std::string::npos) << r.out;
     std::ifstream in(dir.file("r.json"));
     const nlohmann::json j = nlohmann::json::parse(in);
-    EXPECT_EQ(j["masks"]["interior"]["pixels"], 6 * 8);
-    EXPECT_EQ(j["masks"]["edge"]["pixels"], 4 * 8);
+    EXPECT_EQ(j["regions"]["interior"]["pixels"], 6 * 8);
+    EXPECT_EQ(j["regions"]["silhouette"]["pixels"], 4 * 8);  // columns 3 4 11 12
+    EXPECT_EQ(j["regions"]["rule"]["silhouette_depth"], 0.02);
+    EXPECT_EQ(j["regions"]["rule"]["twin"], false);
+    EXPECT_EQ(j["schema"], "shadediff-compare/2");
     EXPECT_EQ(j["attribution"]["interpolation"], 1);
 }
 

@@ -316,13 +316,14 @@ TEST(CompareErrors, SizeMismatchAndBadOptions) {
 
 // 12x6. Reference: object 0 on columns 1..8 (primitive 0 up to column 4,
 // primitive 1 after), background elsewhere. Test: the same object one column
-// wider (1..9). So, by column:
+// wider (1..9). The regions (compare/regions.h), by column:
 //   0 1 2 3 4 5 6 7 8 9 10 11
-//   E E I I E E I I E C E  B     (C coverage, E edge, I interior, B background)
-// Colours: background 0.1 in both, object 0.5; the test differs at the
-// coverage column (0.5 over 0.1), once in an edge, three times in the
-// interior (two shading errors, one below half an 8-bit step) and twice in
-// the background (a small error, a NaN).
+//   S S I I I I I I S C S  B     (C coverage, S silhouette, I interior, B background)
+// The primitive boundary between columns 4 and 5 lies inside the object:
+// interior. Colours: background 0.1 in both, object 0.5; the test differs at
+// the coverage column (0.5 over 0.1), once on a silhouette, four times in the
+// interior (two shading errors, one on the primitive boundary, one below half
+// an 8-bit step) and twice in the background (a small error, a NaN).
 struct SyntheticPair {
     static constexpr int kW = 12, kH = 6;
     Frame ref, test;
@@ -340,9 +341,12 @@ struct SyntheticPair {
                     testHit ? glm::vec4(0.5f, 0.5f, 0.5f, 1) : glm::vec4(0.1f, 0.1f, 0.1f, 1);
                 if (refHit) ref.objectId[i] = 0, ref.primitiveId[i] = x <= 4 ? 0 : 1;
                 if (testHit) test.objectId[i] = 0, test.primitiveId[i] = x <= 4 ? 0 : 1;
+                if (refHit) ref.depth[i] = 2.0f;
+                if (testHit) test.depth[i] = 2.0f;
                 if (x == 9) expected[i] = Cause::Geometry;
             }
-        set(5, 2, glm::vec4(0.7f, 0.5f, 0.5f, 1), Cause::Geometry);         // edge
+        set(8, 2, glm::vec4(0.7f, 0.5f, 0.5f, 1), Cause::Geometry);         // silhouette
+        set(5, 2, glm::vec4(0.7f, 0.5f, 0.5f, 1), Cause::Interpolation);    // primitive boundary
         set(2, 0, glm::vec4(0.75f, 0.5f, 0.5f, 1), Cause::Interpolation);   // interior
         set(7, 5, glm::vec4(0.5f, 0.5f, 0.375f, 1), Cause::Interpolation);  // interior
         set(6, 3, glm::vec4(0.5f, 0.5001f, 0.5f, 1), Cause::Quantization);  // interior, tiny
@@ -362,25 +366,29 @@ TEST(CompareMasks, RegionsOfASyntheticPair) {
     o.failThreshold = 0.1;
     const CompareResult r = compareFrames(p.ref, p.test, o);
     ASSERT_TRUE(r.hasIds);
+    EXPECT_TRUE(r.regionsUseDepth);
     const SetStats& coverage = r.regions[int(Region::Coverage)];
-    const SetStats& edge = r.regions[int(Region::Edge)];
+    const SetStats& silhouette = r.regions[int(Region::Silhouette)];
     const SetStats& interior = r.regions[int(Region::Interior)];
     const SetStats& background = r.regions[int(Region::Background)];
-    EXPECT_EQ(coverage.pixels, 6u);    // column 9
-    EXPECT_EQ(edge.pixels, 36u);       // columns 0 1 4 5 8 10
-    EXPECT_EQ(interior.pixels, 24u);   // columns 2 3 6 7
-    EXPECT_EQ(background.pixels, 6u);  // column 11
+    EXPECT_EQ(coverage.pixels, 6u);     // column 9
+    EXPECT_EQ(silhouette.pixels, 24u);  // columns 0 1 8 10
+    EXPECT_EQ(interior.pixels, 36u);    // columns 2..7, across the primitive boundary
+    EXPECT_EQ(background.pixels, 6u);   // column 11
+    EXPECT_EQ(r.regions[int(Region::PrimitiveEdge)].pixels, 0u);  // not a twin comparison
     EXPECT_EQ(coverage.differing, 6u);
     EXPECT_FLOAT_EQ(float(coverage.maxError), 0.5f - 0.1f);
     EXPECT_EQ(coverage.overFail, 6u);
-    EXPECT_EQ(edge.differing, 1u);
-    EXPECT_EQ(edge.maxX, 5);
-    EXPECT_EQ(edge.maxY, 2);
-    EXPECT_EQ(interior.differing, 3u);
+    EXPECT_EQ(silhouette.differing, 1u);
+    EXPECT_EQ(silhouette.maxX, 8);
+    EXPECT_EQ(silhouette.maxY, 2);
+    EXPECT_EQ(interior.differing, 4u);
     EXPECT_DOUBLE_EQ(interior.maxError, 0.25);
-    EXPECT_EQ(interior.overWarn, 2u);  // the quantization pixel is under 0.01
-    EXPECT_DOUBLE_EQ(interior.meanError,
-                     (0.25 + 0.125 + double(std::abs(0.5001f - 0.5f))) / (24.0 * 4.0));
+    EXPECT_EQ(interior.overWarn, 3u);  // the quantization pixel is under 0.01
+    EXPECT_NEAR(
+        interior.meanError,
+        (double(0.7f - 0.5f) + 0.25 + 0.125 + double(std::abs(0.5001f - 0.5f))) / (36.0 * 4.0),
+        1e-12);
     EXPECT_EQ(background.finite, 5u);  // the NaN pixel is counted, not measured
     EXPECT_EQ(background.differing, 1u);
 
@@ -388,7 +396,7 @@ TEST(CompareMasks, RegionsOfASyntheticPair) {
     ASSERT_EQ(r.objects.size(), 2u);
     EXPECT_EQ(r.objects[0].objectId, 0u);
     EXPECT_EQ(r.objects[0].stats.pixels, 48u);
-    EXPECT_EQ(r.objects[0].stats.differing, 4u);
+    EXPECT_EQ(r.objects[0].stats.differing, 5u);
     EXPECT_EQ(r.objects[1].objectId, kNoHit);
     EXPECT_EQ(r.objects[1].name, "background");
     EXPECT_EQ(r.objects[1].stats.pixels, 24u);
@@ -398,9 +406,9 @@ TEST(CompareMasks, RegionsOfASyntheticPair) {
 TEST(CompareMasks, EveryPixelGetsItsKnownCause) {
     SyntheticPair p;
     const CompareResult r = compareFrames(p.ref, p.test, {});
-    EXPECT_EQ(r.causes[int(Cause::None)], 60u);
+    EXPECT_EQ(r.causes[int(Cause::None)], 59u);
     EXPECT_EQ(r.causes[int(Cause::Geometry)], 7u);
-    EXPECT_EQ(r.causes[int(Cause::Interpolation)], 2u);
+    EXPECT_EQ(r.causes[int(Cause::Interpolation)], 3u);
     EXPECT_EQ(r.causes[int(Cause::Quantization)], 1u);
     EXPECT_EQ(r.causes[int(Cause::Other)], 1u);
     EXPECT_EQ(r.causes[int(Cause::NonFinite)], 1u);
@@ -681,7 +689,7 @@ TEST(CompareJson, HoldsEveryFigureInTheSchema) {
     out.colormap = "magma";
     out.heatmapScale = 0.5;
     const nlohmann::json j = validated(toJsonText(r, out));
-    EXPECT_EQ(j["schema"], "shadediff-compare/1");
+    EXPECT_EQ(j["schema"], "shadediff-compare/2");
     EXPECT_EQ(j["reference"]["label"], "ref.exr");
     EXPECT_EQ(j["verdict"], "fail");
     EXPECT_EQ(j["exit_code"], 2);
@@ -694,8 +702,8 @@ TEST(CompareJson, HoldsEveryFigureInTheSchema) {
     EXPECT_EQ(j["non_finite"]["either"], 1);
     EXPECT_EQ(j["attribution"]["geometry"], 7);
     EXPECT_EQ(j["attribution"]["quantization"], 1);
-    EXPECT_EQ(j["masks"]["coverage"]["pixels"], 6);
-    EXPECT_EQ(j["masks"]["interior"]["max"]["value"].get<double>(), 0.25);
+    EXPECT_EQ(j["regions"]["coverage"]["pixels"], 6);
+    EXPECT_EQ(j["regions"]["interior"]["max"]["value"].get<double>(), 0.25);
     EXPECT_EQ(j["objects"][0]["object_id"], 0);
     EXPECT_TRUE(j["objects"][1]["object_id"].is_null());
     EXPECT_EQ(j["materials"][0]["material"], "grey");
@@ -711,7 +719,7 @@ TEST(CompareJson, EqualFramesWithoutIdsValidateToo) {
     const nlohmann::json j = validated(toJsonText(compareFrames(f, f, o)));
     EXPECT_EQ(j["verdict"], "pass");
     EXPECT_TRUE(j["error"]["psnr"].is_null());  // infinite
-    EXPECT_TRUE(j["masks"].is_null());
+    EXPECT_TRUE(j["regions"].is_null());
     EXPECT_EQ(j["channels"], nlohmann::json::array({"R", "G", "B"}));
 }
 

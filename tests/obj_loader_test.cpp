@@ -686,7 +686,7 @@ TEST(ObjLoader, NormalIndexPastExistingNormalsIsStillAnError) {
 
 TEST(ObjLoader, RealModelsLoad) {
     const fs::path models = SHADEDIFF_MODELS_DIR;
-    if (!fs::is_directory(models)) GTEST_SKIP() << "test models folder " << models << " is absent";
+    ASSERT_TRUE(fs::is_directory(models)) << "the test models folder " << models << " is missing";
     struct Model {
         const char* file;
         std::size_t triangles;

@@ -72,11 +72,11 @@ TEST_F(Report, GouraudMissesTheHighlightThatPhongFinds) {
     nlohmann::json run = nlohmann::json::parse(std::ifstream(dir_ / "run.json"));
     double interior[3] = {};
     for (const auto& m : run["modes"]) {
-        const double e = m["vs_reference"]["masks"]["interior"]["max"]["value"].get<double>();
+        const double e = m["vs_reference"]["regions"]["interior"]["max"]["value"].get<double>();
         if (m["mode"] == "gouraud") interior[1] = e;
         if (m["mode"] == "phong") interior[2] = e;
         // The rasterizer agrees with its ray-traced twin inside triangles.
-        EXPECT_LT(m["vs_twin"]["masks"]["interior"]["max"]["value"].get<double>(), 1e-4)
+        EXPECT_LT(m["vs_twin"]["regions"]["interior"]["max"]["value"].get<double>(), 1e-4)
             << m["mode"];
     }
     // The quad is flat, so phong is exact up to float noise; gouraud loses the

@@ -203,7 +203,7 @@ TEST_F(SuiteTest, ShardsPartitionTheCasesAndIgnoreOtherCases) {
 // a bound of 0 fails (its interior error is not zero) without stopping the
 // third case, which passes.
 constexpr const char* kSmallSuite = R"({"version": 1,
-  "defaults": {"scene": "gouraud-highlight", "size": "40x30"},
+  "defaults": {"scene": "gouraud-highlight", "size": "80x60"},
   "cases": [
     {"name": "phong-twin", "shading": "phong", "against": "twin"},
     {"name": "gouraud-exact-zero", "shading": "gouraud", "against": "exact", "fail": 0},
@@ -231,10 +231,10 @@ TEST_F(SuiteTest, RunJudgesEachCaseAndJobsChangeNothing) {
     const pipeline::CaseFigures& g = one.cases[1].figures;
     EXPECT_GT(g.max, 1e-3);  // Gouraud misses the highlight
     EXPECT_GT(g.over, 0u);
-    EXPECT_LT(g.pixels, 40u * 30u);  // the interior only
+    EXPECT_LT(g.pixels, 80u * 60u);  // the interior only
     EXPECT_NE(one.cases[1].message.find("interior shading error against exact"), std::string::npos);
     EXPECT_LE(one.cases[0].figures.max, 1e-3);
-    EXPECT_EQ(one.cases[2].figures.pixels, 40u * 30u);
+    EXPECT_EQ(one.cases[2].figures.pixels, 80u * 60u);
     for (const auto& c : one.cases)
         for (const std::string& f : {c.test, c.reference, c.heatmap, c.json})
             EXPECT_TRUE(fs::is_regular_file(dir_ / "one" / f)) << f;
@@ -452,7 +452,9 @@ document.getElementById('f').addEventListener('load', function () {
     EXPECT_EQ(m[3].str().substr(0, m[3].str().find(',')), "gouraud-exact-zero");  // failing first
     EXPECT_EQ(m[4], "flat-exact-loose,gouraud-exact-zero,phong-twin");
     // By max error, largest first (from the name order): Gouraud's interior
-    // shading error, flat's pixel error, phong against its twin.
+    // shading error, flat's pixel error, phong against its twin. (At 40x30
+    // the quad, seen at 45 degrees, changes depth by more than 2% a row, so
+    // it is silhouette but for 40 pixels: docs/compare.md, Regions.)
     EXPECT_EQ(m[5], "gouraud-exact-zero,flat-exact-loose,phong-twin");
 }
 

@@ -23,6 +23,7 @@
 #include "src/error.h"
 #include "src/frame.h"
 #include "src/scene_loader.h"
+#include "tests/regions_plain.h"
 #include "tests/shell.h"
 
 namespace shadediff {
@@ -144,7 +145,7 @@ TEST_F(Sweep, WritesTheDocumentedFiles) {
         EXPECT_LE(std::stod(r.at("p99")), std::stod(r.at("max")));
     }
     const json j = json::parse(slurp(dir_ / "sweep.json"));
-    EXPECT_EQ(j["schema"], "shadediff-sweep/2");
+    EXPECT_EQ(j["schema"], "shadediff-sweep/3");
     ASSERT_EQ(j["configurations"].size(), 8u);
     // Two references, each named for the error it gives: the supersampled one
     // (pixel error) and the exact render at the pixel centres (shading error).
@@ -326,8 +327,8 @@ TEST(SweepErrors, KnownAnswers) {
 }
 
 // The definition of sweepErrors' figures, pixel by pixel, written plainly:
-// what the fast version (rows of ids, a histogram select, scratch memory)
-// must reproduce.
+// what the fast version (compare's regions by rows, a histogram select,
+// scratch memory) must reproduce.
 shadediff::compare::ErrorFigures plainFigures(const shadediff::Frame& ref,
                                               const shadediff::Frame& test, double threshold,
                                               int channels, bool interiorOnly) {
@@ -338,18 +339,9 @@ shadediff::compare::ErrorFigures plainFigures(const shadediff::Frame& ref,
     for (int y = 0; y < ref.height; ++y)
         for (int x = 0; x < ref.width; ++x) {
             const std::size_t i = ref.index(x, y);
-            if (interiorOnly) {
-                const std::uint32_t o = ref.objectId[i];
-                bool inside = o != shadediff::kNoHit;
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dx = -1; dx <= 1; ++dx) {
-                        const int xx = x + dx, yy = y + dy;
-                        if (xx < 0 || yy < 0 || xx >= ref.width || yy >= ref.height) continue;
-                        const std::size_t j = ref.index(xx, yy);
-                        inside = inside && ref.objectId[j] == o && test.objectId[j] == o;
-                    }
-                if (!inside) continue;
-            }
+            if (interiorOnly && shadediff::testing_support::plainRegion(ref, test, {}, x, y) !=
+                                    shadediff::compare::Region::Interior)
+                continue;
             ++f.pixels;
             bool finite = true;
             float e = 0;
@@ -368,11 +360,12 @@ shadediff::compare::ErrorFigures plainFigures(const shadediff::Frame& ref,
             }
             sumAbs += a;
             sumSquared += sq;
-            f.max = std::max(f.max, double(e));
             over += e > threshold;
             errors.push_back(e);
         }
+    f.rmse = f.meanAbs = f.p99 = f.max = NAN;  // no finite pixel: no figure
     if (!errors.empty()) {
+        f.max = *std::max_element(errors.begin(), errors.end());
         const double n = double(errors.size()) * channels;
         f.rmse = std::sqrt(sumSquared / n);
         f.meanAbs = sumAbs / n;
@@ -380,7 +373,7 @@ shadediff::compare::ErrorFigures plainFigures(const shadediff::Frame& ref,
         const std::size_t rank = std::size_t(std::ceil(0.99 * double(errors.size())));
         f.p99 = errors[std::max<std::size_t>(rank, 1) - 1];
     }
-    f.percentOver = f.pixels ? 100.0 * double(over) / double(f.pixels) : 0.0;
+    f.percentOver = f.pixels ? 100.0 * double(over) / double(f.pixels) : NAN;
     return f;
 }
 
@@ -388,9 +381,15 @@ void expectSameFigures(const shadediff::compare::ErrorFigures& got,
                        const shadediff::compare::ErrorFigures& want, const std::string& what) {
     EXPECT_EQ(got.pixels, want.pixels) << what;
     EXPECT_EQ(got.nonFinite, want.nonFinite) << what;
-    EXPECT_EQ(got.p99, want.p99) << what;  // a selected value: exact
-    EXPECT_EQ(got.max, want.max) << what;
-    EXPECT_EQ(got.percentOver, want.percentOver) << what;
+    // Figures over no finite pixel are NaN in both.
+    auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+    EXPECT_PRED2(same, got.p99, want.p99) << what;  // a selected value: exact
+    EXPECT_PRED2(same, got.max, want.max) << what;
+    EXPECT_PRED2(same, got.percentOver, want.percentOver) << what;
+    if (std::isnan(want.rmse)) {
+        EXPECT_TRUE(std::isnan(got.rmse) && std::isnan(got.meanAbs)) << what;
+        return;
+    }
     // Sums in another order: equal to a few ulps of a double (the squares
     // of a pixel are summed in float, as compare does).
     EXPECT_NEAR(got.rmse, want.rmse, 1e-6 * std::max(1e-6, want.rmse)) << what;  // float squares
@@ -425,6 +424,13 @@ TEST(SweepErrors, MatchTheirDefinitionOnRandomFramesWithScratchReused) {
                         test.rgba[i][c] =
                             ref.rgba[i][c] + (u < 0.2f ? 0.0f : std::pow(10.0f, -7.0f * unit(rng)));
                     }
+                    // Depth with a jump of 50% every 9 rows (a self-occlusion), jittered
+                    // by up to 4% in the test: silhouettes inside objects too.
+                    if (ref.objectId[i] != shadediff::kNoHit)
+                        ref.depth[i] = 1.0f + 0.005f * float(x) + 0.5f * float((y / 9) % 2);
+                    if (test.objectId[i] != shadediff::kNoHit)
+                        test.depth[i] = (1.0f + 0.005f * float(x) + 0.5f * float((y / 9) % 2)) *
+                                        (unit(rng) < 0.05f ? 1.04f : 1.0f);
                     if (unit(rng) < 0.01f) test.rgba[i][unit(rng) < 0.5f ? 0 : 3] = NAN;
                     if (unit(rng) < 0.005f) ref.rgba[i][1] = INFINITY;
                 }
@@ -441,7 +447,9 @@ TEST(SweepErrors, MatchTheirDefinitionOnRandomFramesWithScratchReused) {
                 const shadediff::compare::SweepErrors fresh =
                     shadediff::compare::sweepErrors(ref, test, threshold, channels);
                 EXPECT_EQ(fresh.all.p99, e.all.p99) << what;
-                EXPECT_EQ(fresh.interior.rmse, e.interior.rmse) << what;
+                if (!std::isnan(e.interior.rmse)) {
+                    EXPECT_EQ(fresh.interior.rmse, e.interior.rmse) << what;
+                }
             }
         }
 }

@@ -123,8 +123,8 @@ TEST_F(Teaching, GouraudHighlightIsLostAtTheQuadCentre) {
     EXPECT_LT(luminance(gouraud.at(x, y)), 0.1 * luminance(ref.at(x, y)));
     EXPECT_LT(ePhong, 1e-4);
     // Over the whole interior mask: 1.86 against 1.3e-5.
-    const double iG = vsReference(r, "gouraud")["masks"]["interior"]["max"]["value"];
-    const double iP = vsReference(r, "phong")["masks"]["interior"]["max"]["value"];
+    const double iG = vsReference(r, "gouraud")["regions"]["interior"]["max"]["value"];
+    const double iP = vsReference(r, "phong")["regions"]["interior"]["max"]["value"];
     EXPECT_GT(iG, 1e4 * iP);
 }
 
@@ -161,8 +161,8 @@ TEST_F(Teaching, SpotPlaneGouraudLosesTheCoreAndSmearsTheCone) {
     EXPECT_GT(cg.spill, 400u);
     // The plane is flat: Phong is exact to float noise (5.8e-6); Gouraud's
     // interior error reaches 0.86.
-    EXPECT_LT(vsReference(r, "phong")["masks"]["interior"]["max"]["value"].get<double>(), 1e-4);
-    EXPECT_GT(vsReference(r, "gouraud")["masks"]["interior"]["max"]["value"].get<double>(), 0.5);
+    EXPECT_LT(vsReference(r, "phong")["regions"]["interior"]["max"]["value"].get<double>(), 1e-4);
+    EXPECT_GT(vsReference(r, "gouraud")["regions"]["interior"]["max"]["value"].get<double>(), 0.5);
 }
 
 // tessellation-series: four spheres of 6, 10, 16 and 32 segments against the
@@ -195,9 +195,9 @@ TEST_F(Teaching, TessellationSeriesErrorFallsWithSegments) {
 // facets is the small error of their interpolated normals.
 TEST_F(Teaching, FlatCylinderHasOneColourPerFacet) {
     RUN_OR_SKIP(r, "flat-cylinder", "96x96");
-    const double flat = vsReference(r, "flat")["masks"]["interior"]["mean"];
-    const double gouraud = vsReference(r, "gouraud")["masks"]["interior"]["mean"];
-    const double phong = vsReference(r, "phong")["masks"]["interior"]["mean"];
+    const double flat = vsReference(r, "flat")["regions"]["interior"]["mean"];
+    const double gouraud = vsReference(r, "gouraud")["regions"]["interior"]["mean"];
+    const double phong = vsReference(r, "phong")["regions"]["interior"]["mean"];
     // Measured interior mean error (2026-12-15, exact cylinder): flat 0.052,
     // gouraud 0.022, phong 2.1e-3 (before the exact cylinder phong was its
     // own reference, 3.6e-8).
@@ -323,7 +323,7 @@ TEST_F(Teaching, TeapotTableGouraudErrorByLightType) {
 // is not (the inverse-square falloff is not linear across a cell).
 TEST_F(Teaching, SpherePointPhongErrorIsTheSilhouette) {
     RUN_OR_SKIP(r, "sphere-point", "128x128");
-    const json& masks = vsReference(r, "phong")["masks"];
+    const json& masks = vsReference(r, "phong")["regions"];
     const double coverage = masks["coverage"]["mean"], interior = masks["interior"]["mean"];
     const double floorG = objectStats(vsReference(r, "gouraud"), "floor")["rms"];
     const double floorP = objectStats(vsReference(r, "phong"), "floor")["rms"];
@@ -366,7 +366,7 @@ TEST_F(Teaching, EarthIsTexturedHalfTransparentAndAttributedToTransparency) {
     for (const json& m : r["modes"]) {
         // Rasterizer against its ray-traced twin: the same texels, blended in
         // the same order (a convex globe): measured 7.1e-6 to 7.5e-6.
-        EXPECT_LT(m["vs_twin"]["masks"]["interior"]["max"]["value"].get<double>(), 1e-4)
+        EXPECT_LT(m["vs_twin"]["regions"]["interior"]["max"]["value"].get<double>(), 1e-4)
             << m["mode"];
         // Against the reference, differences under the globe are named
         // transparency: measured 2489 (flat), 1050 (gouraud), 295 (phong) pixels.

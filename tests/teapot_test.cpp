@@ -15,7 +15,7 @@
 #include "src/primitives.h"
 
 #ifndef SHADEDIFF_MODELS_DIR
-#define SHADEDIFF_MODELS_DIR "../shared/models"  // relative to the project root
+#define SHADEDIFF_MODELS_DIR "models"  // relative to the project root
 #endif
 
 namespace shadediff {
@@ -272,12 +272,12 @@ TEST(Teapot, WindingMatchesNormals) {
     }
 }
 
-// The same patches as the published tessellation in ../shared/models/teapot.obj (t = 10, welded,
+// The same patches as the published tessellation in models/teapot.obj (t = 10, welded,
 // degenerate triangles dropped): the same points, both ways.
-TEST(Teapot, MatchesSharedReferenceModel) {
+TEST(Teapot, MatchesThePublishedModel) {
     const std::string path = std::string(SHADEDIFF_MODELS_DIR) + "/teapot.obj";
     std::ifstream in(path);
-    if (!in) GTEST_SKIP() << "reference model not found: " << path;
+    ASSERT_TRUE(in) << "the reference model is missing: " << path;
     std::vector<glm::vec3> reference;
     for (std::string line; std::getline(in, line);) {
         if (line.rfind("v ", 0) != 0) continue;
