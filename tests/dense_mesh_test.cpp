@@ -16,6 +16,7 @@
 #include "pipeline/render.h"
 #include "pipeline/run.h"
 #include "pipeline/sweep.h"
+#include "report/run_report.h"
 #include "src/error.h"
 #include "src/scene_loader.h"
 
@@ -167,6 +168,38 @@ TEST_F(DenseMesh, TheDefaultTeapotSweepReadsPhongsSecondOrder) {
     EXPECT_EQ(r.series[0].interiorFit.points, 5);
     EXPECT_GE(r.series[0].interiorFit.slope, -2.4);
     EXPECT_LE(r.series[0].interiorFit.slope, -1.6);
+}
+
+}  // namespace
+
+namespace {
+
+// The other end: an image so small that no pixel is interior. The gate
+// cannot be decided over no pixels, so the run fails and says why; the
+// summary prints "-" for the interior figures, never 0.
+TEST_F(DenseMesh, AGateOverNoInteriorPixelsFailsAndSaysSo) {
+    pipeline::RunOptions o;
+    o.dir = dir_.string();
+    o.width = 3;
+    o.height = 2;
+    o.modes = {Shading::Flat};
+    pipeline::RunResult r;
+    try {
+        r = pipeline::run(loadScene("builtin:sphere-point.json"), o);
+    } catch (const Error& e) {
+        if (noGl(e)) GTEST_SKIP() << e.what();
+        throw;
+    }
+    ASSERT_EQ(r.modes.size(), 1u);
+    const pipeline::ModeRun& m = r.modes[0];
+    EXPECT_EQ(m.vsTwin.result.regions[int(Region::Interior)].pixels, 0u);
+    EXPECT_FALSE(m.twinInteriorMax.has_value());
+    EXPECT_NE(m.gateError.find("flat-vs-twin has no interior pixels at 3x2"), std::string::npos)
+        << m.gateError;
+    EXPECT_TRUE(r.failed);
+    const std::string summary = report::runSummary(r);
+    EXPECT_NE(summary.find("FAIL"), std::string::npos) << summary;
+    EXPECT_EQ(summary.find(" 0 "), std::string::npos) << summary;
 }
 
 }  // namespace
