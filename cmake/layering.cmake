@@ -1,4 +1,4 @@
-# The layering of DESIGN.md ("Modules and data flow"), enforced by the build.
+# The layering of docs/design.md ("Modules and data flow"), enforced by the build.
 #
 # Every module lives in a top-level folder (src = core, raytrace, raster,
 # compare, pipeline, report, cli) and includes its headers as "folder/x.h".

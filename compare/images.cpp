@@ -498,7 +498,7 @@ void writeImage(const RgbImage& image, const std::string& path) {
         // nothing; zlib level 1: a heatmap of noise does not compress at any
         // level, and level 1 deflates it several times faster than libpng's
         // default 6, while smooth maps grow by a few percent. run writes ~26
-        // of these (README Performance).
+        // of these (docs/performance.md).
         PngOptions png;
         png.level = kPngCompressionLevel;
         const std::vector<unsigned char> encoded =

@@ -22,7 +22,7 @@ enum class Against {
 const char* toString(Against a);  // "exact", "twin", "golden"
 inline constexpr Against kAgainst[] = {Against::Exact, Against::Twin, Against::Golden};
 
-// Which error (DESIGN.md, "two errors, never mixed").
+// Which error (docs/design.md, "two errors, never mixed").
 enum class SuiteMetric { Shading, Pixel };
 const char* toString(SuiteMetric m);  // "shading", "pixel"
 inline constexpr SuiteMetric kSuiteMetrics[] = {SuiteMetric::Shading, SuiteMetric::Pixel};

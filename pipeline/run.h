@@ -24,7 +24,7 @@ namespace shadediff::pipeline {
 // built-in scene and mode at one sample per pixel (tests/pipeline_test.cpp):
 // at most 5.5e-5 (float rounding in two evaluation orders, on the brightest
 // pixels); 1e-3 is that with 18x room, and a quarter of an 8-bit step.
-// With MSAA the interior can differ more (README, "The rasterizer": the
+// With MSAA the interior can differ more (docs/rasterizer.md: the
 // GL's per-sample shading).
 inline constexpr double kDefaultFailTwin = 1e-3;
 

@@ -453,7 +453,7 @@ SweepResult sweep(const Scene& base, const SweepOptions& o) {
         throw Error(ExitCode::Usage,
                     "sweep: no configuration can run (the rasterizer has no exact mode)");
 
-    // The references are exact surfaces (DESIGN.md), which no tessellation
+    // The references are exact surfaces (docs/design.md), which no tessellation
     // changes; a mesh has no tessellation knob.
     r.referenceTessellation = o.referenceTessellation > 0 ? o.referenceTessellation : 1.0;
 

@@ -1,6 +1,6 @@
 // shadediff::pipeline — speed against accuracy: configurations (the
 // cartesian product of the swept values) rendered, timed and compared with
-// exact references. Two errors, never mixed (DESIGN.md):
+// exact references. Two errors, never mixed (docs/design.md):
 // - shading error: against an exact render at the configuration's own
 //   sample positions (pixel centres; the GL's MSAA positions; the ray
 //   tracer's spp pattern), so coverage and sampling cancel; the interior

@@ -1,7 +1,7 @@
 // The one camera model both renderers use: the GL matrices and the primary
 // rays come from the same numbers, so the two images line up pixel for pixel.
 //
-// Conventions (DESIGN.md): pixel (x, y) has column x from the left and row y
+// Conventions (docs/design.md): pixel (x, y) has column x from the left and row y
 // from the top; its centre is at NDC (2(x + 0.5)/W - 1, 1 - 2(y + 0.5)/H).
 // Continuous pixel coordinates (px, py) put that centre at (x + 0.5, y + 0.5).
 #pragma once

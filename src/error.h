@@ -7,7 +7,7 @@
 
 namespace shadediff {
 
-// Process exit codes, as DESIGN.md fixes them.
+// Process exit codes, as docs/design.md fixes them.
 enum class ExitCode : int {
     Success = 0,
     Warn = 1,           // compare: over the warn threshold

@@ -162,7 +162,7 @@ const OutputFormat& outputFormat(const std::string& path) {
     const std::string extension = lowerCase(fs::path(path).extension().string());
     for (const OutputFormat& f : kOutputFormats)
         if (extension == f.extension) return f;
-    // Not a file problem: what was asked for does not exist (DESIGN.md: usage, 64).
+    // Not a file problem: what was asked for does not exist (docs/design.md: usage, 64).
     if (extension.empty())
         throw Error(ExitCode::Usage,
                     "cannot write " + path + ": no file extension (use .exr or .png)");

@@ -166,7 +166,7 @@ std::vector<unsigned char> encodeExr(const Frame& frame, const FrameInfo& info) 
     Imf::Header header(frame.width, frame.height);
     // zip (lossless, per 16 scanlines) at zlib level 1: run writes nine of
     // these, and level 1 took ~0.5 s of CPU off `run teapot` (with PNGs at
-    // level 1 too, README Performance) for a run folder 7% larger.
+    // level 1 too, docs/performance.md) for a run folder 7% larger.
     header.compression() = Imf::ZIP_COMPRESSION;
     header.zipCompressionLevel() = 1;
     addAttributes(info, header);

@@ -37,7 +37,7 @@ struct Camera {
 
 enum class LightType { Point, Directional, Spot };
 
-// How a spot light's cone edge falls off (DESIGN.md, "spot light").
+// How a spot light's cone edge falls off (docs/design.md, "spot light").
 enum class SpotFalloff {
     Hard,        // s = 1 inside the cone, 0 outside
     Smoothstep,  // s = smoothstep(cos cutoff, cos inner, cos theta)
@@ -92,7 +92,7 @@ struct Mesh {
 };
 
 // The true surface behind a procedural object's tessellation, which the ray
-// tracer's `exact` shading mode renders (DESIGN.md, "The exact surface, per
+// tracer's `exact` shading mode renders (docs/design.md, "The exact surface, per
 // primitive"). Every shape is given in object space, in the frame the
 // primitive's mesh is built in (primitives.h) before its transform.
 enum class ExactKind {
@@ -152,7 +152,7 @@ struct Object {
 // mesh itself" (OBJ meshes: there exact equals phong).
 const char* exactReferenceName(const Object& object);
 
-// The reflection models of DESIGN.md ("The shading model"), by their
+// The reflection models of docs/design.md ("The shading model"), by their
 // scene-file and CLI names: "phong", "blinn-phong", "cook-torrance",
 // "oren-nayar".
 enum class Reflection { Phong, BlinnPhong, CookTorrance, OrenNayar };

@@ -35,7 +35,7 @@ if(SHADEDIFF_SANITIZE)
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${sanitizer_environment_script})
 endif()
 
-# Layering (DESIGN.md, cmake/layering.cmake). Each probe is one include,
+# Layering (docs/design.md, cmake/layering.cmake). Each probe is one include,
 # compiled with the include path of one target alone (EXCLUDE_FROM_ALL: built
 # only by its test). A wrong include must fail with "No such file"; the
 # control (raster including core) must compile. And every include in the
@@ -107,3 +107,11 @@ add_test(NAME scripts_find_the_binary
 add_test(NAME bash_completion
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/completion_test.sh
                  $<TARGET_FILE:shadediff> ${PROJECT_SOURCE_DIR}/cli/completion.bash)
+
+# The repository stands alone (nothing refers to the folder beside it), the README stays
+# short, and the docs' relative links resolve.
+foreach(check alone readme links)
+    add_test(NAME repository.${check}
+             COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCHECK=${check}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/repository_check.cmake)
+endforeach()

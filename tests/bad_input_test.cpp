@@ -1,5 +1,5 @@
 // The bad-input corpus (tests/corpus): every broken input gets its exit code
-// (DESIGN.md), a message with FILE:LINE where known, no signal, an answer
+// (docs/design.md), a message with FILE:LINE where known, no signal, an answer
 // within 10 s, and no output file created or overwritten.
 #include <gtest/gtest.h>
 

@@ -43,7 +43,7 @@ Frame render(const Scene& scene, Shading shading, raytrace::Timings* timings = n
 // ---- the test's own geometry ---------------------------------------------------
 
 // worldFromObject = T Rz Ry Rx S, written out from the scene's numbers
-// (DESIGN.md: scale, then rotate about X, Y, Z, then translate).
+// (docs/design.md: scale, then rotate about X, Y, Z, then translate).
 glm::dmat4 ownWorldFromObject(const Transform& t) {
     const double ax = t.rotateDeg.x * kPi / 180, ay = t.rotateDeg.y * kPi / 180,
                  az = t.rotateDeg.z * kPi / 180;

@@ -1,6 +1,6 @@
-// Cook-Torrance and Oren-Nayar (DESIGN.md, "The shading model") in the one
+// Cook-Torrance and Oren-Nayar (docs/design.md, "The shading model") in the one
 // model file: closed forms (head-on, sigma = 0), the guarded code against
-// DESIGN.md's formulas written out naively here, in double and in float, and
+// docs/design.md's formulas written out naively here, in double and in float, and
 // the GLSL text that a raster program compiles: only the model in use.
 #include <gtest/gtest.h>
 
@@ -64,7 +64,7 @@ glm::vec3 shadeFloat(int reflection, D N, D L, D V, const f64::ShadingMaterial& 
                            toFloat(lightFrom(L, Id, Is)), reflection);
 }
 
-// ---- DESIGN.md's formulas, word for word, in double (no guards: only
+// ---- docs/design.md's formulas, word for word, in double (no guards: only
 // called where every quotient is defined).
 
 D naiveCookTorrance(D N, D L, D V, const f64::ShadingMaterial& m, D Id, D Is) {
@@ -148,7 +148,7 @@ TEST(CookTorrance, RoughnessBelowTheFloorIsShadedAtTheFloor) {
 }
 
 TEST(CookTorrance, FresnelRisesToOneAtGrazingAndTheLobeFollowsTheFormula) {
-    // The guarded code equals DESIGN.md's formula written out naively, over
+    // The guarded code equals docs/design.md's formula written out naively, over
     // a grid of light and view directions and roughnesses: in double to
     // rounding (relative to max(|value|, 1e-3): the naive 1 - NH^2 and the
     // model's |N x H|^2 round differently), in float to 1e-4. Float's worst
@@ -228,7 +228,7 @@ TEST(OrenNayar, HeadOnIsATimesLambert) {
 
 TEST(OrenNayar, FollowsTheFormulaAndIsFlatterAndRetroReflective) {
     // The guarded code (sines from cross products, NL tan b as sin b NL /
-    // cos b) equals the acos/tan form of DESIGN.md on a grid.
+    // cos b) equals the acos/tan form of docs/design.md on a grid.
     const D kd(0.6), ks(0.2);
     for (double s : {0.1, 0.5, 1.0})
         for (double tl : {5.0, 30.0, 60.0, 85.0})

@@ -1,4 +1,4 @@
-// The local illumination model of shadediff (DESIGN.md, "The shading model"),
+// The local illumination model of shadediff (docs/design.md, "The shading model"),
 // written once. This file is valid GLSL 4.50 and valid C++ with GLM:
 //   - GLSL: the rasterizer prepends "#define Real float" and "#define Vec3 vec3".
 //   - C++:  src/shading/model.h includes it twice, with Real/Vec3 = float/vec3
@@ -292,7 +292,7 @@ SD_INLINE Vec3 specularFactor(Vec3 N, Vec3 L, Vec3 V, ShadingMaterial m, int ref
 
 // One light's term a * s * (kd Id diffuse + Is specular), given the unit
 // light vector L and the factor a * s; with Lambert and ks S that is
-// DESIGN.md's a * s * (kd Id max(N.L, 0) + ks Is S).
+// docs/design.md's a * s * (kd Id max(N.L, 0) + ks Is S).
 SD_INLINE Vec3 lightTerm(Vec3 N, Vec3 V, ShadingMaterial m, Vec3 L, Vec3 Id, Vec3 Is, Real as,
                int reflection) {
     Real nl = dot(N, L);
@@ -351,7 +351,7 @@ SD_INLINE Vec3 viewVector(Vec3 eye, Vec3 P, Vec3 N) {
     return safeNormalize(eye - P, N);
 }
 
-// THE entry point (DESIGN.md): I = ka Ia + sum over the lights, finished.
+// THE entry point (docs/design.md): I = ka Ia + sum over the lights, finished.
 // P world space, N the unit shading normal (facing-corrected), V the unit
 // vector to the eye. The ray tracer, every generated shader, the stability
 // cases and the GLSL compute path call this; none sums the lights itself.

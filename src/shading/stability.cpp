@@ -40,7 +40,7 @@ ModelCase reflectionCase(int reflection, glm::dvec3 L, glm::dvec3 V) {
     return c;
 }
 
-// Cook-Torrance and Oren-Nayar at their extremes (DESIGN.md, "The shading
+// Cook-Torrance and Oren-Nayar at their extremes (docs/design.md, "The shading
 // model"): roughness at both ends, N.V -> 0, VH -> 0, grazing L and V, theta
 // = 90 deg, L = V, L = N. `add` is extremeCases()'s. N is +Z throughout, so
 // every N.X is the rounded input's own z: the cosines 1e-8 below are exact

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-# The layering of DESIGN.md, read from the sources: for each module folder,
+# The layering of docs/design.md, read from the sources: for each module folder,
 # the folders its files may include ("folder/x.h"). Run as
 #   cmake -DSOURCE_DIR=<root> -P check_includes.cmake
 # and fails (naming the file and the include) on any other.
@@ -27,6 +27,6 @@ foreach(module ${modules})
 endforeach()
 if(bad)
     list(JOIN bad "\n  " text)
-    message(FATAL_ERROR "includes against the layering of DESIGN.md:\n  ${text}")
+    message(FATAL_ERROR "includes against the layering of docs/design.md:\n  ${text}")
 endif()
 message(STATUS "layering: every include of ${modules} is allowed")
