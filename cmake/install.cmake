@@ -49,3 +49,26 @@ endif()
 
 install(FILES ${PROJECT_SOURCE_DIR}/cli/completion.bash
         DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME shadediff)
+
+# A Debian package from the plain build: `cpack -G DEB` in the build folder
+# makes shadediff_VERSION_amd64.deb with everything above under /usr, the
+# licence as the Debian copyright file, and Depends from dpkg-shlibdeps
+# (dpkg-dev, installed by scripts/setup). ctest's package_deb builds it,
+# unpacks it with dpkg -x and runs `shadediff run teapot` from that tree.
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME copyright)
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME shadediff)
+set(CPACK_PACKAGE_VENDOR "the shadediff authors")
+set(CPACK_PACKAGE_CONTACT "the shadediff authors <shadediff@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "render a scene by ray casting and rasterization and show where they differ")
+set(CPACK_PACKAGE_DESCRIPTION
+    "shadediff renders one 3D scene two ways, a reference by Embree ray casting and OpenGL
+ rasterization, with the same local illumination model, and shows per pixel where and
+ why the two differ: regions by surface, attribution, heatmaps, JSON and an HTML report.")
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # shadediff_0.1.0_amd64.deb
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+include(CPack)

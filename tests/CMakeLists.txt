@@ -98,6 +98,10 @@ if(NOT SHADEDIFF_SANITIZE)
                      -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
     set_tests_properties(package_consumer PROPERTIES TIMEOUT 300)
+    add_test(NAME package_deb
+             COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DVERSION=${PROJECT_VERSION}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/deb.cmake)
+    set_tests_properties(package_deb PROPERTIES TIMEOUT 300)
 endif()
 # scripts/demo and scripts/gallery run the binary scripts/paths.sh names: it
 # must be the one this build makes (the demo broke when cli/ moved).
