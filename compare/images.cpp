@@ -55,6 +55,8 @@ constexpr float kTextColour[3] = {0.92f, 0.92f, 0.92f};
 constexpr std::uint8_t kHeatmapBackground = 24;      // grey level around the heatmap
 constexpr std::uint8_t kAttributionBackground = 48;  // lighter: the "none" swatch is black
 constexpr int kMinHeatmapWidth = 320;
+constexpr int kMinFont = 8;           // pixels: text shrinks to this before it wraps
+constexpr int kMinCaptionWidth = 16;  // a side-by-side caption's least width, pixels
 constexpr int kMinAttributionWidth = 420;
 constexpr int kPngCompressionLevel = 1;
 
@@ -116,27 +118,60 @@ void fillRect(RgbImage& image, int x0, int y0, int x1, int y1, Colour c) {
 int fittingFont(const std::vector<std::string>& lines, int fontSize, int maxWidth) {
     int size = fontSize;
     for (const std::string& line : lines) {
-        if (size <= 8) break;
+        if (size <= kMinFont) break;
         const int width = text::width(line, size);
         if (width <= maxWidth) continue;
         const int bound = size;  // does not fit
-        size = std::clamp(int(double(size) * maxWidth / width), 8, bound - 1);
-        while (size > 8 && text::width(line, size) > maxWidth) --size;
+        size = std::clamp(int(double(size) * maxWidth / width), kMinFont, bound - 1);
+        while (size > kMinFont && text::width(line, size) > maxWidth) --size;
         while (size + 1 < bound && text::width(line, size + 1) <= maxWidth) ++size;
     }
     return size;
 }
 
-// Draws `line` in a line whose top is y (baseline at 0.8 of the size, so
-// lines drawn at the same y align whatever their letters), shrinking the
-// font until it fits in maxWidth. align: -1 left of x, 0 centred on x, 1 right of x.
+// A text fitted to maxWidth pixels: one line at the largest size <=
+// fontSize (down to kMinFont) where it fits; where none does, wrapped
+// (text::wrap) at kMinFont.
+struct Fitted {
+    int size = 0;
+    std::vector<std::string> lines;
+    // Pixels the lines but the first take below it (baseline to baseline).
+    int extraHeight() const {
+        return lines.size() > 1 ? int(lines.size() - 1) * (size + (size + 3) / 4) : 0;
+    }
+};
+Fitted fitText(const std::string& s, int fontSize, int maxWidth) {
+    const int size = fittingFont({s}, fontSize, maxWidth);
+    if (text::width(s, size) <= maxWidth) return {size, {s}};
+    return {size, text::wrap(s, size, maxWidth)};
+}
+
+// Draws fitted lines, the first with its top at y (baseline at 0.8 of the
+// size, so lines drawn at the same y align whatever their letters), and
+// keeps each line's ink in image.texts. align: the ink starts at x (-1),
+// is centred on x (0) or ends at x (1), inside the maxWidth columns it was
+// fitted to.
+void drawLines(RgbImage& image, int x, int y, const Fitted& t, int maxWidth, int align) {
+    const int slotX0 = align < 0 ? x : align == 0 ? x - maxWidth / 2 : x - maxWidth;
+    const int pitch = t.size + (t.size + 3) / 4;
+    for (std::size_t k = 0; k < t.lines.size(); ++k) {
+        const text::Extent ink = text::extent(t.lines[k], t.size);
+        if (ink.empty()) continue;
+        const int pen = align < 0    ? x - ink.x0
+                        : align == 0 ? x - ink.width() / 2 - ink.x0
+                                     : x - ink.x1;
+        const text::Extent e =
+            text::draw(image, pen, y + int(k) * pitch + int(std::lround(0.8 * t.size)), t.lines[k],
+                       t.size, kTextColour, text::Align::Left);
+        image.texts.push_back({t.lines[k], e.x0, e.y0, e.x1, e.y1, slotX0, slotX0 + maxWidth});
+    }
+}
+
+// Draws `line` with its top at y, shrinking the font until it fits in
+// maxWidth, wrapping it where even kMinFont does not fit.
 void drawText(RgbImage& image, int x, int y, const std::string& line, int fontSize, int maxWidth,
               int align = -1) {
-    const int size = fittingFont({line}, fontSize, maxWidth);
-    const text::Align a = align < 0    ? text::Align::Left
-                          : align == 0 ? text::Align::Centre
-                                       : text::Align::Right;
-    text::draw(image, x, y + int(std::lround(0.8 * size)), line, size, kTextColour, a);
+    drawLines(image, x, y, fitText(line, fontSize, maxWidth), maxWidth, align);
 }
 
 std::string formatValue(double v) {
@@ -166,6 +201,9 @@ int drawScaleBar(RgbImage& image, int x, int y, int width, int font, int margin,
     const int tick = std::max(2, font / 4);
     const Colour tickColour = {235, 235, 235};
     const int labelsTop = y + barHeight + tick + 2;
+    // Each label's columns: ticks are d apart, the end labels run inwards
+    // from their ticks and the others are centred, so 2d/3 keeps them apart.
+    const int labelWidth = std::max(1, 2 * (width - 1) / 12);
     for (int k = 0; k <= 4; ++k) {
         const double t = k / 4.0;
         const int tx = x + int(std::lround(t * (width - 1)));
@@ -175,7 +213,7 @@ int drawScaleBar(RgbImage& image, int x, int y, int width, int font, int margin,
         std::string label = formatValue(value);
         if (options.signedMap && value > 0) label = "+" + label;
         const int align = k == 0 ? -1 : k == 4 ? 1 : 0;
-        drawText(image, tx, labelsTop, label, font, width / 5, align);
+        drawText(image, k == 4 ? tx + 1 : tx, labelsTop, label, font, labelWidth, align);
     }
     const int captionTop = labelsTop + font + margin / 2;
     drawText(image, x, captionTop, caption, font, width);
@@ -362,44 +400,26 @@ RgbImage renderSideBySide(const Frame& ref, const Frame& test, const CompareResu
     const int w = ref.width, h = ref.height;
     const int pw = std::max(1, std::min(w, std::max(16, layout.maxPanelWidth)));
     const int ph = std::max(1, int(std::lround(double(h) * pw / std::max(1, w))));
+    // Each panel's column: the panel, or a caption's least width.
+    const int slot = std::max(pw, kMinCaptionWidth);
     const int font = std::clamp(pw / 40, 12, 32);
     const int margin = std::max(8, font / 2);
-    const int captionTop = margin;
-    const int panelsTop = captionTop + font + margin / 2;
-    const int barTop = panelsTop + ph + margin;
-    const int tick = std::max(2, font / 4);
-    const int barBlock = font + tick + 2 + font + margin / 2 + font;  // as drawScaleBar
-    const int summaryTop = barTop + barBlock + margin;
-    const int canvasW = 3 * pw + 4 * margin;
-    const int canvasH = summaryTop + font + margin;
-    RgbImage canvas = blank(canvasW, canvasH, kHeatmapBackground);
-
-    pasteFrame(canvas, margin, panelsTop, ref, pw, ph, options.threads);
-    pasteFrame(canvas, 2 * margin + pw, panelsTop, test, pw, ph, options.threads);
-
-    const double scale = heatmapScale(result, options);
-    RgbImage heat = renderErrorPixels(ref, test, result, options, scale, w, h);
-    std::vector<unsigned char> heatShown = heat.pixels;
-    if (pw != w || ph != h)
-        heatShown = resized(heat.pixels.data(), false, w, h, 3, pw, ph, options.threads,
-                            "the heatmap panel");
-    const int heatX = 3 * margin + 2 * pw;
-    for (int y = 0; y < ph; ++y)
-        std::copy_n(&heatShown[std::size_t(y) * pw * 3], std::size_t(pw) * 3,
-                    &canvas.pixels[(std::size_t(panelsTop + y) * canvas.width + heatX) * 3]);
+    const int heatX = 3 * margin + 2 * slot;
+    // The scale bar as wide as a heatmap's, whose labels fit (heatmapLayout).
+    const int barWidth = std::max(pw, heatmapLayout(0, 0).barWidth);
+    const int canvasW = std::max(3 * slot + 4 * margin, heatX + barWidth + margin);
 
     const std::string refName = result.referenceLabel.empty()
                                     ? "reference"
                                     : "reference: " + fileName(result.referenceLabel);
     const std::string testName =
         result.testLabel.empty() ? "test" : "test: " + fileName(result.testLabel);
-    drawText(canvas, margin, captionTop, refName, font, pw);
-    drawText(canvas, 2 * margin + pw, captionTop, testName, font, pw);
-    drawText(canvas, heatX, captionTop,
-             options.signedMap ? "heatmap: luminance error" : "heatmap: pixel error", font, pw);
-    drawScaleBar(canvas, heatX, barTop, pw, font, margin, options, scale,
-                 heatmapCaption(result, options));
-
+    const Fitted captions[3] = {
+        fitText(refName, font, slot), fitText(testName, font, slot),
+        fitText(options.signedMap ? "heatmap: luminance error" : "heatmap: pixel error", font,
+                slot)};
+    int captionsExtra = 0;
+    for (const Fitted& c : captions) captionsExtra = std::max(captionsExtra, c.extraHeight());
     char summary[512];
     std::snprintf(summary, sizeof summary,
                   "mean %.4g   RMS %.4g   PSNR %.4g dB   max %.4g at (%d, %d) %s   "
@@ -407,7 +427,35 @@ RgbImage renderSideBySide(const Frame& ref, const Frame& test, const CompareResu
                   result.meanError, result.rmsError, result.psnr, result.max.value, result.max.x,
                   result.max.y, channelName(result.max.channel), result.overFail.threshold,
                   result.overFail.percent, toString(result.verdict));
-    drawText(canvas, margin, summaryTop, summary, font, canvasW - 2 * margin);
+    const Fitted summaryLines = fitText(summary, font, canvasW - 2 * margin);
+
+    const int captionTop = margin;
+    const int panelsTop = captionTop + font + captionsExtra + margin / 2;
+    const int barTop = panelsTop + ph + margin;
+    const int tick = std::max(2, font / 4);
+    const int barBlock = font + tick + 2 + font + margin / 2 + font;  // as drawScaleBar
+    const int summaryTop = barTop + barBlock + margin;
+    const int canvasH = summaryTop + font + summaryLines.extraHeight() + margin;
+    RgbImage canvas = blank(canvasW, canvasH, kHeatmapBackground);
+
+    pasteFrame(canvas, margin, panelsTop, ref, pw, ph, options.threads);
+    pasteFrame(canvas, 2 * margin + slot, panelsTop, test, pw, ph, options.threads);
+
+    const double scale = heatmapScale(result, options);
+    RgbImage heat = renderErrorPixels(ref, test, result, options, scale, w, h);
+    std::vector<unsigned char> heatShown = heat.pixels;
+    if (pw != w || ph != h)
+        heatShown = resized(heat.pixels.data(), false, w, h, 3, pw, ph, options.threads,
+                            "the heatmap panel");
+    for (int y = 0; y < ph; ++y)
+        std::copy_n(&heatShown[std::size_t(y) * pw * 3], std::size_t(pw) * 3,
+                    &canvas.pixels[(std::size_t(panelsTop + y) * canvas.width + heatX) * 3]);
+
+    for (int k = 0; k < 3; ++k)
+        drawLines(canvas, margin + k * (slot + margin), captionTop, captions[k], slot, -1);
+    drawScaleBar(canvas, heatX, barTop, barWidth, font, margin, options, scale,
+                 heatmapCaption(result, options));
+    drawLines(canvas, margin, summaryTop, summaryLines, canvasW - 2 * margin, -1);
     return canvas;
 }
 

@@ -18,10 +18,20 @@
 
 namespace shadediff::compare {
 
+// A line of text drawn into a picture, kept for checks
+// (tests/pictures_test.cpp): its ink, and the columns its layout fitted it
+// to, in image pixels, [x0, x1) x [y0, y1).
+struct TextBox {
+    std::string text;
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the ink (compare/text.h's extent)
+    int slotX0 = 0, slotX1 = 0;          // the columns it was given
+};
+
 // An 8-bit RGB image, sRGB-encoded, row 0 at the top.
 struct RgbImage {
     int width = 0, height = 0;
     std::vector<std::uint8_t> pixels;  // width*height*3: R G B, row-major
+    std::vector<TextBox> texts;        // every line of text drawn into it, in order
 
     using Colour = std::array<std::uint8_t, 3>;
     Colour at(int x, int y) const {
@@ -93,7 +103,9 @@ struct SideBySideOptions {
 
 // reference | test | heatmap with captions, the heatmap's scale bar, and a
 // line of summary figures. Reference and test are shown sRGB-encoded,
-// clamped to [0, 1].
+// clamped to [0, 1]. The bar is as wide as the heatmap's (at least 308
+// pixels, so its labels fit): the image is wider than the panels where
+// they are narrower. Captions too long for their panel at 8 pixels wrap.
 RgbImage renderSideBySide(const Frame& ref, const Frame& test, const CompareResult& result,
                           const HeatmapOptions& options, const SideBySideOptions& layout = {});
 

@@ -11,6 +11,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -21,16 +22,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kFontName = "DejaVuSans";
-constexpr const char* kFontFile = "DejaVuSans.ttf";
+constexpr const char* kFontFiles[] = {"DejaVuSans.ttf", "DejaVuSans-Bold.ttf"};  // by Face
 
 Error textError(const std::string& reason) {
     return Error(ExitCode::RenderFailure, "compare: cannot draw text: " + reason);
 }
 
-// The font file: the first DejaVuSans.ttf under the user's and the system's
-// font folders (searched recursively, as OIIO and fontconfig look there).
-std::optional<fs::path> findFont() {
+// The font file: the first `file` under the user's and the system's font
+// folders (searched recursively, as OIIO and fontconfig look there).
+std::optional<fs::path> findFont(const std::string& file) {
     std::vector<fs::path> dirs;
     if (const char* home = std::getenv("HOME"); home && *home) {
         const char* data = std::getenv("XDG_DATA_HOME");
@@ -47,7 +47,7 @@ std::optional<fs::path> findFont() {
                  it(dir, fs::directory_options::skip_permission_denied, ec),
              end;
              !ec && it != end; it.increment(ec))
-            if (it->path().filename() == kFontFile && it->is_regular_file(ec)) return it->path();
+            if (it->path().filename() == file && it->is_regular_file(ec)) return it->path();
     }
     return std::nullopt;
 }
@@ -60,8 +60,8 @@ struct Glyph {
     std::vector<std::uint8_t> coverage;  // rows x width
 };
 
-// The face, opened once, and every glyph rendered so far. FreeType faces
-// are not thread-safe: everything here runs under `mutex`.
+// The faces, each opened when first used, and every glyph rendered so far.
+// FreeType faces are not thread-safe: everything here runs under `mutex`.
 class Font {
 public:
     static Font& instance() {
@@ -69,25 +69,27 @@ public:
         return font;
     }
     ~Font() {
-        if (face_) FT_Done_Face(face_);
+        for (FT_Face face : faces_)
+            if (face) FT_Done_Face(face);
         if (library_) FT_Done_FreeType(library_);
     }
     std::mutex mutex;
 
     // nullptr when FreeType cannot render the character (OIIO skips it too).
-    const Glyph* glyph(char32_t ch, int size) {
-        open();
-        const auto key = std::make_pair(size, ch);
+    const Glyph* glyph(Face which, char32_t ch, int size) {
+        const int f = int(which);
+        FT_Face face = open(f);
+        const auto key = std::make_tuple(f, size, ch);
         auto it = glyphs_.find(key);
         if (it != glyphs_.end()) return it->second ? &*it->second : nullptr;
         std::optional<Glyph> g;
-        if (size != size_) {
-            if (FT_Set_Pixel_Sizes(face_, 0, FT_UInt(size)))
+        if (size != sizes_[f]) {
+            if (FT_Set_Pixel_Sizes(face, 0, FT_UInt(size)))
                 throw textError("cannot set the font size to " + std::to_string(size));
-            size_ = size;
+            sizes_[f] = size;
         }
-        if (!FT_Load_Char(face_, FT_ULong(ch), FT_LOAD_RENDER)) {
-            const FT_GlyphSlot slot = face_->glyph;
+        if (!FT_Load_Char(face, FT_ULong(ch), FT_LOAD_RENDER)) {
+            const FT_GlyphSlot slot = face->glyph;
             g.emplace();
             g->left = slot->bitmap_left;
             g->top = slot->bitmap_top;
@@ -105,21 +107,23 @@ public:
 
 private:
     Font() = default;
-    void open() {
-        if (face_) return;
-        const std::optional<fs::path> path = findFont();
-        if (!path) throw textError("font " + std::string(kFontName) + " not found");
+    FT_Face open(int f) {
+        if (faces_[f]) return faces_[f];
+        const std::string file = kFontFiles[f];
+        const std::optional<fs::path> path = findFont(file);
+        if (!path) throw textError("font " + file.substr(0, file.size() - 4) + " not found");
         if (!library_ && FT_Init_FreeType(&library_)) throw textError("FreeType cannot start");
-        if (FT_New_Face(library_, path->c_str(), 0, &face_)) {
-            face_ = nullptr;
+        if (FT_New_Face(library_, path->c_str(), 0, &faces_[f])) {
+            faces_[f] = nullptr;
             throw textError("cannot open the font " + path->string());
         }
+        return faces_[f];
     }
 
     FT_Library library_ = nullptr;
-    FT_Face face_ = nullptr;
-    int size_ = 0;
-    std::map<std::pair<int, char32_t>, std::optional<Glyph>> glyphs_;
+    FT_Face faces_[2] = {nullptr, nullptr};  // by Face
+    int sizes_[2] = {0, 0};                  // the size each face is set to
+    std::map<std::tuple<int, int, char32_t>, std::optional<Glyph>> glyphs_;
 };
 
 // UTF-8 to code points; a malformed sequence's first byte becomes U+FFFD.
@@ -166,10 +170,11 @@ std::u32string decode(const std::string& s) {
 struct Layout {
     std::vector<std::pair<int, const Glyph*>> glyphs;
     int x0 = INT_MAX, x1 = INT_MIN, y0 = INT_MAX, y1 = INT_MIN;
+    int advance = 0;  // the pen's x after the last glyph
     bool empty() const { return glyphs.empty(); }
 };
 
-Layout layout(Font& font, const std::string& line, int size) {
+Layout layout(Font& font, const std::string& line, int size, Face face) {
     Layout l;
     int x = 0, y = 0;
     for (char32_t ch : decode(line)) {
@@ -178,7 +183,7 @@ Layout layout(Font& font, const std::string& line, int size) {
             y += size;
             continue;
         }
-        const Glyph* g = font.glyph(ch, size);
+        const Glyph* g = font.glyph(face, ch, size);
         if (!g) continue;
         l.glyphs.emplace_back(x, g);
         l.y0 = std::min(l.y0, y - g->top);
@@ -186,25 +191,72 @@ Layout layout(Font& font, const std::string& line, int size) {
         l.x0 = std::min(l.x0, x + g->left);
         l.x1 = std::max(l.x1, x + g->width + g->left + 1);
         x += g->advance;
+        l.advance = std::max(l.advance, x);
     }
     return l;
 }
 
 }  // namespace
 
-int width(const std::string& line, int size) {
+Extent extent(const std::string& line, int size, Face face) {
     Font& font = Font::instance();
     std::lock_guard<std::mutex> lock(font.mutex);
-    const Layout l = layout(font, line, size);
-    return l.empty() ? 0 : l.x1 - l.x0;
+    const Layout l = layout(font, line, size, face);
+    if (l.empty()) return {};
+    return {l.x0, l.y0, l.x1, l.y1, l.advance};
 }
 
-void draw(RgbImage& image, int x, int y, const std::string& line, int size, const float colour[3],
-          Align align) {
+int width(const std::string& line, int size, Face face) { return extent(line, size, face).width(); }
+
+std::vector<std::string> wrap(const std::string& s, int size, int maxWidth, Face face) {
+    auto fits = [&](const std::string& line) {
+        const Extent e = extent(line, size, face);
+        return e.x1 - std::min(e.x0, 0) <= maxWidth;
+    };
+    std::vector<std::string> words, lines;
+    std::size_t i = 0;
+    while (i < s.size()) {
+        const std::size_t j = s.find(' ', i);
+        const std::size_t end = j == std::string::npos ? s.size() : j;
+        if (end > i) words.push_back(s.substr(i, end - i));
+        i = end + 1;
+    }
+    std::string line;
+    for (std::string w : words) {
+        const std::string joined = line.empty() ? w : line + " " + w;
+        if (fits(joined)) {
+            line = joined;
+            continue;
+        }
+        if (!line.empty()) lines.push_back(line);
+        line.clear();
+        // The word alone, broken where it must be: as many whole characters
+        // as fit, at least one.
+        while (!fits(w)) {
+            std::size_t n = 0, taken = 0;
+            while (n < w.size()) {
+                std::size_t next = n + 1;
+                while (next < w.size() && (static_cast<unsigned char>(w[next]) & 0xC0) == 0x80)
+                    ++next;
+                if (taken > 0 && !fits(w.substr(0, next))) break;
+                taken = n = next;
+            }
+            if (taken >= w.size()) break;  // one character, wider than maxWidth
+            lines.push_back(w.substr(0, taken));
+            w = w.substr(taken);
+        }
+        line = w;
+    }
+    if (!line.empty()) lines.push_back(line);
+    return lines;
+}
+
+Extent draw(RgbImage& image, int x, int y, const std::string& line, int size, const float colour[3],
+            Align align) {
     Font& font = Font::instance();
     std::lock_guard<std::mutex> lock(font.mutex);
-    const Layout l = layout(font, line, size);
-    if (l.empty()) return;
+    const Layout l = layout(font, line, size, Face::Regular);
+    if (l.empty()) return {};
     const int w = l.x1 - l.x0, h = l.y1 - l.y0;
     if (align == Align::Right) x -= w;
     if (align == Align::Centre) x -= w / 2 + l.x0;
@@ -231,6 +283,7 @@ void draw(RgbImage& image, int x, int y, const std::string& line, int size, cons
                 p[k] = std::uint8_t(std::clamp(v * 255.0f + 0.5f, 0.0f, 255.0f));
             }
         }
+    return {x + l.x0, y + l.y0, x + l.x1, y + l.y1, l.advance};
 }
 
 }  // namespace shadediff::compare::text

@@ -587,8 +587,9 @@ TEST(CompareImages, SideBySideShowsReferenceTestAndHeatmap) {
     p.ref.at(5, 5) = glm::vec4(1.0f, 0.0f, 0.0f, 1.0f);
     const CompareResult r = compareFrames(p.ref, p.test, {});
     const RgbImage img = renderSideBySide(p.ref, p.test, r, {});
-    // Three 64-wide panels with 8-pixel margins, captions above, a bar below.
-    EXPECT_EQ(img.width, 3 * 64 + 4 * 8);
+    // Three 64-wide panels with 8-pixel margins, captions above, a bar below
+    // as wide as a heatmap's (308 pixels, so its labels fit) under the third.
+    EXPECT_EQ(img.width, 3 * 8 + 2 * 64 + 308 + 8);
     EXPECT_GT(img.height, 48 + 3 * 12);
     // Find the panels' top: the first row where the reference's red pixel shows.
     int top = -1;
@@ -609,7 +610,7 @@ TEST(CompareImages, SideBySideScalesLargePanelsDown) {
     SideBySideOptions layout;
     layout.maxPanelWidth = 32;
     const RgbImage img = renderSideBySide(p.ref, p.test, r, {}, layout);
-    EXPECT_EQ(img.width, 3 * 32 + 4 * 8);
+    EXPECT_EQ(img.width, 3 * 8 + 2 * 32 + 308 + 8);  // the bar under the third panel: 308
 }
 
 TEST(CompareImages, AttributionMapColoursEachPixelByItsCauseWithALegend) {
