@@ -16,12 +16,15 @@
 #include <mutex>
 #endif
 
+#include "compare/text.h"
 #include "src/error.h"
 #include "src/files.h"
 #include "src/frame.h"
 
 namespace shadediff::plot {
 namespace {
+
+namespace text = compare::text;
 
 // Colour-blind-safe palette (Okabe & Ito 2008), black left out for lines.
 const char* const kPalette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
@@ -124,32 +127,135 @@ Axis makeAxis(bool log, const std::vector<double>& values, double pixelLo, doubl
     return a;
 }
 
+// The text of the plot, sized by compare/text.h: FreeType with DejaVu Sans,
+// the font the SVG names and librsvg renders, at the SVG's font-size (user
+// units = pixels).
+constexpr int kTitleSize = 15;  // bold
+constexpr int kTextSize = 12;   // ticks, axis labels, legend entries (the document's font-size)
+constexpr int kNoteSize = 11;
+constexpr int kPointLabelSize = 10;
+// Least distance, user units, from any text's ink to the image's edge
+// (docs/pictures.md promises 4).
+constexpr double kMargin = 6;
+
+double inkRight(const std::string& line, int size, text::Face face = text::Face::Regular) {
+    return text::extent(line, size, face).x1;
+}
+
+// text::wrap to a width in user units.
+std::vector<std::string> wrap(const std::string& s, int size, text::Face face, double maxWidth) {
+    return text::wrap(s, size, int(std::floor(maxWidth)), face);
+}
+
+// The centre of lines of the given width centred on `want`, moved as little
+// as keeps them inside [lo, hi].
+double centreWithin(double want, double width, double lo, double hi) {
+    return std::clamp(want, lo + width / 2, std::max(lo + width / 2, hi - width / 2));
+}
+
+double widest(const std::vector<std::string>& lines, int size,
+              text::Face face = text::Face::Regular) {
+    double w = 0;
+    for (const std::string& l : lines) w = std::max(w, inkRight(l, size, face));
+    return w;
+}
+
 }  // namespace
 
-std::string toSvg(const Plot& plot) {
-    const double W = plot.width, H = plot.height;
-    const double left = 84, right = 250, top = 44, bottom = 64;
+Svg toSvg(const Plot& plot) {
+    using text::Face;
+    const double W = plot.width;
     std::vector<double> xs, ys;
     for (const Series& s : plot.series)
         for (const Point& p : s.points) {
             xs.push_back(p.x);
             ys.push_back(p.y);
         }
-    const Axis ax = makeAxis(plot.logX, xs, left, W - right);
+    std::size_t hidden = 0;
+    for (std::size_t i = 0; i < xs.size(); ++i)
+        if (!(std::isfinite(xs[i]) && (!plot.logX || xs[i] > 0) && std::isfinite(ys[i]) &&
+              (!plot.logY || ys[i] > 0)))
+            ++hidden;
+    std::vector<std::string> notes = plot.notes;
+    if (hidden)
+        notes.push_back(std::to_string(hidden) + " point(s) not shown (zero or not finite)");
+
+    // The legend column, right of the plot: as wide as its widest entry
+    // (swatch, gap, name) between the default and 42% of the width; entries
+    // and notes wider than that wrap.
+    const double swatch = 30;  // the name's x from the column's left
+    const double colMin = 250 - 16 - kMargin, colMax = std::max(colMin, 0.42 * W - 16 - kMargin);
+    double entries = 0;
+    for (const Series& s : plot.series)
+        entries = std::max(entries, swatch + inkRight(s.name, kTextSize));
+    const double colWidth = std::clamp(std::ceil(entries), colMin, colMax);
+    const double right = 16 + colWidth + kMargin;
+    std::vector<std::vector<std::string>> names, noteLines;
+    for (const Series& s : plot.series)
+        names.push_back(wrap(s.name, kTextSize, Face::Regular, colWidth - swatch));
+    for (const std::string& n : notes)
+        noteLines.push_back(wrap(n, kNoteSize, Face::Regular, colWidth));
+
+    // Title lines above the plot, the x label's below it.
+    const std::vector<std::string> title =
+        wrap(plot.title, kTitleSize, Face::Bold, W - 2 * kMargin);
+    const std::vector<std::string> xLabel =
+        wrap(plot.xLabel, kTextSize, Face::Regular, W - 2 * kMargin);
+    const double titlePitch = 18, pitch = 14;  // baseline to baseline
+    const double top = 44 + titlePitch * std::max<double>(0, double(title.size()) - 1);
+    const double bottom = 64 + pitch * std::max<double>(0, double(xLabel.size()) - 1);
+
+    // The legend's rows: each entry's swatch centre (its name's lines from 4
+    // below it), then each note line's baseline. The document grows where
+    // the plot's height does not hold them.
+    std::vector<double> entryY, noteY;
+    double ly = top + 10, legendBottom = 0;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        entryY.push_back(ly);
+        for (std::size_t k = 0; k < names[i].size(); ++k)
+            legendBottom = std::max(
+                legendBottom, ly + 4 + pitch * double(k) + text::extent(names[i][k], kTextSize).y1);
+        legendBottom = std::max(legendBottom, ly + 4);  // the swatch
+        ly += 20 + pitch * (double(std::max<std::size_t>(names[i].size(), 1)) - 1);
+    }
+    ly += 8;
+    for (const auto& lines : noteLines)
+        for (const std::string& n : lines) {
+            noteY.push_back(ly);
+            legendBottom = std::max(legendBottom, ly + text::extent(n, kNoteSize).y1);
+            ly += 16;
+        }
+    const double H = std::max<double>(plot.height, std::ceil(legendBottom + kMargin));
+
     const Axis ay = makeAxis(plot.logY, ys, H - bottom, top);
+    const std::vector<double> ty = ay.ticks();
+    // Left of the plot: the y label's lines (rotated, along the plot's
+    // height), then the tick labels.
+    const std::vector<std::string> yLabel =
+        wrap(plot.yLabel, kTextSize, Face::Regular, H - 2 * kMargin);
+    double tickWidth = 0;
+    for (double v : ty) tickWidth = std::max(tickWidth, inkRight(tickLabel(v), kTextSize));
+    const double yLabelX = 18;  // the first line's baseline
+    const double left = std::max(
+        84.0, std::ceil(yLabelX + pitch * (double(yLabel.size()) - 1) + 4 + 6 + tickWidth + 6));
+    const Axis ax = makeAxis(plot.logX, xs, left, W - right);
 
     std::ostringstream o;
     o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << plot.width << "\" height=\""
-      << plot.height << "\" viewBox=\"0 0 " << plot.width << ' ' << plot.height
-      << "\" font-family=\"DejaVu Sans, sans-serif\" font-size=\"12\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << fmt(W / 2 - right / 2 + left / 2) << "\" y=\"24\" text-anchor=\"middle\" "
-      << "font-size=\"15\" font-weight=\"bold\">" << xmlEscape(plot.title) << "</text>\n";
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << plot.width << "\" height=\"" << H
+      << "\" viewBox=\"0 0 " << plot.width << ' ' << H
+      << "\" font-family=\"DejaVu Sans, sans-serif\" font-size=\"" << kTextSize << "\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+    const double titleX = centreWithin((left + W - right) / 2,
+                                       widest(title, kTitleSize, Face::Bold), kMargin, W - kMargin);
+    for (std::size_t i = 0; i < title.size(); ++i)
+        o << "<text x=\"" << fmt(titleX) << "\" y=\"" << fmt(24 + titlePitch * double(i))
+          << "\" text-anchor=\"middle\" font-size=\"" << kTitleSize << "\" font-weight=\"bold\">"
+          << xmlEscape(title[i]) << "</text>\n";
 
     // Grid, ticks, axis labels.
     o << "<g stroke=\"#dddddd\" stroke-width=\"1\">\n";
-    const std::vector<double> tx = ax.ticks(), ty = ay.ticks();
+    const std::vector<double> tx = ax.ticks();
     for (double v : tx)
         o << "<line x1=\"" << fmt(ax.map(v)) << "\" y1=\"" << fmt(top) << "\" x2=\""
           << fmt(ax.map(v)) << "\" y2=\"" << fmt(H - bottom) << "\"/>\n";
@@ -159,33 +265,43 @@ std::string toSvg(const Plot& plot) {
     o << "</g>\n<rect x=\"" << fmt(left) << "\" y=\"" << fmt(top) << "\" width=\""
       << fmt(W - right - left) << "\" height=\"" << fmt(H - bottom - top)
       << "\" fill=\"none\" stroke=\"#333333\"/>\n";
-    for (double v : tx)
-        o << "<text x=\"" << fmt(ax.map(v)) << "\" y=\"" << fmt(H - bottom + 16)
-          << "\" text-anchor=\"middle\">" << tickLabel(v) << "</text>\n";
+    for (double v : tx) {
+        const std::string l = tickLabel(v);
+        const double x = centreWithin(ax.map(v), inkRight(l, kTextSize), kMargin, W - kMargin);
+        o << "<text x=\"" << fmt(x) << "\" y=\"" << fmt(H - bottom + 16)
+          << "\" text-anchor=\"middle\">" << l << "</text>\n";
+    }
     for (double v : ty)
         o << "<text x=\"" << fmt(left - 6) << "\" y=\"" << fmt(ay.map(v) + 4)
           << "\" text-anchor=\"end\">" << tickLabel(v) << "</text>\n";
-    o << "<text x=\"" << fmt((left + W - right) / 2) << "\" y=\"" << fmt(H - 18)
-      << "\" text-anchor=\"middle\">" << xmlEscape(plot.xLabel) << "</text>\n"
-      << "<text transform=\"translate(18 " << fmt((top + H - bottom) / 2)
-      << ") rotate(-90)\" text-anchor=\"middle\">" << xmlEscape(plot.yLabel) << "</text>\n";
+    const double xLabelX =
+        centreWithin((left + W - right) / 2, widest(xLabel, kTextSize), kMargin, W - kMargin);
+    for (std::size_t i = 0; i < xLabel.size(); ++i)
+        o << "<text x=\"" << fmt(xLabelX) << "\" y=\""
+          << fmt(H - 18 - pitch * double(xLabel.size() - 1 - i)) << "\" text-anchor=\"middle\">"
+          << xmlEscape(xLabel[i]) << "</text>\n";
+    // Rotated a quarter turn anticlockwise: a line's length runs up the page.
+    const double yLabelY =
+        centreWithin((top + H - bottom) / 2, widest(yLabel, kTextSize), kMargin, H - kMargin);
+    for (std::size_t i = 0; i < yLabel.size(); ++i)
+        o << "<text transform=\"translate(" << fmt(yLabelX + pitch * double(i)) << ' '
+          << fmt(yLabelY) << ") rotate(-90)\" text-anchor=\"middle\">" << xmlEscape(yLabel[i])
+          << "</text>\n";
 
     // Series, clipped to the plot area.
     o << "<defs><clipPath id=\"area\"><rect x=\"" << fmt(left) << "\" y=\"" << fmt(top)
       << "\" width=\"" << fmt(W - right - left) << "\" height=\"" << fmt(H - bottom - top)
       << "\"/></clipPath></defs>\n<g clip-path=\"url(#area)\">\n";
-    std::size_t hidden = 0, colourIndex = 0;
+    std::size_t colourIndex = 0;
     std::vector<std::string> colours;
+    std::ostringstream labels;  // the point labels, drawn over the series, not clipped
     for (const Series& s : plot.series) {
         const std::string c =
             s.color.empty() ? kPalette[colourIndex++ % std::size(kPalette)] : s.color;
         colours.push_back(c);
         std::vector<const Point*> shown;
         for (const Point& p : s.points)
-            if (ax.shows(p.x) && ay.shows(p.y))
-                shown.push_back(&p);
-            else
-                ++hidden;
+            if (ax.shows(p.x) && ay.shows(p.y)) shown.push_back(&p);
         if (s.connect && shown.size() > 1) {
             o << "<polyline fill=\"none\" stroke=\"" << c << "\" stroke-width=\"1.6\""
               << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << " points=\"";
@@ -197,18 +313,25 @@ std::string toSvg(const Plot& plot) {
             if (s.markers)
                 o << "<circle cx=\"" << fmt(x) << "\" cy=\"" << fmt(y) << "\" r=\"4\" fill=\"" << c
                   << "\" fill-opacity=\"0.85\" stroke=\"white\" stroke-width=\"0.8\"/>\n";
-            if (!p->label.empty())
-                o << "<text x=\"" << fmt(x + 6) << "\" y=\"" << fmt(y - 6)
-                  << "\" font-size=\"10\" fill=\"#444444\">" << xmlEscape(p->label) << "</text>\n";
+            if (p->label.empty()) continue;
+            // Up and right of the marker; left of it where that would pass the
+            // plot's right edge, below it where it would pass the top.
+            const text::Extent e = text::extent(p->label, kPointLabelSize);
+            const bool flipX = x + 6 + e.x1 > W - right - 2;
+            const double ly = y - 6 + e.y0 < top + 2 ? y + 6 - e.y0 : y - 6;
+            labels << "<text class=\"point-label\" x=\"" << fmt(flipX ? x - 6 : x + 6) << "\" y=\""
+                   << fmt(ly) << '"' << (flipX ? " text-anchor=\"end\"" : "") << " font-size=\""
+                   << kPointLabelSize << "\" fill=\"#444444\">" << xmlEscape(p->label)
+                   << "</text>\n";
         }
     }
-    o << "</g>\n";
+    o << "</g>\n" << labels.str();
 
     // Legend and notes, right of the plot.
-    double ly = top + 10;
     const double lx = W - right + 16;
     for (std::size_t i = 0; i < plot.series.size(); ++i) {
         const Series& s = plot.series[i];
+        const double ly = entryY[i];
         if (s.connect || s.dashed)
             o << "<line x1=\"" << fmt(lx) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(lx + 22)
               << "\" y2=\"" << fmt(ly) << "\" stroke=\"" << colours[i] << "\" stroke-width=\"1.6\""
@@ -216,21 +339,17 @@ std::string toSvg(const Plot& plot) {
         if (s.markers)
             o << "<circle cx=\"" << fmt(lx + 11) << "\" cy=\"" << fmt(ly) << "\" r=\"4\" fill=\""
               << colours[i] << "\"/>\n";
-        o << "<text x=\"" << fmt(lx + 30) << "\" y=\"" << fmt(ly + 4) << "\">" << xmlEscape(s.name)
-          << "</text>\n";
-        ly += 20;
+        for (std::size_t k = 0; k < names[i].size(); ++k)
+            o << "<text x=\"" << fmt(lx + swatch) << "\" y=\"" << fmt(ly + 4 + pitch * double(k))
+              << "\">" << xmlEscape(names[i][k]) << "</text>\n";
     }
-    std::vector<std::string> notes = plot.notes;
-    if (hidden)
-        notes.push_back(std::to_string(hidden) + " point(s) not shown (zero or not finite)");
-    ly += 8;
-    for (const std::string& n : notes) {
-        o << "<text x=\"" << fmt(lx) << "\" y=\"" << fmt(ly)
-          << "\" font-size=\"11\" fill=\"#333333\">" << xmlEscape(n) << "</text>\n";
-        ly += 16;
-    }
+    std::size_t line = 0;
+    for (const auto& lines : noteLines)
+        for (const std::string& n : lines)
+            o << "<text x=\"" << fmt(lx) << "\" y=\"" << fmt(noteY[line++]) << "\" font-size=\""
+              << kNoteSize << "\" fill=\"#333333\">" << xmlEscape(n) << "</text>\n";
     o << "</svg>\n";
-    return o.str();
+    return {o.str(), plot.width, int(H)};
 }
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -293,9 +412,9 @@ void writeSvgAsPng(const std::string& svg, int width, int height, const std::str
 }
 
 void writePlot(const Plot& plot, const std::string& stem) {
-    const std::string svg = toSvg(plot);
-    writeFileAtomically(stem + ".svg", svg);
-    writeSvgAsPng(svg, plot.width, plot.height, stem + ".png");
+    const Svg svg = toSvg(plot);
+    writeFileAtomically(stem + ".svg", svg.text);
+    writeSvgAsPng(svg.text, svg.width, svg.height, stem + ".png");
 }
 
 compare::LogLogFit fitLogLog(const std::vector<Point>& points) {

@@ -1,6 +1,13 @@
 // Plots for measurements (shadediff sweep, bench/scaling): scatter series on
 // linear or logarithmic axes, written as SVG (text, made here) and PNG (the
 // same SVG rendered by librsvg). Plain data in; no measurement logic here.
+//
+// The layout measures every text with compare/text.h (FreeType, DejaVu
+// Sans, at the SVG's font-size) and keeps its ink at least 6 user units
+// inside the image: the legend column is as wide as its widest entry (up to
+// 42% of the width), longer entries, notes, titles and axis labels wrap,
+// point labels turn to the left or below near the plot's edges, and the
+// document grows taller when the legend needs it (docs/pictures.md).
 #pragma once
 
 #include <string>
@@ -34,14 +41,21 @@ struct Plot {
     bool logX = true, logY = true;
     std::vector<Series> series;
     std::vector<std::string> notes;  // extra lines under the legend
-    int width = 900, height = 560;   // SVG user units = PNG pixels
+    int width = 900, height = 560;   // SVG user units = PNG pixels; height: at least
 };
 
-// The plot as a standalone SVG document. Points that a log axis cannot show
-// (<= 0, or not finite) are left out and counted in a note.
-std::string toSvg(const Plot& plot);
+// A standalone SVG document, `width` x `height` user units (its viewBox).
+struct Svg {
+    std::string text;
+    int width = 0, height = 0;
+};
 
-// Writes `stem`.svg and `stem`.png, each atomically. Throws Error(BadInput)
+// The plot as a standalone SVG document: plot.width wide, plot.height high
+// or more where the legend needs it. Points that a log axis cannot show
+// (<= 0, or not finite) are left out and counted in a note.
+Svg toSvg(const Plot& plot);
+
+// Writes `stem`.svg and `stem`.png (toSvg's size), each atomically. Throws Error(BadInput)
 // naming the file that cannot be written, Error(RenderFailure) when librsvg
 // cannot render the SVG.
 void writePlot(const Plot& plot, const std::string& stem);

@@ -469,7 +469,7 @@ TEST(Plot, FitsPowerLawsAndHidesWhatALogAxisCannotShow) {
     s.name = "series";
     s.points = {{1, 0.1, "t=1"}, {2, 0.0, ""}, {4, 0.01, ""}};
     p.series.push_back(s);
-    const std::string svg = shadediff::plot::toSvg(p);
+    const std::string svg = shadediff::plot::toSvg(p).text;
     EXPECT_NE(svg.find("a &lt; b &amp; c"), std::string::npos);
     EXPECT_NE(svg.find("1 point(s) not shown"), std::string::npos);
     EXPECT_EQ(std::count(svg.begin(), svg.end(), '\n') > 10, true);
