@@ -52,72 +52,74 @@ struct CompareArgs {
 
 const char* kChannels[4] = {"R", "G", "B", "A"};
 
-void printValues(const glm::vec4& v, int channels) {
-    for (int c = 0; c < channels; ++c) std::printf("%s%.6g", c ? ", " : "", v[c]);
+void printValues(std::FILE* out, const glm::vec4& v, int channels) {
+    for (int c = 0; c < channels; ++c) std::fprintf(out, "%s%.6g", c ? ", " : "", v[c]);
 }
 
-void printSet(const char* name, const compare::SetStats& s) {
-    std::printf("  %-14s %9llu px", name, static_cast<unsigned long long>(s.pixels));
+void printSet(std::FILE* out, const char* name, const compare::SetStats& s) {
+    std::fprintf(out, "  %-14s %9llu px", name, static_cast<unsigned long long>(s.pixels));
     if (s.finite == 0)
-        std::printf("  %s\n", s.pixels ? "no finite pixels" : "no pixels");
+        std::fprintf(out, "  %s\n", s.pixels ? "no finite pixels" : "no pixels");
     else
-        std::printf("  mean %.6g  RMS %.6g  max %.6g  over fail %llu\n", s.meanError, s.rmsError,
-                    s.maxError, static_cast<unsigned long long>(s.overFail));
+        std::fprintf(out, "  mean %.6g  RMS %.6g  max %.6g  over fail %llu\n", s.meanError,
+                     s.rmsError, s.maxError, static_cast<unsigned long long>(s.overFail));
 }
 
-void printResult(const compare::CompareResult& r) {
-    std::printf("compare %s %s: %dx%d, channels", r.referenceLabel.c_str(), r.testLabel.c_str(),
-                r.width, r.height);
+void printResult(std::FILE* out, const compare::CompareResult& r) {
+    std::fprintf(out, "compare %s %s: %dx%d, channels", r.referenceLabel.c_str(),
+                 r.testLabel.c_str(), r.width, r.height);
     for (int c = 0; c < 4; ++c)
-        if (r.channelMask & (1u << c)) std::printf(" %s", kChannels[c]);
+        if (r.channelMask & (1u << c)) std::fprintf(out, " %s", kChannels[c]);
     if (r.maskedOut > 0)
-        std::printf(", %llu pixels outside the mask", static_cast<unsigned long long>(r.maskedOut));
-    std::printf("\n");
-    std::printf("  mean error  %.6g\n", r.meanError);
-    std::printf("  RMS error   %.6g\n", r.rmsError);
+        std::fprintf(out, ", %llu pixels outside the mask",
+                     static_cast<unsigned long long>(r.maskedOut));
+    std::fprintf(out, "\n");
+    std::fprintf(out, "  mean error  %.6g\n", r.meanError);
+    std::fprintf(out, "  RMS error   %.6g\n", r.rmsError);
     if (std::isfinite(r.psnr))
-        std::printf("  PSNR        %.6g dB (peak %.6g)\n", r.psnr, r.peak);
+        std::fprintf(out, "  PSNR        %.6g dB (peak %.6g)\n", r.psnr, r.peak);
     else
-        std::printf("  PSNR        inf\n");
-    std::printf("  max error   %.6g", r.max.value);
+        std::fprintf(out, "  PSNR        inf\n");
+    std::fprintf(out, "  max error   %.6g", r.max.value);
     if (r.max.value > 0) {
-        std::printf(" at (%d, %d) %s: ", r.max.x, r.max.y, kChannels[r.max.channel]);
-        printValues(r.max.reference, r.channels);
-        std::printf(" vs ");
-        printValues(r.max.test, r.channels);
+        std::fprintf(out, " at (%d, %d) %s: ", r.max.x, r.max.y, kChannels[r.max.channel]);
+        printValues(out, r.max.reference, r.channels);
+        std::fprintf(out, " vs ");
+        printValues(out, r.max.test, r.channels);
     }
-    std::printf("\n");
-    std::printf("  luminance   mean |dY| %.6g, mean dY %+.6g, max |dY| %.6g at (%d, %d)\n",
-                r.meanLuminanceError, r.meanSignedLuminanceError, r.maxLuminanceError,
-                r.maxLuminanceX, r.maxLuminanceY);
+    std::fprintf(out, "\n");
+    std::fprintf(out, "  luminance   mean |dY| %.6g, mean dY %+.6g, max |dY| %.6g at (%d, %d)\n",
+                 r.meanLuminanceError, r.meanSignedLuminanceError, r.maxLuminanceError,
+                 r.maxLuminanceX, r.maxLuminanceY);
     const compare::Percentiles& p = r.pixelErrorPercentiles;
-    std::printf("  pixel error p50 %.6g  p95 %.6g  p99 %.6g  p99.9 %.6g\n", p.p50, p.p95, p.p99,
-                p.p999);
-    std::printf("  %llu pixels (%.3g%%) over warn %g\n",
-                static_cast<unsigned long long>(r.overWarn.count), r.overWarn.percent,
-                r.overWarn.threshold);
-    std::printf("  %llu pixels (%.3g%%) over fail %g\n",
-                static_cast<unsigned long long>(r.overFail.count), r.overFail.percent,
-                r.overFail.threshold);
+    std::fprintf(out, "  pixel error p50 %.6g  p95 %.6g  p99 %.6g  p99.9 %.6g\n", p.p50, p.p95,
+                 p.p99, p.p999);
+    std::fprintf(out, "  %llu pixels (%.3g%%) over warn %g\n",
+                 static_cast<unsigned long long>(r.overWarn.count), r.overWarn.percent,
+                 r.overWarn.threshold);
+    std::fprintf(out, "  %llu pixels (%.3g%%) over fail %g\n",
+                 static_cast<unsigned long long>(r.overFail.count), r.overFail.percent,
+                 r.overFail.threshold);
     if (r.nonFinite.either > 0)
-        std::printf(
+        std::fprintf(
+            out,
             "  non-finite  %llu pixels excluded (reference %llu, test %llu, mismatched %llu)\n",
             static_cast<unsigned long long>(r.nonFinite.either),
             static_cast<unsigned long long>(r.nonFinite.reference),
             static_cast<unsigned long long>(r.nonFinite.test),
             static_cast<unsigned long long>(r.nonFinite.mismatched));
     if (r.hasIds) {
-        std::printf("  regions by %s\n",
-                    compare::describeRule(r.regionRule, r.regionsUseDepth).c_str());
+        std::fprintf(out, "  regions by %s\n",
+                     compare::describeRule(r.regionRule, r.regionsUseDepth).c_str());
         for (int k = 0; k < compare::kRegionCount; ++k)
             if (compare::Region(k) != compare::Region::PrimitiveEdge || r.regionRule.twin)
-                printSet(compare::regionWords(compare::Region(k)), r.regions[k]);
+                printSet(out, compare::regionWords(compare::Region(k)), r.regions[k]);
     }
-    std::printf("  causes     ");
+    std::fprintf(out, "  causes     ");
     for (int k = 0; k < compare::kCauseCount; ++k)
-        std::printf(" %s %llu%s", compare::toString(compare::Cause(k)),
-                    static_cast<unsigned long long>(r.causes[k]),
-                    k + 1 < compare::kCauseCount ? "," : "\n");
+        std::fprintf(out, " %s %llu%s", compare::toString(compare::Cause(k)),
+                     static_cast<unsigned long long>(r.causes[k]),
+                     k + 1 < compare::kCauseCount ? "," : "\n");
 }
 
 compare::Colormap parseColormap(const std::string& s) {
@@ -189,10 +191,10 @@ compare::OutputFiles writeOutputs(const CompareArgs& a, std::size_t t,
                                   const compare::ImageFile& ref, const compare::ImageFile& test,
                                   const compare::CompareResult& result,
                                   const compare::CompareOptions& options,
-                                  std::span<const std::uint8_t> mask) {
+                                  std::span<const std::uint8_t> mask, std::FILE* out) {
     const std::size_t n = a.tests.size();
-    auto say = [&a](const std::string& what) {
-        if (!a.quiet) std::printf("wrote %s\n", what.c_str());
+    auto say = [&a, out](const std::string& what) {
+        if (!a.quiet) std::fprintf(out, "wrote %s\n", what.c_str());
     };
     compare::HeatmapOptions heat;
     heat.colormap = parseColormap(a.colormap);
@@ -262,6 +264,13 @@ int run(const CompareArgs& a) {
     // Fail on a bad output path or option before reading anything.
     const unsigned channelMask = a.channels.empty() ? 0u : compare::parseChannelList(a.channels);
     checkOutputs(a);
+    // With the JSON on standard output (--json -), stdout is that document
+    // alone: the text summary goes to stderr.
+    std::FILE* out = stdout;
+    if (!a.json.empty()) {
+        const OutputTarget json = resolveOutput(a.json, OutputKind::Text);
+        if (json.kind == OutputTarget::Kind::Descriptor && json.descriptor == 1) out = stderr;
+    }
 
     auto [ref, firstTest] = readPair(a.reference, a.tests.front());
     if (channelMask) compare::clearUnselectedChannels(ref.frame, channelMask);
@@ -289,13 +298,14 @@ int run(const CompareArgs& a) {
                 result.verdict = compare::Verdict::Fail;
         }
         if (!a.quiet) {
-            printResult(result);
+            printResult(out, result);
             if (perceptual)
-                std::printf("  %llu pixels (%.3g%%) failed the perceptual test\n",
-                            static_cast<unsigned long long>(perceptual->failures),
-                            perceptual->percent);
+                std::fprintf(out, "  %llu pixels (%.3g%%) failed the perceptual test\n",
+                             static_cast<unsigned long long>(perceptual->failures),
+                             perceptual->percent);
         }
-        const compare::OutputFiles outputs = writeOutputs(a, t, ref, test, result, options, mask);
+        const compare::OutputFiles outputs =
+            writeOutputs(a, t, ref, test, result, options, mask, out);
         if (!a.json.empty()) {
             nlohmann::ordered_json doc = compare::toJson(result, outputs);
             if (perceptual) {
@@ -309,16 +319,17 @@ int run(const CompareArgs& a) {
             documents.push_back(std::move(doc));
         }
         if (!a.quiet)
-            std::printf("%s\n", result.verdict == compare::Verdict::Pass   ? "PASS"
-                                : result.verdict == compare::Verdict::Warn ? "WARN"
-                                                                           : "FAIL");
+            std::fprintf(out, "%s\n",
+                         result.verdict == compare::Verdict::Pass   ? "PASS"
+                         : result.verdict == compare::Verdict::Warn ? "WARN"
+                                                                    : "FAIL");
         exitCode = std::max(exitCode, int(result.verdict));
     }
     if (!a.json.empty()) {
         // One TEST: its document; several: an array of them, in TEST order.
-        const nlohmann::ordered_json& out = a.tests.size() == 1 ? documents[0] : documents;
-        writeOutput(a.json, out.dump(2) + "\n", OutputKind::Text);
-        if (!a.quiet && a.json != "-") std::printf("wrote %s\n", a.json.c_str());
+        const nlohmann::ordered_json& doc = a.tests.size() == 1 ? documents[0] : documents;
+        writeOutput(a.json, doc.dump(2) + "\n", OutputKind::Text);
+        if (!a.quiet && out == stdout) std::fprintf(out, "wrote %s\n", a.json.c_str());
     }
     return exitCode;
 }
@@ -338,27 +349,27 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
         ->required();
     cmd->add_option("--warn", a->warn,
                     "Warn threshold on a pixel's max channel error (linear; idiff -warn)")
-        ->check(CLI::NonNegativeNumber)
+        ->check(nonNegativeNumber())
         ->default_str("1e-06");
     cmd->add_option("--fail", a->fail,
                     "Fail threshold on a pixel's max channel error (linear; idiff -fail)")
-        ->check(CLI::NonNegativeNumber)
+        ->check(nonNegativeNumber())
         ->default_str("1e-06");
     cmd->add_option("--warn-percent", a->warnPercent,
                     "Percentage of pixels allowed over --warn (idiff -warnpercent)")
-        ->check(CLI::Range(0.0, 100.0))
+        ->check(numberIn(0.0, 100.0))
         ->default_str("0");
     cmd->add_option("--fail-percent", a->failPercent,
                     "Percentage of pixels allowed over --fail, and failing the perceptual test "
                     "(idiff -failpercent)")
-        ->check(CLI::Range(0.0, 100.0))
+        ->check(numberIn(0.0, 100.0))
         ->default_str("0");
     cmd->add_option("--hard-warn", a->hardWarn,
                     "Warn if any channel error exceeds this (idiff -hardwarn)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(nonNegativeNumber(/*allowInfinity=*/true));
     cmd->add_option("--hard-fail", a->hardFail,
                     "Fail if any channel error exceeds this (idiff -hardfail)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(nonNegativeNumber(/*allowInfinity=*/true));
     cmd->add_option("--channels", a->channels,
                     "Compare only these channels, e.g. RGB, A, R,G (default: RGBA when either "
                     "file has alpha, else RGB)");
@@ -368,7 +379,7 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
     cmd->add_option("--silhouette-depth", a->regions.silhouetteDepth,
                     "Two neighbouring pixels lie on one surface when their depths differ by at "
                     "most this fraction of the larger (default 0.02)")
-        ->check(CLI::Range(0.0, 0.999999));
+        ->check(numberIn(0.0, 0.999999));
     cmd->add_flag("--twin", a->regions.twin,
                   "The images render the same mesh: a pixel whose centre hits different "
                   "primitives is a tie-break (primitive-edge), not interior");
@@ -390,7 +401,7 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
         ->default_str("magma");
     cmd->add_option("--heatmap-max", a->heatmapMax,
                     "Error at the top of the heatmap scale (default: p99.9, rounded up)")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveNumber());
     cmd->add_option("--diff", a->diff,
                     "Write |TEST - REF| per compared channel plus Y, the luminance difference, "
                     "as float at the images' size (.exr)");
@@ -399,6 +410,7 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
                     "absolute, -scale: times a factor), float (.exr, .tif)");
     cmd->add_flag("--abs", a->absolute, "-o writes |REF - TEST| (idiff -abs)");
     cmd->add_option("--scale", a->scale, "-o multiplies the difference by this (idiff -scale)")
+        ->check(finiteNumber())
         ->default_str("1");
     cmd->add_flag("--diff-nonzero-only", a->nonzeroOnly,
                   "-o writes nothing when the images are equal (idiff -od)");
@@ -407,7 +419,8 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
     cmd->add_option("--attribution", a->attribution,
                     "Write the attribution map: the cause of each pixel's difference (.png)");
     cmd->add_option("--json", a->json,
-                    "Write every figure as JSON (schema shadediff-compare/2; - is stdout)");
+                    "Write every figure as JSON (schema shadediff-compare/2; - is stdout, the text "
+                    "summary then on stderr)");
     cmd->add_option("--aovs", a->aovs,
                     "A shadediff EXR of the same view whose ids, depth and normals both images "
                     "use (masks and attribution for a test image from elsewhere)");

@@ -22,6 +22,10 @@ int main(int argc, char** argv) {
     app.name("shadediff");  // argv[0] is not handed to parse below
     app.require_subcommand(1);
     app.set_version_flag("--version", softwareName());  // the CMake project version
+    // Option-parser errors read as every other error: one "shadediff: " line.
+    app.failure_message([](const CLI::App*, const CLI::Error& e) {
+        return "shadediff: " + std::string(e.what()) + " (--help lists the options)\n";
+    });
     cli::registerCommands(app);
     cli::setCommandLine(argc, argv);
     try {

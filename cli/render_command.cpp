@@ -58,8 +58,9 @@ void warnIgnoredFlags(const RenderArgs& a) {
 int render(const RenderArgs& a) {
     checkOutputPath(a.output);
     warnIgnoredFlags(a);
-    Scene scene = loadSceneArgument(a.scene);
     pipeline::RenderJob job = a.job;
+    if (!a.size.empty()) parseSize(a.size, job.width, job.height);
+    Scene scene = loadSceneArgument(a.scene);
     const RenderSettings given = job.render;
     job.render = scene.render;
     if (a.shading->count()) job.render.shading = given.shading;
@@ -67,7 +68,6 @@ int render(const RenderArgs& a) {
     if (a.interpolation->count()) job.render.interpolation = given.interpolation;
     if (a.spp->count()) job.render.spp = given.spp;
     if (a.msaa->count()) job.render.msaa = given.msaa;
-    if (!a.size.empty()) parseSize(a.size, job.width, job.height);
     ProgressBar bar(std::string(toString(job.renderer)) + " " + scene.name);
     if (job.renderer == pipeline::Renderer::Raytrace)
         job.progress = [&bar](double f) { bar.update(f); };

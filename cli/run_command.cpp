@@ -39,9 +39,9 @@ void keepFreedMemory() {
 
 int runJob(const RunArgs& a) {
     keepFreedMemory();
-    Scene scene = loadSceneArgument(a.scene);
     pipeline::RunOptions options = a.options;
     if (!a.size.empty()) parseSize(a.size, options.width, options.height);
+    Scene scene = loadSceneArgument(a.scene);
     options.failReference =
         pipeline::parseModeBounds(a.failReference, options.modes, "--fail-reference");
     ProgressBar bar("run " + scene.name);
@@ -76,21 +76,20 @@ std::vector<Command> registerRunCommands(CLI::App& app) {
     cmd->add_option("--silhouette-depth", o.silhouetteDepth,
                     "Neighbouring pixels lie on one surface when their depths differ by at most "
                     "this fraction of the larger (default 0.02)")
-        ->check(CLI::Range(0.0, 0.999999));
+        ->check(numberIn(0.0, 0.999999));
     cmd->add_option("--threshold", o.threshold,
                     "Pixel error counted as differing in the summary (linear units)")
-        ->check(CLI::PositiveNumber)
+        ->check(positiveNumber())
         ->default_str("0.01");
     addEnumOption(cmd, "--gl-backend", o.backend, raster::kBackends,
                   "Headless GL for the rasterizer")
         ->default_str("osmesa");
     cmd->add_option("--threads", o.threads, "Ray tracer threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
-    std::map<std::string, Shading> modes;
-    for (Shading m : {Shading::Flat, Shading::Gouraud, Shading::Phong}) modes[toString(m)] = m;
+    static constexpr Shading kRasterModes[] = {Shading::Flat, Shading::Gouraud, Shading::Phong};
     cmd->add_option("--modes", o.modes, "Raster modes to run (default: flat,gouraud,phong)")
         ->delimiter(',')
-        ->transform(CLI::CheckedTransformer(modes));
+        ->transform(enumValues(kRasterModes));
     cmd->add_option("--msaa", o.msaa, "Rasterizer samples per pixel (default: the scene's)")
         ->check(CLI::IsMember({1, 2, 4, 8, 16}));
     cmd->add_option("--spp", o.referenceSpp,
@@ -100,7 +99,7 @@ std::vector<Command> registerRunCommands(CLI::App& app) {
     cmd->add_option("--fail-twin", o.failTwin,
                     "Exit 2 when a mode's interior max error against its ray-traced twin exceeds "
                     "T (default 1e-3: 7x the largest measured on llvmpipe)")
-        ->check(CLI::NonNegativeNumber)
+        ->check(nonNegativeNumber())
         ->default_str("0.001");
     cmd->add_option("--fail-reference", a->failReference,
                     "T or MODE=T (repeatable): exit 2 when a mode's interior max shading error "

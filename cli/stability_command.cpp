@@ -28,7 +28,13 @@ constexpr double kFloatEnough = 1e-3;
 bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 int stability(const StabilityArgs& a) {
-    if (!a.json.empty()) checkWritableLocation(a.json);
+    // With the JSON on standard output (--json -), stdout is that document
+    // alone: the table goes to stderr.
+    std::FILE* out = stdout;
+    if (!a.json.empty()) {
+        const OutputTarget json = resolveOutput(a.json, OutputKind::Text);
+        if (json.kind == OutputTarget::Kind::Descriptor && json.descriptor == 1) out = stderr;
+    }
     std::vector<shading::ModelCase> cases = shading::extremeCases();
     if (!a.scene.empty()) {
         Scene scene = loadSceneArgument(a.scene);
@@ -44,8 +50,8 @@ int stability(const StabilityArgs& a) {
     nlohmann::json rows = nlohmann::json::array();
     int width = 4;
     for (const shading::ModelCase& c : cases) width = std::max(width, int(c.name.size()));
-    std::printf("%-*s %12s %12s %8s  %s\n", width, "case", "float/double", "GLSL/double", "NaN/Inf",
-                "documented behaviour");
+    std::fprintf(out, "%-*s %12s %12s %8s  %s\n", width, "case", "float/double", "GLSL/double",
+                 "NaN/Inf", "documented behaviour");
     std::string floatLimit;
     int findings = 0;
     for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -64,8 +70,8 @@ int stability(const StabilityArgs& a) {
         char fcol[32], gcol[32];
         std::snprintf(fcol, sizeof fcol, "%.3g", ef);
         std::snprintf(gcol, sizeof gcol, haveGlsl ? "%.3g%s" : "n/a", eg, finding ? " *" : "");
-        std::printf("%-*s %12s %12s %8s  %s\n", width, c.name.c_str(), fcol, gcol,
-                    nonFinite ? "YES" : "no", c.behaviour.c_str());
+        std::fprintf(out, "%-*s %12s %12s %8s  %s\n", width, c.name.c_str(), fcol, gcol,
+                     nonFinite ? "YES" : "no", c.behaviour.c_str());
         // The specular exponent rows say where float stops being enough.
         if (c.name.rfind("ns = ", 0) == 0 && ef > kFloatEnough && floatLimit.empty())
             floatLimit = c.name + " (float/double " + fcol + ")";
@@ -80,21 +86,21 @@ int stability(const StabilityArgs& a) {
                         {"non_finite", nonFinite},
                         {"glsl_beyond_float_rounding", finding}});
     }
-    std::printf("\nerrors: max over RGB of |x - double| / max(|double|, 1e-6)\n");
-    std::printf(
-        "float is enough while its error stays under %g (a quarter of an 8-bit step at "
-        "full intensity): %s\n",
-        kFloatEnough,
-        floatLimit.empty() ? "in every specular-exponent case above"
-                           : ("it is not from " + floatLimit +
-                              " on: distrust a rasterizer's highlights at such exponents")
-                                 .c_str());
+    std::fprintf(out, "\nerrors: max over RGB of |x - double| / max(|double|, 1e-6)\n");
+    std::fprintf(out,
+                 "float is enough while its error stays under %g (a quarter of an 8-bit step at "
+                 "full intensity): %s\n",
+                 kFloatEnough,
+                 floatLimit.empty() ? "in every specular-exponent case above"
+                                    : ("it is not from " + floatLimit +
+                                       " on: distrust a rasterizer's highlights at such exponents")
+                                          .c_str());
     if (findings)
-        std::printf(
-            "* %d case(s) where the GLSL implementation differs from double by more than "
-            "float rounding (see the column)\n",
-            findings);
-    if (!glslNote.empty()) std::printf("GLSL column missing: %s\n", glslNote.c_str());
+        std::fprintf(out,
+                     "* %d case(s) where the GLSL implementation differs from double by more than "
+                     "float rounding (see the column)\n",
+                     findings);
+    if (!glslNote.empty()) std::fprintf(out, "GLSL column missing: %s\n", glslNote.c_str());
     if (!a.json.empty()) {
         nlohmann::json doc = {{"schema", "shadediff-stability/1"},
                               {"glsl_available", glslNote.empty()},
@@ -112,7 +118,8 @@ std::vector<Command> registerStabilityCommands(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand(
         "stability", "The shading model at its extremes in float, double and GLSL, as a table");
     cmd->add_option("SCENE", a->scene, "Also the scene's materials and lights at their extremes");
-    cmd->add_option("--json", a->json, "Write the table as JSON");
+    cmd->add_option("--json", a->json,
+                    "Write the table as JSON (- is stdout, the table then on stderr)");
     addEnumOption(cmd, "--gl-backend", a->backend, raster::kBackends,
                   "GL context for the GLSL column")
         ->default_str("osmesa");

@@ -133,7 +133,7 @@ std::vector<Command> registerSweepCommands(CLI::App& app) {
                     "tessellation=1,2,4,8,16 on the rasterizer");
     cmd->add_option("--target-error", a->targetError,
                     "Print the cheapest configuration whose error is at most E (exit 2 if none)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(nonNegativeNumber());
     addEnumOption(cmd, "--target-metric", o.targetMetric, pipeline::kSweepMetrics,
                   "The error --target-error reads (rmse...percent-over: pixel error, all "
                   "pixels; interior-*: shading error, interior)")
@@ -148,13 +148,13 @@ std::vector<Command> registerSweepCommands(CLI::App& app) {
     cmd->add_option("--reference-tessellation", o.referenceTessellation,
                     "Tessellation factor of the references' scene (exact surfaces do not depend "
                     "on it); default 1")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveNumber());
     cmd->add_option("--silhouette-depth", o.silhouetteDepth,
                     "Neighbouring pixels lie on one surface when their depths differ by at most "
                     "this fraction of the larger (default 0.02): the interior's rule")
-        ->check(CLI::Range(0.0, 0.999999));
+        ->check(numberIn(0.0, 0.999999));
     cmd->add_option("--threshold", o.threshold, "Pixel error counted in % over (linear units)")
-        ->check(CLI::PositiveNumber)
+        ->check(positiveNumber())
         ->default_str("0.01");
     cmd->add_option("--size", a->size, "Image size WxH unless --vary size (default: the scene's)");
     addEnumOption(cmd, "--gl-backend", o.backend, raster::kBackends,

@@ -26,10 +26,10 @@ struct ValidateArgs {
 int runValidate(const ValidateArgs& a) {
     const Scene scene = loadSceneArgument(a.scene);
     pipeline::ValidateOptions o;
-    o.shader.fragment = readFile(a.fragment);
+    o.shader.fragment = readTextFile(a.fragment);
     o.shader.fragmentFile = a.fragment;
     if (!a.vertex.empty()) {
-        o.shader.vertex = readFile(a.vertex);
+        o.shader.vertex = readTextFile(a.vertex);
         o.shader.vertexFile = a.vertex;
     }
     o.reflection = scene.render.reflection;

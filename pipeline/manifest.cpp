@@ -321,7 +321,7 @@ Manifest loadManifestFromText(const std::string& path, const std::string& text) 
 Manifest loadManifest(const std::string& path) {
     std::string text;
     try {
-        text = readFile(path);
+        text = readTextFile(path);
     } catch (const Error& e) {
         throw Error(ExitCode::BadInput, e.where(), e.message());
     }

@@ -174,7 +174,7 @@ void findSweep(const std::string& dir, std::uint64_t fingerprint, RunResult& r) 
     std::error_code ec;
     if (!fs::is_regular_file(json, ec)) return;
     try {
-        const nlohmann::json j = nlohmann::json::parse(readFile(json.string()));
+        const nlohmann::json j = nlohmann::json::parse(readTextFile(json.string()));
         if (j.at("scene").value("fingerprint", "") != fingerprintText(fingerprint)) return;
     } catch (const std::exception&) {
         return;  // not a sweep's JSON: nothing to show

@@ -120,7 +120,7 @@ private:
         std::error_code ec;
         if (fs::is_regular_file(exr, ec) && fs::is_regular_file(meta, ec)) {
             try {
-                const json m = json::parse(readFile(meta.string()));
+                const json m = json::parse(readTextFile(meta.string()));
                 e.frame = readFrame(exr.string());
                 if (e.frame.width == width && e.frame.height == height && e.frame.hasIds()) {
                     r.seconds = m.at("seconds").get<double>();

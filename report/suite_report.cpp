@@ -12,6 +12,7 @@
 #include "src/embedded.h"
 #include "src/error.h"
 #include "src/files.h"
+#include "src/json_schema.h"
 
 namespace shadediff {
 namespace suite_template {
@@ -227,7 +228,8 @@ json suiteJson(const SuiteResult& r, const std::string& commandLine) {
 }
 
 SuiteResult readSuiteJson(const std::string& path) {
-    const std::string text = readFile(path);
+    const std::string text = readTextFile(path);
+    checkJsonDepth(path, text);
     try {
         const nlohmann::json j = nlohmann::json::parse(text);
         if (j.value("schema", "") != kSuiteSchema)

@@ -12,10 +12,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "src/embedded.h"
 #include "src/error.h"
+#include "src/limits.h"
 
 namespace shadediff {
 namespace builtin {
@@ -44,21 +46,75 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 bool isBuiltinPath(const std::string& path) { return path.rfind(kBuiltinPrefix, 0) == 0; }
 
-std::string readFile(const std::string& path) {
+namespace {
+
+// `path`'s bytes, at most `maxBytes` of them: more is Error(BadInput)
+// "cannot read PATH: more than ..." followed by `raise` (how to raise it).
+std::string readCapped(const std::string& path, std::uint64_t maxBytes, const std::string& raise) {
     if (isBuiltinPath(path)) {
         const EmbeddedFile* f = findBuiltin(path.substr(std::strlen(kBuiltinPrefix)));
         if (!f) throw Error(ExitCode::BadInput, "cannot read " + path + ": no such built-in file");
         return std::string(f->data, f->size);
     }
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-        throw Error(ExitCode::BadInput, "cannot read " + path + ": is a directory");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(ExitCode::BadInput, "cannot read " + path + ": " + std::strerror(errno));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw Error(ExitCode::BadInput, "cannot read " + path + ": read error");
-    return ss.str();
+    const auto fail = [&path](const std::string& reason) {
+        return Error(ExitCode::BadInput, "cannot read " + path + ": " + reason);
+    };
+    // `size`: what is known of the file's size ("120 MiB, ").
+    const auto tooLarge = [&](const std::string& size) {
+        return fail(size + "more than the limit of " + formatBytes(maxBytes) + raise);
+    };
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw fail(std::strerror(errno));
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) {
+        const int error = errno;
+        ::close(fd);
+        throw fail(std::strerror(error));
+    }
+    if (S_ISDIR(st.st_mode)) {
+        ::close(fd);
+        throw fail("is a directory");
+    }
+    if (S_ISREG(st.st_mode) && std::uint64_t(st.st_size) > maxBytes) {
+        ::close(fd);
+        throw tooLarge(formatBytes(std::uint64_t(st.st_size)) + ", ");
+    }
+    std::string bytes;
+    constexpr std::size_t kChunk = std::size_t(1) << 20;  // bytes read at a time
+    // One allocation for a regular file: its size and room for the read that sees the end.
+    if (S_ISREG(st.st_mode)) bytes.reserve(std::size_t(st.st_size) + kChunk);
+    std::string reason;
+    for (;;) {
+        const std::size_t have = bytes.size();
+        bytes.resize(have + kChunk);
+        const ssize_t n = ::read(fd, bytes.data() + have, kChunk);
+        if (n < 0 && errno == EINTR) {
+            bytes.resize(have);
+            continue;
+        }
+        bytes.resize(have + std::size_t(std::max<ssize_t>(n, 0)));
+        if (n < 0) reason = std::strerror(errno);
+        if (n <= 0) break;
+        if (bytes.size() > maxBytes) {
+            ::close(fd);
+            throw tooLarge("");  // a device, a pipe or a growing file
+        }
+    }
+    ::close(fd);
+    if (!reason.empty()) throw fail(reason);
+    return bytes;
+}
+
+}  // namespace
+
+std::string readFile(const std::string& path) {
+    return readCapped(path, std::numeric_limits<std::uint64_t>::max(), "");
+}
+
+std::string readTextFile(const std::string& path) {
+    return readCapped(path, inputLimits().maxTextBytes,
+                      " for a text input; set SHADEDIFF_MAX_TEXT_BYTES (bytes, e.g. 256M) to "
+                      "raise it");
 }
 
 bool fileExists(const std::string& path) {

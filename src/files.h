@@ -16,7 +16,14 @@ inline constexpr const char* kBuiltinPrefix = "builtin:";
 bool isBuiltinPath(const std::string& path);
 
 // The whole file as bytes. Throws Error(BadInput) "cannot read PATH: reason".
+// For model and image files, whose callers check that they are regular files
+// and budget their memory (scene_loader.h, LoadOptions::maxMemoryBytes).
 std::string readFile(const std::string& path);
+// The same for a text input (a scene, a manifest, suite.json, a material
+// library, a shader): more than InputLimits::maxTextBytes (src/limits.h) is
+// Error(BadInput) naming the limit, found before reading a regular file and
+// after reading that much of a device or FIFO (a link to /dev/zero ends).
+std::string readTextFile(const std::string& path);
 bool fileExists(const std::string& path);
 
 // ---------------------------------------------------------------------------

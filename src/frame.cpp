@@ -163,11 +163,15 @@ const OutputFormat& outputFormat(const std::string& path) {
     for (const OutputFormat& f : kOutputFormats)
         if (extension == f.extension) return f;
     // Not a file problem: what was asked for does not exist (DESIGN.md: usage, 64).
+    std::string known;  // every extension that works, from the table
+    for (const OutputFormat& f : kOutputFormats)
+        known += (known.empty() ? "" : ", ") + std::string(f.extension);
     if (extension.empty())
-        throw Error(ExitCode::Usage,
-                    "cannot write " + path + ": no file extension (use .exr or .png)");
+        throw Error(ExitCode::Usage, "cannot write " + path + ": no file extension (use " + known +
+                                         "; .exr keeps the AOVs)");
     throw Error(ExitCode::Usage, "cannot write " + path + ": unknown image format \"" +
-                                     fs::path(path).extension().string() + "\" (use .exr or .png)");
+                                     fs::path(path).extension().string() + "\" (use " + known +
+                                     "; .exr keeps the AOVs)");
 }
 
 // PNGs (src/png.h: alpha stored as it is, never premultiplied): zlib level

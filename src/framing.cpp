@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace shadediff {
 namespace {
@@ -46,12 +47,41 @@ BoundingSphere boundingSphere(const std::vector<const Mesh*>& meshes) {
             r2 = std::max(r2, glm::dot(d, d));
         }
     s.center = glm::vec3(c);
+    s.exactRadius = std::sqrt(r2);
+    s.extent = std::max({double(box.max.x) - box.min.x, double(box.max.y) - box.min.y,
+                         double(box.max.z) - box.min.z});
     // The float centre is off the exact one by a rounding: a radius that
     // large more, rounded up, still encloses every vertex.
-    s.radius = float((std::sqrt(r2) + glm::length(glm::dvec3(s.center) - c)) * (1.0 + 1e-6));
-    const float minimum = 1e-6f * std::max(1.0f, glm::length(s.center));
-    s.radius = std::max(s.radius, minimum);
+    double radius = (s.exactRadius + glm::length(glm::dvec3(s.center) - c)) * (1.0 + 1e-6);
+    radius = std::max(radius, 1e-6 * glm::length(c));
+    if (radius == 0.0) radius = 1e-6;  // one point at the origin
+    s.radius = float(radius);          // inf past float's range: framingProblem says so
     return s;
+}
+
+std::string framingProblem(const BoundingSphere& sphere) {
+    char text[320];
+    if (!(sphere.exactRadius <= kMaxFramedRadius)) {
+        std::snprintf(text, sizeof text,
+                      "model too large to frame (extent %.3g world units, bounding radius %.3g; "
+                      "the framed view and its lights are computed in float, which holds radii "
+                      "up to %.0e): scale the object down (\"transform\": {\"scale\": ...})",
+                      sphere.extent, sphere.exactRadius, kMaxFramedRadius);
+        return text;
+    }
+    return {};
+}
+
+std::string framingWarning(const BoundingSphere& sphere) {
+    if (!(sphere.exactRadius > 0.0 && sphere.exactRadius < kDimFramedRadius)) return {};
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "a tiny model (extent %.3g world units, bounding radius %.3g): it is framed, but "
+                  "below %.0e the light rig is closer to it than the shading model's attenuation "
+                  "floor allows, so it renders darker than at unit scale; scale the object up "
+                  "(\"transform\": {\"scale\": ...})",
+                  sphere.extent, sphere.exactRadius, kDimFramedRadius);
+    return text;
 }
 
 Camera frameCamera(const BoundingSphere& sphere, glm::vec3 up, float fovYDeg, float aspect) {

@@ -5,6 +5,7 @@
 // `"camera": {"frame": ...}` and `"lights": "rig"`.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -28,15 +29,42 @@ inline constexpr float kFrameElevationDeg = 30.0f;
 // sphere: a far/near ratio of about 2.4 at 45 degrees, so depth precision is good.
 inline constexpr float kFrameDepthPadding = 1.01f;
 
+// The largest bounding-sphere radius (world units) the framing takes. Both
+// renderers compute in float, and a framed view squares distances of a few
+// radii (normalize(), the inverse-square attenuation) and lights it with
+// intensities of 10 R^2 (lightRig): above this those overflow float (1e20
+// gave an eye at infinity and NaN shaders).
+inline constexpr double kMaxFramedRadius = 1e18;
+// Below this radius a framed model is framed as well as any, but the rig's
+// key light sits closer than the shading model's attenuation floor reaches
+// (SD_MIN_ATTENUATION_DENOMINATOR, 1e-12 = (1e-6)^2, src/shading/model.glsl):
+// it renders darker than the same model at unit scale (a triangle at 1e-8:
+// 0.135 where 0.48), so the loader warns.
+inline constexpr double kDimFramedRadius = 1e-6;
+
 struct BoundingSphere {
     glm::vec3 center{0.0f};  // world space: the centre of the meshes' axis-aligned bounds
     float radius = 1.0f;     // world units: the largest distance from it to a vertex, > 0
+    // The same radius in double, before any raising (0 for one point): what
+    // framingProblem judges; radius would be inf where it passes float's range.
+    double exactRadius = 1.0;
+    // The largest side of the meshes' axis-aligned bounds, world units.
+    double extent = 0.0;
 };
 
-// The sphere around every vertex of `meshes` (world space). No vertex at
-// all: the unit sphere at the origin. A zero radius (one point) is raised to
-// 1e-6 x max(1, |center|) so that the view stays defined.
+// The sphere around every vertex of `meshes` (world space), computed in
+// double. No vertex at all: the unit sphere at the origin. The radius is
+// raised to 1e-6 x |center| (about 16 float steps of the centre: the eye and
+// the target stay apart) and, for one point at the origin, to 1e-6; a model
+// of any size above that is framed to fill the view.
 BoundingSphere boundingSphere(const std::vector<const Mesh*>& meshes);
+
+// Why `sphere` cannot be framed, or "" when it can: "model too large to
+// frame (extent E world units, ...)" past kMaxFramedRadius, with what to do.
+std::string framingProblem(const BoundingSphere& sphere);
+// What to warn about a framable `sphere`, or "": a model below
+// kDimFramedRadius, which the rig lights more dimly than at unit scale.
+std::string framingWarning(const BoundingSphere& sphere);
 
 // The camera framing `sphere`: target its centre, the three-quarter view
 // above, at the distance where the sphere's silhouette has the angular

@@ -10,6 +10,7 @@
 #include <valijson/validator.hpp>
 
 #include "src/error.h"
+#include "src/limits.h"
 
 namespace shadediff {
 
@@ -220,6 +221,7 @@ std::string describeSchemaError(const JsonSchema::Impl& schema, const std::strin
 }  // namespace
 
 json parseJsonText(const std::string& path, const std::string& text, const std::string& what) {
+    checkJsonDepth(path, text);
     try {
         return json::parse(text);
     } catch (const json::parse_error& e) {
@@ -234,6 +236,13 @@ json parseJsonText(const std::string& path, const std::string& text, const std::
                       "invalid JSON: the number " + literal + " is out of range (" + what +
                           "'s numbers are doubles, at most about 1.8e308 in magnitude)");
     }
+}
+
+void checkJsonDepth(const std::string& path, std::string_view text) {
+    const std::uint64_t limit = inputLimits().maxJsonDepth;
+    if (const std::size_t at = jsonTooDeepAt(text, limit); at != std::string_view::npos)
+        throwBadInput(locationOfOffset(path, std::string(text.substr(0, at)), at),
+                      jsonTooDeepMessage(limit));
 }
 
 JsonSchema::JsonSchema(const std::string& schemaText,

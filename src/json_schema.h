@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -19,9 +20,16 @@ namespace shadediff {
 // Parses `text`, the contents of `path`. Throws Error(BadInput) at the place
 // nlohmann stopped ("FILE:L:C: invalid JSON: ..."), or at a number literal
 // beyond double's range; `what` names the file's kind in that message ("a
-// scene", "a manifest").
+// scene", "a manifest"). Checks the nesting first (checkJsonDepth).
 nlohmann::json parseJsonText(const std::string& path, const std::string& text,
                              const std::string& what);
+
+// Throws Error(BadInput) at the bracket where `text` (the contents of `path`)
+// nests deeper than InputLimits::maxJsonDepth (src/limits.h): "FILE:L:C:
+// nested too deep: ...". Every parser of a user's JSON calls it first, so
+// that no recursive walk (the location scanner, the schema validator) meets
+// a document deeper than the limit.
+void checkJsonDepth(const std::string& path, std::string_view text);
 
 // A value as an error message quotes it: its JSON, cut at 40 characters.
 std::string describeJson(const nlohmann::json& v);

@@ -129,6 +129,7 @@ std::string scanAsciiStl(const std::string& path, const std::string& bytes, Mode
     std::size_t facets = 0;
     int verticesInFacet = -1;  // -1: outside a facet
     int facetLine = 0;
+    bool endsolid = false;  // seen "endsolid": the file is whole
     std::vector<std::string_view> tokens;
     auto fail = [&](const std::string& message) {
         throwBadInput(SourceLocation{path, line, 0}, message);
@@ -196,13 +197,20 @@ std::string scanAsciiStl(const std::string& path, const std::string& bytes, Mode
                      " vertices (STL facets are triangles)");
             appendLittle(records, std::uint16_t(0));
             verticesInFacet = -1;
+        } else if (keyword == "endsolid") {
+            endsolid = true;
         }
-        // solid, outer loop, endloop, endsolid: nothing to check.
+        // solid, outer loop, endloop: nothing to check.
     }
     if (verticesInFacet >= 0) {
         line = facetLine;
         fail("the file ends inside facet " + std::to_string(facets - 1) + " (truncated?)");
     }
+    if (!endsolid)
+        out.warnings.push_back(formatDiagnostic(
+            SourceLocation{path, line, 0},
+            "no \"endsolid\" line: the file may be cut short after a facet; " +
+                std::to_string(facets) + " facet" + (facets == 1 ? "" : "s") + " read"));
     out.triangles = facets;
     out.vertices = 3 * facets;
     if (facets > 0xFFFFFFFFu) fail("more than 2^32 facets");
@@ -240,8 +248,6 @@ ModelScan scanStl(const std::string& path, std::string bytes) {
                               "\"solid\" line");
         }
     }
-    if (out.triangles == 0)
-        out.warnings.push_back(formatDiagnostic(SourceLocation{path, 0, 0}, "no facets"));
     out.files.emplace(path, std::move(bytes));
     return out;
 }

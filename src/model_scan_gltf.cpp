@@ -5,8 +5,11 @@
 // count; nodes a forest (no cycles, no shared children, at most kMaxDepth
 // deep) with finite transforms. Errors name the JSON pointer of the element
 // (with its line in a .gltf file).
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <optional>
@@ -18,6 +21,8 @@
 #include "src/error.h"
 #include "src/files.h"
 #include "src/json_locations.h"
+#include "src/json_schema.h"
+#include "src/limits.h"
 #include "src/model_scan.h"
 
 namespace shadediff {
@@ -94,6 +99,14 @@ public:
     ModelScan run() {
         std::string_view text = bytes_;
         const bool glb = bytes_.size() >= 4 && readU32(bytes_, 0) == kGlbMagic;
+        if (!glb && hasGlbExtension()) {
+            // A .glb is binary: without the magic it is not one, whatever JSON
+            // may follow (a .gltf's text is told apart by its extension too).
+            if (bytes_.empty()) failFile("empty file: a GLB starts with the magic \"glTF\"");
+            failFile("not a GLB file: it does not start with the magic \"glTF\" (its first " +
+                     std::to_string(std::min<std::size_t>(bytes_.size(), 4)) + " bytes are " +
+                     hexBytes(bytes_.substr(0, 4)) + ")");
+        }
         if (glb) text = readContainer();
         parse(text, glb);
         if (!glb) where_.emplace(path_, bytes_);
@@ -146,7 +159,34 @@ private:
         return std::string_view(bytes_).substr(20, jsonLength);
     }
 
+    bool hasGlbExtension() const {
+        const std::size_t dot = path_.rfind('.');
+        if (dot == std::string::npos) return false;
+        std::string ext = path_.substr(dot);
+        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        return ext == ".glb";
+    }
+
+    // "67 6c 54 00".
+    static std::string hexBytes(std::string_view bytes) {
+        std::string out;
+        char buf[4];
+        for (char c : bytes) {
+            std::snprintf(buf, sizeof buf, "%02x", unsigned(static_cast<unsigned char>(c)));
+            out += (out.empty() ? "" : " ") + std::string(buf);
+        }
+        return out;
+    }
+
     void parse(std::string_view text, bool glb) {
+        if (glb) {
+            const std::uint64_t limit = inputLimits().maxJsonDepth;
+            if (const std::size_t at = jsonTooDeepAt(text, limit); at != std::string_view::npos)
+                failFile("the GLB's JSON chunk at byte " + std::to_string(at) + ": " +
+                         jsonTooDeepMessage(limit));
+        } else {
+            checkJsonDepth(path_, text);
+        }
         try {
             doc_ = json::parse(text.begin(), text.end());
         } catch (const json::parse_error& e) {

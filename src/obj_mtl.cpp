@@ -132,7 +132,7 @@ void MtlReader::load(const std::string& matId, std::vector<tinyobj::material_t>&
     if (!loaded_.insert(path).second) return;
     std::string text;
     try {
-        text = readFile(path);
+        text = readTextFile(path);
     } catch (const Error& e) {
         // readFile says "cannot read PATH: reason".
         std::string reason = e.message();

@@ -20,6 +20,7 @@
 #include "src/framing.h"
 #include "src/json_locations.h"
 #include "src/json_schema.h"
+#include "src/limits.h"
 #include "src/memory.h"
 #include "src/model_loader.h"
 #include "src/obj_loader.h"
@@ -234,20 +235,6 @@ ObjectType objectType(const std::string& s) {
     return ObjectType::Mesh;
 }
 
-// "1.5 GiB", "320 MiB", "12 KiB", "100 bytes".
-std::string formatBytes(std::uint64_t bytes) {
-    const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB"};
-    double v = double(bytes);
-    int u = 0;
-    while (v >= 1024.0 && u < 5) {
-        v /= 1024.0;
-        ++u;
-    }
-    char buf[48];
-    std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.3g %s", v, units[u]);
-    return buf;
-}
-
 // What the scene loaded so far is estimated to need (LoadOptions::maxMemoryBytes).
 struct MemoryBudget {
     std::uint64_t limit = 0;      // bytes; 0: no limit (nothing could be read)
@@ -262,6 +249,23 @@ std::string memoryLimitText(const MemoryBudget& budget) {
                               : "more than the limit of " + formatBytes(budget.limit)) +
            "; set SHADEDIFF_MAX_MEMORY (bytes, e.g. 64G) to " +
            (budget.fromSystem ? "allow more" : "change the limit");
+}
+
+MemoryBudget memoryBudget(const LoadOptions& options) {
+    MemoryBudget budget;
+    budget.fromSystem = options.maxMemoryBytes == 0;
+    budget.limit = budget.fromSystem ? availableMemoryBytes() : options.maxMemoryBytes;
+    return budget;
+}
+
+// What is wrong with a width x height image under `budget`'s limit (its
+// pixels alone), or "".
+std::string imageMemoryProblem(int width, int height, const MemoryBudget& budget) {
+    const std::uint64_t bytes = std::uint64_t(width) * std::uint64_t(height) * kBytesPerPixel;
+    if (!budget.limit || bytes <= budget.limit) return {};
+    return "a " + std::to_string(width) + " x " + std::to_string(height) + " image needs about " +
+           formatBytes(bytes) + " (" + std::to_string(kBytesPerPixel) +
+           " bytes a pixel, either renderer), " + memoryLimitText(budget);
 }
 
 void checkTriangleBudget(const Node& n, std::size_t triangles, MemoryBudget& budget,
@@ -404,9 +408,9 @@ Object readObject(Scene& scene, const Node& n, std::size_t index, double tess,
                 checkTriangleBudget(n["file"], elements, budget, kBytesPerObjTriangle);
             });
             for (std::string& w : obj.warnings) scene.warnings.push_back(std::move(w));
-            if (obj.mesh.triangles.empty())
-                scene.warnings.push_back(
-                    formatDiagnostic(n["file"].loc(), "mesh " + o.file + " has no triangles"));
+            // One rule for every format: a model file without a triangle is bad
+            // input (an empty file, comments only, points or lines only).
+            if (obj.mesh.triangles.empty()) n["file"].fail("mesh " + o.file + " has no triangles");
             // MTL materials join the scene's list as "FILE:NAME".
             std::vector<std::uint32_t> remap(obj.materials.size());
             std::string stem = std::filesystem::path(o.file).filename().string();
@@ -516,6 +520,10 @@ void frameScene(Scene& scene, const Node& root) {
         for (const Object& o : scene.objects) meshes.push_back(&o.mesh);
     }
     const BoundingSphere sphere = boundingSphere(meshes);
+    const Node at = frame ? root["camera"]["frame"] : root["lights"];
+    if (const std::string problem = framingProblem(sphere); !problem.empty()) at.fail(problem);
+    if (const std::string warning = framingWarning(sphere); !warning.empty())
+        scene.warnings.push_back(formatDiagnostic(at.loc(), warning));
     if (frame)
         scene.camera = frameCamera(sphere, scene.camera.up, scene.camera.fovYDeg,
                                    float(scene.image.width) / float(scene.image.height));
@@ -605,28 +613,9 @@ int scaledTessellation(int count, double factor, int minimum) {
     return std::max(minimum, int(v));
 }
 
-namespace {
-
-// `name`'s value as a count, with an optional K, M, G or T (powers of 1024)
-// when `suffixes`; nullopt when unset or empty.
-std::optional<std::uint64_t> environmentCount(const char* name, bool suffixes) {
-    const char* text = std::getenv(name);
-    if (!text || !*text) return std::nullopt;
-    static const std::regex plain("([0-9]{1,19})"), withSuffix("([0-9]{1,19})([KMGT]?)i?B?");
-    std::cmatch m;
-    if (!std::regex_match(text, m, suffixes ? withSuffix : plain))
-        throw Error(ExitCode::Usage,
-                    std::string(name) + "=\"" + text + "\": expected a whole number" +
-                        (suffixes ? " of bytes, optionally with K, M, G or T (x 1024^n)" : ""));
-    std::uint64_t v = std::strtoull(m[1].str().c_str(), nullptr, 10);
-    const std::string unit = suffixes ? m[2].str() : "";
-    const int shift = unit == "K" ? 10 : unit == "M" ? 20 : unit == "G" ? 30 : unit == "T" ? 40 : 0;
-    if (shift && v > (std::numeric_limits<std::uint64_t>::max() >> shift))
-        throw Error(ExitCode::Usage, std::string(name) + "=\"" + text + "\": too large");
-    return v << shift;
+std::string imageMemoryProblem(int width, int height, const LoadOptions& options) {
+    return imageMemoryProblem(width, height, memoryBudget(options));
 }
-
-}  // namespace
 
 LoadOptions withEnvironmentLimits(LoadOptions base) {
     if (auto v = environmentCount("SHADEDIFF_MAX_IMAGE_PIXELS", false)) {
@@ -679,15 +668,12 @@ Scene loadSceneJson(const std::string& path, const std::string& text, const Load
                 (options.maxImagePixels == kDefaultMaxImagePixels ? " (16384 x 16384)" : "") +
                 "; set SHADEDIFF_MAX_IMAGE_PIXELS to raise it");
     }
-    MemoryBudget budget;
-    budget.fromSystem = options.maxMemoryBytes == 0;
-    budget.limit = budget.fromSystem ? availableMemoryBytes() : options.maxMemoryBytes;
+    MemoryBudget budget = memoryBudget(options);
     budget.bytes = std::uint64_t(scene.image.width) * scene.image.height * kBytesPerPixel;
-    if (budget.limit && budget.bytes > budget.limit)
-        imageNode(root).fail("a " + std::to_string(scene.image.width) + " x " +
-                             std::to_string(scene.image.height) + " image needs about " +
-                             formatBytes(budget.bytes) + " (" + std::to_string(kBytesPerPixel) +
-                             " bytes a pixel, either renderer), " + memoryLimitText(budget));
+    if (const std::string problem =
+            imageMemoryProblem(scene.image.width, scene.image.height, budget);
+        !problem.empty())
+        imageNode(root).fail(problem);
     scene.camera = readCamera(root);
     scene.ambient = root.vec3("ambient", scene.ambient);
     if (root.has("lights") && root["lights"].j.is_array()) {
@@ -748,7 +734,7 @@ Scene loadScene(const std::string& path, const LoadOptions& options) {
         const std::string name = std::filesystem::path(path).filename().string();
         return loadSceneJson(path, modelSceneText(path, name), options, &path);
     }
-    return loadSceneFromText(path, readFile(path), options);
+    return loadSceneFromText(path, readTextFile(path), options);
 }
 
 Scene loadSceneFromText(const std::string& path, const std::string& text,

@@ -59,6 +59,13 @@ struct LoadOptions {
 // Error(Usage) naming the variable and its value when it is not such a number.
 LoadOptions withEnvironmentLimits(LoadOptions base = {});
 
+// What is wrong with a width x height image under the memory limit of
+// `options` (its pixels alone, kBytesPerPixel each): "a W x H image needs
+// about X (...), more than the limit of Y; set SHADEDIFF_MAX_MEMORY ...", or
+// "" when it fits. What the scene loader says at /image/width, and the CLI
+// at --size before it loads anything.
+std::string imageMemoryProblem(int width, int height, const LoadOptions& options);
+
 // `path`: a disk path or a "builtin:" path (files.h). Throws Error(BadInput)
 // with file, line and column of the first problem; warnings go to
 // Scene::warnings. A model file (an extension modelFormatOf knows: .obj,

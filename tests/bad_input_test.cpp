@@ -11,6 +11,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
+
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -51,8 +55,20 @@ const BadInput kCorpus[] = {
      "CORPUS/obj-missing-component.obj:2:1: vertex position needs 3 values, got 2"},
     {"ObjHugeIndex", "render CORPUS/obj-huge-index.scene.json -o OUT/out.png", 4,
      "CORPUS/obj-huge-index.obj:4:7: face index 99999999999999999999 out of range"},
-    {"ObjEmptyIsAWarning", "check CORPUS/obj-empty.scene.json", 0,
-     "warning: CORPUS/obj-empty.scene.json:3:30: mesh CORPUS/obj-empty.obj has no triangles"},
+    // One rule for every format: a model file without a triangle is bad input.
+    {"ObjEmpty", "render CORPUS/obj-empty.scene.json -o OUT/out.png", 4,
+     "CORPUS/obj-empty.scene.json:3:30: /objects/0/file: mesh CORPUS/obj-empty.obj has no "
+     "triangles"},
+    {"PlyEmpty", "render CORPUS/ply-empty.ply -o OUT/out.png", 4, "CORPUS/ply-empty.ply"},
+    {"StlEmpty", "render CORPUS/stl-empty.stl -o OUT/out.png", 4, "CORPUS/stl-empty.stl"},
+    {"GlbEmpty", "render CORPUS/glb-empty.glb -o OUT/out.png", 4,
+     "CORPUS/glb-empty.glb: empty file: a GLB starts with the magic \"glTF\""},
+    {"GlbBadMagicIsNotInvalidJson", "render CORPUS/glb-bad-magic.glb -o OUT/out.png", 4,
+     "CORPUS/glb-bad-magic.glb: not a GLB file: it does not start with the magic \"glTF\" (its "
+     "first 4 bytes are 7b 22 61 73)"},
+    {"StlWithoutEndsolidIsAWarning", "check CORPUS/stl-no-endsolid.stl", 0,
+     "warning: CORPUS/stl-no-endsolid.stl:15: no \"endsolid\" line: the file may be cut short "
+     "after a facet; 2 facets read"},
     {"ObjIsADirectory", "render CORPUS/obj-directory.scene.json -o OUT/out.png", 4,
      "CORPUS/obj-directory.scene.json:3:30: /objects/0/file: cannot read mesh"},
     {"MtlMissingFileIsAWarning", "check CORPUS/mtl-missing-file.scene.json", 0,
@@ -78,6 +94,62 @@ const BadInput kCorpus[] = {
      "CORPUS/scene-roughness-out-of-range.json:2:36: /materials/m/roughness: must be > 0, got 0"},
     {"SceneMissingMesh", "render CORPUS/scene-missing-mesh.json -o OUT/out.png", 4,
      "CORPUS/scene-missing-mesh.json:3:30: /objects/0/file: cannot read mesh"},
+    // Nesting (docs/scene-format.md, "Limits"): refused before any parser
+    // walks it, in little memory, at the bracket past the limit.
+    {"SceneNestedTooDeep", "render CORPUS/scene-nested-too-deep.json -o OUT/out.png", 4,
+     "CORPUS/scene-nested-too-deep.json:1:262: nested too deep: more than 256 levels of arrays "
+     "and objects (SHADEDIFF_MAX_JSON_DEPTH raises the limit)"},
+    {"SuiteNestedTooDeep", "suite CORPUS/suite-nested-too-deep.json -o OUT/suite", 4,
+     "CORPUS/suite-nested-too-deep.json:1:266: nested too deep: more than 256 levels"},
+    {"GltfNestedTooDeep", "render CORPUS/gltf-nested-too-deep.gltf -o OUT/out.png", 4,
+     "CORPUS/gltf-nested-too-deep.gltf:1:1571: nested too deep"},
+    {"SceneNestingUnderARaisedLimitStillChecked",
+     "render CORPUS/scene-nested-too-deep.json -o OUT/out.png", 4,
+     "CORPUS/scene-nested-too-deep.json:1:1006: nested too deep: more than 1000 levels",
+     "SHADEDIFF_MAX_JSON_DEPTH=1000"},
+    {"MalformedJsonDepthLimit", "check sphere-point", 64,
+     "SHADEDIFF_MAX_JSON_DEPTH=\"deep\": expected a whole number", "SHADEDIFF_MAX_JSON_DEPTH=deep"},
+    {"SceneOverTheTextLimit", "check CORPUS/scene-syntax-error.json", 4,
+     "cannot read CORPUS/scene-syntax-error.json: 47 bytes, more than the limit of 16 bytes for a "
+     "text input; set SHADEDIFF_MAX_TEXT_BYTES",
+     "SHADEDIFF_MAX_TEXT_BYTES=16"},
+    // Framing: finite in float, or refused.
+    {"PlyTooLargeToFrame", "render CORPUS/ply-huge-coordinates.ply -o OUT/out.png", 4,
+     "CORPUS/ply-huge-coordinates.ply: model too large to frame (extent 3e+38 world units, "
+     "bounding radius 2.6e+38;"},
+    {"PlyAt1e20TooLargeToFrame", "render CORPUS/ply-coordinates-1e20.ply -o OUT/out.png", 4,
+     "CORPUS/ply-coordinates-1e20.ply: model too large to frame (extent 1e+20 world units"},
+    {"PlyTinyIsFramedWithAWarning", "check CORPUS/ply-tiny-coordinates.ply", 0,
+     "warning: CORPUS/ply-tiny-coordinates.ply: a tiny model (extent 1e-08 world units, bounding "
+     "radius 8.66e-09): it is framed"},
+    // Options: every value checked before anything is read or rendered.
+    {"RunThresholdNan", "run sphere-point --threshold nan -o OUT/run", 64,
+     "shadediff: --threshold: expected a number, got nan"},
+    {"RunThresholdInfinite", "run sphere-point --threshold inf -o OUT/run", 64,
+     "--threshold: must be finite, got inf"},
+    {"RunSilhouetteDepthNan", "run sphere-point --silhouette-depth nan -o OUT/run", 64,
+     "--silhouette-depth: expected a number, got nan"},
+    {"CompareWarnNan", "compare CORPUS/img-8x8.png CORPUS/img-8x8.png --warn nan --json OUT/j.json",
+     64, "--warn: expected a number, got nan"},
+    {"CompareScaleNotANumber",
+     "compare CORPUS/img-8x8.png CORPUS/img-8x8.png -o OUT/d.exr --scale x2 --json OUT/j.json", 64,
+     "--scale: expected a number, got \"x2\""},
+    {"SweepThresholdNegative", "sweep sphere-point --threshold -1 -o OUT/sweep", 64,
+     "--threshold: must be >0, got -1"},
+    {"ShadingByNumber", "render sphere-point --shading 3 -o OUT/out.png", 64,
+     "shadediff: --shading: \"3\" is not one of flat, gouraud, phong, exact"},
+    {"ShadingUnknownName", "render sphere-point --shading nope -o OUT/out.png", 64,
+     "shadediff: --shading: \"nope\" is not one of flat, gouraud, phong, exact"},
+    {"RunModesByNumber", "run sphere-point --modes flat,1 -o OUT/run", 64,
+     "--modes: \"1\" is not one of flat, gouraud, phong"},
+    {"UnknownOptionHasThePrefix", "render sphere-point --no-such-option -o OUT/out.png", 64,
+     "shadediff: The following argument was not expected: --no-such-option"},
+    {"SizeOptionOverTheMemoryLimit", "render sphere-point --size 4096x4096 -o OUT/out.png", 64,
+     "--size 4096x4096: a 4096 x 4096 image needs about 3.91 GiB (250 bytes a pixel, either "
+     "renderer), more than the limit of 1 GiB; set SHADEDIFF_MAX_MEMORY",
+     "SHADEDIFF_MAX_MEMORY=1G"},
+    {"RunSizeOptionOverTheMemoryLimit", "run sphere-point --size 4096x4096 -o OUT/run", 64,
+     "--size 4096x4096: a 4096 x 4096 image needs about 3.91 GiB", "SHADEDIFF_MAX_MEMORY=1G"},
     // Resource limits (docs/scene-format.md, "Limits").
     {"ImageOverThePixelLimit", "render CORPUS/scene-image-too-large.json -o OUT/out.png", 4,
      "CORPUS/scene-image-too-large.json:2:22: /image/width: 20000 x 20000 = 400000000 pixels is "
@@ -185,7 +257,8 @@ const BadInput kCorpus[] = {
      "compare CORPUS/img-8x8.png CORPUS/img-8x8.png --diff OUT/d.xyz --json OUT/j.json", 64,
      "d.xyz: unknown image format \".xyz\" (use .exr)"},
     {"RenderUnknownOutputFormat", "render sphere-point -o OUT/x.tga", 64,
-     "x.tga: unknown image format \".tga\" (use .exr or .png)"},
+     "x.tga: unknown image format \".tga\" (use .exr, .png, .tif, .tiff, .hdr, .bmp, .jpg, .jpeg; "
+     ".exr keeps the AOVs)"},
     {"RenderNoOutputExtension", "render sphere-point -o OUT/x", 64, "x: no file extension"},
     {"SceneShowUnknown", "scene show no-such-scene", 4,
      "scene show: no built-in scene \"no-such-scene\" (shadediff scenes lists them)"},
@@ -248,6 +321,60 @@ INSTANTIATE_TEST_SUITE_P(BadInputs, Corpus, testing::ValuesIn(kCorpus),
                          [](const testing::TestParamInfo<BadInput>& info) {
                              return std::string(info.param.name);
                          });
+
+// What a command writes to stdout alone, and its exit status.
+std::pair<int, std::string> stdoutOf(const std::string& args) {
+    FILE* p = popen(
+        ("timeout 10 " + std::string(SHADEDIFF_CLI) + " " + args + " 2>/dev/null").c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf;
+    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+    const int status = pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// A scene path that is a link to /dev/zero (a device: no size to check
+// first) is read up to the text limit, then refused.
+TEST(BadInputs, ASceneThatIsALinkToDevZeroEnds) {
+    const fs::path out = fs::temp_directory_path() / ("shadediff_zero_" + std::to_string(getpid()));
+    fs::remove_all(out);
+    fs::create_directories(out);
+    fs::create_symlink("/dev/zero", out / "scene.json");
+    for (const char* env : {"", "env SHADEDIFF_MAX_TEXT_BYTES=1M "}) {
+        FILE* p = popen((std::string(env) + "timeout 10 " + SHADEDIFF_CLI + " check " +
+                         (out / "scene.json").string() + " 2>&1 >/dev/null")
+                            .c_str(),
+                        "r");
+        std::string err;
+        std::array<char, 4096> buf;
+        while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) err.append(buf.data(), n);
+        const int status = pclose(p);
+        ASSERT_TRUE(WIFEXITED(status)) << env;
+        EXPECT_EQ(WEXITSTATUS(status), 4) << env << err;
+        EXPECT_NE(err.find("scene.json: more than the limit of " +
+                           std::string(*env ? "1 MiB" : "64 MiB") +
+                           " for a text input; set SHADEDIFF_MAX_TEXT_BYTES"),
+                  std::string::npos)
+            << err;
+    }
+    fs::remove_all(out);
+}
+
+// With --json -, standard output is the JSON document alone (the summary
+// goes to stderr): it parses whole.
+TEST(BadInputs, JsonToStdoutIsTheJsonAlone) {
+    const std::string corpus = std::string(SHADEDIFF_SOURCE_DIR) + "/tests/corpus";
+    for (const std::string& args :
+         {"compare " + corpus + "/img-8x8.png " + corpus + "/img-8x8.png --json -",
+          "compare " + corpus + "/img-8x8.png " + corpus + "/img-8x8.png " + corpus +
+              "/img-8x8.png --json /dev/stdout",
+          std::string("stability --json -")}) {
+        const auto [code, out] = stdoutOf(args);
+        EXPECT_EQ(code, 0) << args;
+        const nlohmann::json j = nlohmann::json::parse(out, nullptr, /*allow_exceptions=*/false);
+        EXPECT_FALSE(j.is_discarded()) << args << "\n" << out;
+    }
+}
 
 TEST(BadInputs, AFailedRenderKeepsTheFileItWouldHaveReplaced) {
     const fs::path out = fs::temp_directory_path() / ("shadediff_keep_" + std::to_string(getpid()));

@@ -396,7 +396,9 @@ TEST(FrameIo, UnknownExtensionIsRejected) {
         writeFrame(f, path);
     } catch (const Error& e) {
         EXPECT_EQ(e.message(),
-                  "cannot write " + path + ": unknown image format \".xyz\" (use .exr or .png)");
+                  "cannot write " + path +
+                      ": unknown image format \".xyz\" (use .exr, .png, .tif, .tiff, .hdr, .bmp, "
+                      ".jpg, .jpeg; .exr keeps the AOVs)");
     }
     EXPECT_TRUE(dir.entries().empty());
 }

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "raytrace/raytracer.h"
+#include "src/camera.h"
 #include "src/scene_loader.h"
 #include "tests/model_fixtures.h"
 
@@ -163,6 +164,38 @@ TEST(FramingCamera, BoundingSphereEnclosesEveryVertex) {
     Mesh point;
     point.positions = {{5.0f, 5.0f, 5.0f}};
     EXPECT_GT(boundingSphere({&point}).radius, 0.0f);
+}
+
+// Framing is computed in double and takes a model of any size up to
+// kMaxFramedRadius: a triangle at 1e-8 keeps its own radius (not raised to a
+// fixed floor), one at 1e20 or 3e38 is refused with its extent.
+TEST(FramingCamera, AnyScaleUpToTheFloatLimit) {
+    for (float scale : {1e-8f, 1.0f, 1e17f, 1e20f, 3e38f}) {
+        SCOPED_TRACE(scale);
+        Mesh m;
+        m.positions = {{scale, 0.0f, 0.0f}, {0.0f, scale, 0.0f}, {0.0f, 0.0f, scale}};
+        const BoundingSphere s = boundingSphere({&m});
+        EXPECT_NEAR(s.exactRadius, double(scale) * std::sqrt(3.0) / 2.0, 1e-6 * double(scale));
+        EXPECT_DOUBLE_EQ(s.extent, double(scale));
+        const std::string problem = framingProblem(s);
+        if (double(scale) * std::sqrt(3.0) / 2.0 > kMaxFramedRadius) {
+            EXPECT_EQ(problem.rfind("model too large to frame (extent ", 0), 0u) << problem;
+            continue;
+        }
+        EXPECT_EQ(problem, "");
+        EXPECT_NEAR(s.radius, s.exactRadius, 1e-5 * s.exactRadius);
+        EXPECT_EQ(framingWarning(s).empty(), scale >= 1.0f) << framingWarning(s);
+        const Camera c = frameCamera(s, {0.0f, 1.0f, 0.0f}, 45.0f, 1.0f);
+        const CameraModel model = makeCameraModel(c, 64, 64);
+        for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j) {
+                EXPECT_TRUE(std::isfinite(model.clipFromWorld[i][j])) << i << " " << j;
+                EXPECT_TRUE(std::isfinite(model.viewFromWorld[i][j])) << i << " " << j;
+            }
+        EXPECT_GT(c.near, 0.0f);
+        EXPECT_LT(c.near, c.far);
+        for (const Light& l : lightRig(s, c)) EXPECT_TRUE(std::isfinite(l.diffuse.x));
+    }
 }
 
 TEST(LightRig, PlacedRelativeToTheViewAndScaledToTheModel) {
