@@ -31,4 +31,10 @@ extern const ColormapTable kViridisTable;
 extern const ColormapTable kTurboTable;
 extern const ColormapTable kCoolWarmTable;
 
+// matplotlib's magma as its own 256 entries, 8-bit sRGB (compare/
+// colormap_magma256.cpp): the FLIP map's colours, which must match FLIP's
+// reference tool to 3/255 where OIIO's interpolated magma is 6/255 away.
+using Magma256Table = std::array<std::array<std::uint8_t, 3>, 256>;
+extern const Magma256Table kMagma256Table;
+
 }  // namespace shadediff::compare

@@ -13,7 +13,9 @@ ImageFile readImageFile(const std::string& path) {
         throw Error(e.code(), e.where(), "compare: " + e.message());
     }
     // The header only (the pixels were read above), in the image I/O module.
-    f.hasAlpha = imageio::backend().hasAlpha(path);
+    const imageio::ImageHeader header = imageio::backend().header(path);
+    f.hasAlpha = header.hasAlpha;
+    f.floatColour = header.floatColour;
     return f;
 }
 

@@ -10,9 +10,12 @@ namespace shadediff::compare {
 struct ImageFile {
     Frame frame;            // as readFrame gives it: linear RGBA (+ AOVs when the file has them)
     bool hasAlpha = false;  // the file has an alpha channel (else readFrame set alpha to 1)
+    // The file's colour is floating point (EXR, float TIFF): linear, of any
+    // range (FLIP reads it as HDR); else integer, decoded by readFrame.
+    bool floatColour = false;
 };
 
-// readFrame(path) and whether the file has alpha. Throws Error(BadInput)
+// readFrame(path), whether the file has alpha and float colour. Throws Error(BadInput)
 // "compare: cannot read PATH: reason".
 ImageFile readImageFile(const std::string& path);
 

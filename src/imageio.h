@@ -32,6 +32,12 @@ struct EncodeRequest {
     std::vector<std::pair<std::string, int>> ints;
 };
 
+// What an image file's header says; all false when it cannot be read.
+struct ImageHeader {
+    bool hasAlpha = false;     // a channel is alpha
+    bool floatColour = false;  // the colour channels are floating point (half, float, double)
+};
+
 // compare_Yee's figures (OIIO ImageBufAlgo::compare_Yee).
 struct YeeResult {
     std::uint64_t failures = 0;
@@ -48,8 +54,8 @@ struct Backend {
     std::string (*encode)(const EncodeRequest& request, std::vector<unsigned char>& out);
     // Whether OIIO has a writer for the format (name or extension without the dot).
     bool (*canWrite)(const std::string& format);
-    // Whether the image file's header names an alpha channel (false when unreadable).
-    bool (*hasAlpha)(const std::string& path);
+    // The image file's header, read without its pixels.
+    ImageHeader (*header)(const std::string& path);
     // Yee's perceptual metric on two linear RGBA float images of w x h.
     std::string (*yee)(const float* a, const float* b, int w, int h, float luminance,
                        float fieldOfView, int threads, YeeResult& result);
@@ -60,7 +66,7 @@ struct Backend {
 };
 
 // Raised when a Backend's layout changes: a module of another layout is refused.
-inline constexpr int kBackendVersion = 1;
+inline constexpr int kBackendVersion = 2;
 
 // The module's table, loaded on the first call (thread-safe). Looked for at
 // $SHADEDIFF_IMAGEIO when set, else beside the executable (../lib/shadediff

@@ -5,6 +5,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,13 +50,22 @@ bool canWrite(const std::string& format) {
     return false;
 }
 
-bool hasAlpha(const std::string& path) {
+ImageHeader header(const std::string& path) {
+    ImageHeader h;
     if (std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path)) {
         const ImageSpec& spec = in->spec();
-        return spec.alpha_channel >= 0 || spec.channelindex("A") >= 0;
+        h.hasAlpha = spec.alpha_channel >= 0 || spec.channelindex("A") >= 0;
+        const int colour = spec.nchannels > 0 ? std::max(0, spec.channelindex("R")) : -1;
+        if (colour >= 0) {
+            const OIIO::TypeDesc t = spec.channelformat(colour);
+            h.floatColour = t.basetype == OIIO::TypeDesc::HALF ||
+                            t.basetype == OIIO::TypeDesc::FLOAT ||
+                            t.basetype == OIIO::TypeDesc::DOUBLE;
+        }
+        return h;
     }
     OIIO::geterror();  // clear OIIO's per-thread error
-    return false;
+    return h;
 }
 
 std::string yee(const float* a, const float* b, int w, int h, float luminance, float fieldOfView,
@@ -92,7 +102,7 @@ std::string resize(const void* pixels, bool floats, int w, int h, int channels, 
     return {};
 }
 
-constexpr Backend kBackend = {readFrameWithOiio, encode, canWrite, hasAlpha, yee, resize};
+constexpr Backend kBackend = {readFrameWithOiio, encode, canWrite, header, yee, resize};
 
 }  // namespace
 }  // namespace shadediff::imageio

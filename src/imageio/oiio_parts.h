@@ -1,6 +1,6 @@
 // The image I/O module's own pieces (src/imageio.h), built into
 // libshadediff_imageio.so with OIIO:
-//   backend.cpp     the table: encode, canWrite, hasAlpha, yee, resize
+//   backend.cpp     the table: encode, canWrite, header, yee, resize
 //   frame_read.cpp  readFrame: open, map channels, decode (three paths)
 //   exr_info.cpp    the attributes frame_exr.cpp writes, read back
 #pragma once
