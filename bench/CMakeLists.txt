@@ -18,6 +18,13 @@ target_link_libraries(compare_bench PRIVATE shadediff::core shadediff::warnings)
 target_compile_definitions(compare_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
 add_dependencies(compare_bench shadediff)
 
+# FLIP (compare/flip.h) against NVIDIA's reference tool, when its path is given.
+add_executable(flip_bench flip_bench.cpp)
+shadediff_uses_imageio(flip_bench)
+target_link_libraries(flip_bench PRIVATE shadediff::core shadediff::compare shadediff::warnings)
+target_compile_definitions(flip_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
+add_dependencies(flip_bench shadediff)
+
 add_executable(scaling_bench scaling_bench.cpp)
 shadediff_uses_imageio(scaling_bench)
 target_link_libraries(scaling_bench PRIVATE shadediff::core shadediff::raster shadediff::raytrace
@@ -40,6 +47,7 @@ target_link_libraries(pipeline_bench PRIVATE shadediff::core shadediff::pipeline
 target_compile_definitions(pipeline_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
 add_dependencies(pipeline_bench shadediff)
 
-foreach(bench raytrace_bench raster_bench compare_bench scaling_bench model_bench pipeline_bench)
+foreach(bench raytrace_bench raster_bench compare_bench flip_bench scaling_bench model_bench
+              pipeline_bench)
     shadediff_export_folder(${bench} bench)
 endforeach()

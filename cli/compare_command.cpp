@@ -2,6 +2,7 @@
 #include "cli/compare_aovs.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -18,6 +19,7 @@
 
 #include "compare/compare.h"
 #include "compare/diff_image.h"
+#include "compare/flip.h"
 #include "compare/images.h"
 #include "compare/json.h"
 #include "compare/perceptual.h"
@@ -30,6 +32,7 @@ namespace shadediff::cli {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct CompareArgs {
     std::string reference;
@@ -48,6 +51,17 @@ struct CompareArgs {
     bool perceptual = false, quiet = false, verbose = false;
     int threads = 0;
     compare::RegionRule regions;
+    // FLIP (compare/flip.h): --flip, or implied by any option below.
+    bool flip = false;
+    std::string flipMap;
+    double ppd = 0;  // 0: the reference tool's default
+    std::string toneMapper = "aces";
+    double startExposure = kNaN, stopExposure = kNaN;  // NaN: from the reference
+    int exposures = 0;                                 // 0: from the range
+    compare::FlipRule flipRule;
+    std::string flipPercentile;  // "P:T"
+
+    bool wantsFlip() const { return flip || !flipMap.empty() || flipRule.any(); }
 };
 
 const char* kChannels[4] = {"R", "G", "B", "A"};
@@ -120,6 +134,73 @@ void printResult(const compare::CompareResult& r) {
                     k + 1 < compare::kCauseCount ? "," : "\n");
 }
 
+// FLIP of one pair, with what compare reports beside it.
+struct FlipOutcome {
+    compare::FlipResult result;
+    compare::FlipVerdict verdict;
+    bool hasRegions = false;
+    std::array<compare::FlipRegionStats, compare::kRegionCount> regions{};
+};
+
+// 8-bit files are LDR-FLIP's input; a float file (EXR, float TIFF) on
+// either side makes the pair HDR.
+FlipOutcome runFlip(const CompareArgs& a, const compare::ImageFile& ref,
+                    const compare::ImageFile& test, const compare::CompareOptions& options,
+                    std::span<const std::uint8_t> mask) {
+    compare::FlipOptions f;
+    f.hdr = ref.floatColour || test.floatColour;
+    f.ppd = float(a.ppd);
+    f.toneMapper = compare::parseToneMapper(a.toneMapper).value_or(compare::ToneMapper::Aces);
+    if (!std::isnan(a.startExposure)) f.startExposure = float(a.startExposure);
+    if (!std::isnan(a.stopExposure)) f.stopExposure = float(a.stopExposure);
+    f.exposures = a.exposures;
+    f.threads = a.threads;
+    f.mask = mask;
+    FlipOutcome out;
+    out.result = compare::flipFrames(ref.frame, test.frame, f);
+    out.verdict = compare::applyFlipRule(out.result, a.flipRule, mask);
+    if (ref.frame.hasIds() && test.frame.hasIds()) {
+        const std::vector<compare::Region> regions = compare::classifyRegions(
+            ref.frame, test.frame, options.regions, a.threads, options.transparentObjects);
+        out.regions = compare::flipByRegion(out.result.map, regions, mask);
+        out.hasRegions = true;
+    }
+    return out;
+}
+
+void printFlip(const FlipOutcome& o) {
+    const compare::FlipResult& f = o.result;
+    const compare::FlipStats& s = f.stats;
+    std::printf("  FLIP        %s, %.4g pixels per degree", f.hdr ? "HDR" : "LDR", f.ppd);
+    if (f.hdr)
+        std::printf(", %s, exposures %.4f to %.4f in %d%s", compare::toString(f.toneMapper),
+                    f.startExposure, f.stopExposure, f.exposures,
+                    f.medianOfPositive ? " (stop from the median of the lit pixels)" : "");
+    std::printf("\n");
+    if (s.pixels == 0) {
+        std::printf("              no pixels\n");
+        return;
+    }
+    std::printf("              mean %.6f  weighted median %.6f  weighted quartiles %.6f, %.6f\n",
+                s.mean, s.weightedMedian, s.weightedQuartile1, s.weightedQuartile3);
+    std::printf("              min %.6f  max %.6f\n", s.min, s.max);
+    if (o.verdict.percentileValue == o.verdict.percentileValue)
+        std::printf("              weighted percentile value %.6f\n", o.verdict.percentileValue);
+    if (o.hasRegions) {
+        std::printf("  FLIP by region\n");
+        for (int k = 0; k < compare::kRegionCount; ++k) {
+            const compare::FlipRegionStats& r = o.regions[std::size_t(k)];
+            std::printf("  %-14s %9llu px", compare::regionWords(compare::Region(k)),
+                        static_cast<unsigned long long>(r.pixels));
+            if (r.pixels)
+                std::printf("  mean %.6f  max %.6f\n", r.mean, r.max);
+            else
+                std::printf("  no pixels\n");
+        }
+    }
+    if (o.verdict.failed) std::printf("  FLIP fails its rule\n");
+}
+
 compare::Colormap parseColormap(const std::string& s) {
     if (s == "viridis") return compare::Colormap::Viridis;
     if (s == "turbo") return compare::Colormap::Turbo;
@@ -178,6 +259,7 @@ void checkOutputs(const CompareArgs& a) {
         const std::size_t n = a.tests.size();
         for (const std::string* p : {&a.heatmap, &a.scaleBar, &a.sideBySide, &a.attribution})
             if (!p->empty()) compare::checkImagePath(outputFor(*p, t, n));
+        if (!a.flipMap.empty()) compare::checkImagePath(outputFor(a.flipMap, t, n));
         for (const std::string* p : {&a.diff, &a.idiffDiff})
             if (!p->empty()) compare::checkDifferenceImagePath(outputFor(*p, t, n));
     }
@@ -258,8 +340,9 @@ compare::OutputFiles writeOutputs(const CompareArgs& a, std::size_t t,
     return outputs;
 }
 
-int run(const CompareArgs& a) {
+int run(CompareArgs& a) {
     // Fail on a bad output path or option before reading anything.
+    if (!a.flipPercentile.empty()) compare::parseFlipPercentileRule(a.flipPercentile, a.flipRule);
     const unsigned channelMask = a.channels.empty() ? 0u : compare::parseChannelList(a.channels);
     checkOutputs(a);
 
@@ -288,16 +371,35 @@ int run(const CompareArgs& a) {
             if (double(perceptual->failures) > a.failPercent / 100.0 * double(result.pixels))
                 result.verdict = compare::Verdict::Fail;
         }
+        std::optional<FlipOutcome> flip;
+        if (a.wantsFlip()) {
+            flip = runFlip(a, ref, test, options, mask);
+            if (flip->verdict.failed) result.verdict = compare::Verdict::Fail;
+        }
         if (!a.quiet) {
             printResult(result);
+            if (flip) printFlip(*flip);
             if (perceptual)
                 std::printf("  %llu pixels (%.3g%%) failed the perceptual test\n",
                             static_cast<unsigned long long>(perceptual->failures),
                             perceptual->percent);
         }
         const compare::OutputFiles outputs = writeOutputs(a, t, ref, test, result, options, mask);
+        std::string flipMap;
+        if (flip && !a.flipMap.empty()) {
+            flipMap = outputFor(a.flipMap, t, a.tests.size());
+            compare::writeImage(compare::renderFlipMap(flip->result), flipMap);
+            if (!a.quiet) std::printf("wrote %s (FLIP, magma)\n", flipMap.c_str());
+        }
         if (!a.json.empty()) {
             nlohmann::ordered_json doc = compare::toJson(result, outputs);
+            if (flip) {
+                doc["flip"] =
+                    compare::flipJson(flip->result, a.flipRule, flip->verdict,
+                                      flip->hasRegions ? &flip->regions : nullptr, flipMap);
+                doc["verdict"] = compare::toString(result.verdict);
+                doc["exit_code"] = int(result.verdict);
+            }
             if (perceptual) {
                 doc["perceptual"] = {{"failures", perceptual->failures},
                                      {"percent", perceptual->percent},
@@ -411,6 +513,34 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
     cmd->add_option("--aovs", a->aovs,
                     "A shadediff EXR of the same view whose ids, depth and normals both images "
                     "use (masks and attribution for a test image from elsewhere)");
+    cmd->add_flag("--flip", a->flip,
+                  "Also report FLIP (NVIDIA's perceptual difference, HPG 2020): LDR-FLIP for "
+                  "8-bit images, HDR-FLIP when either holds float colour");
+    cmd->add_option("--flip-map", a->flipMap,
+                    "Write the FLIP error map in magma, as NVIDIA's flip tool (.png; implies "
+                    "--flip)");
+    cmd->add_option("--ppd", a->ppd,
+                    "FLIP's pixels per degree of visual angle (default 67.02: 0.7 m from a "
+                    "0.7 m wide 3840-pixel monitor)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--flip-tonemapper", a->toneMapper, "HDR-FLIP's tone mapper")
+        ->check(CLI::IsMember({"aces", "hable", "reinhard"}, CLI::ignore_case))
+        ->default_str("aces");
+    cmd->add_option("--flip-start-exposure", a->startExposure,
+                    "HDR-FLIP's first exposure, stops (default: from the reference's maximum "
+                    "luminance)");
+    cmd->add_option("--flip-stop-exposure", a->stopExposure,
+                    "HDR-FLIP's last exposure, stops (default: from the reference's median "
+                    "luminance)");
+    cmd->add_option("--flip-exposures", a->exposures,
+                    "HDR-FLIP's number of exposures (default: max(2, ceil(stop - start)))")
+        ->check(CLI::Range(2, 1000));
+    cmd->add_option("--fail-flip-mean", a->flipRule.failMean,
+                    "Fail when the mean FLIP exceeds this (implies --flip)")
+        ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--fail-flip-percentile", a->flipPercentile,
+                    "P:T: fail when FLIP's weighted percentile P (0-100, as the flip tool's "
+                    "weighted median and quartiles) exceeds T (implies --flip)");
     cmd->add_option("--threads", a->threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     return {{cmd, [a] { return run(*a); }}};

@@ -151,6 +151,52 @@ nlohmann::ordered_json toJson(const CompareResult& r, const OutputFiles& outputs
     return doc;
 }
 
+nlohmann::ordered_json flipJson(const FlipResult& f, const FlipRule& rule,
+                                const FlipVerdict& verdict,
+                                const std::array<FlipRegionStats, kRegionCount>* regions,
+                                const std::string& mapPath) {
+    const FlipStats& s = f.stats;
+    const bool any = s.pixels > 0;
+    auto figure = [any](double v) { return any ? json(v) : json(nullptr); };
+    json out = {{"mode", f.hdr ? "hdr" : "ldr"},
+                {"ppd", f.ppd},
+                {"pixels", s.pixels},
+                {"mean", figure(s.mean)},
+                {"max", figure(s.max)},
+                {"min", figure(s.min)},
+                {"weighted_median", figure(s.weightedMedian)},
+                {"weighted_quartiles",
+                 any ? json::array({s.weightedQuartile1, s.weightedQuartile3}) : json(nullptr)}};
+    if (f.hdr) {
+        out["tone_mapper"] = toString(f.toneMapper);
+        out["start_exposure"] = f.startExposure;
+        out["stop_exposure"] = f.stopExposure;
+        out["exposures"] = f.exposures;
+        out["median_of_positive"] = f.medianOfPositive;
+    }
+    json percentile = nullptr;
+    if (rule.percentile == rule.percentile)
+        percentile = {{"percentile", rule.percentile},
+                      {"threshold", rule.percentileThreshold},
+                      {"value", number(verdict.percentileValue)}};
+    out["rule"] = {{"fail_mean", number(rule.failMean)}, {"fail_percentile", percentile}};
+    out["failed"] = verdict.failed;
+    if (regions) {
+        json r = json::object();
+        for (int k = 0; k < kRegionCount; ++k) {
+            const FlipRegionStats& g = (*regions)[std::size_t(k)];
+            r[toString(Region(k))] = {{"pixels", g.pixels},
+                                      {"mean", g.pixels ? json(g.mean) : json(nullptr)},
+                                      {"max", g.pixels ? json(g.max) : json(nullptr)}};
+        }
+        out["regions"] = r;
+    } else {
+        out["regions"] = nullptr;
+    }
+    out["map"] = path(mapPath);
+    return out;
+}
+
 std::string toJsonText(const CompareResult& r, const OutputFiles& outputs) {
     return toJson(r, outputs).dump(2) + "\n";
 }

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "compare/compare.h"
+#include "compare/flip.h"
 
 namespace shadediff::compare {
 
@@ -30,6 +31,15 @@ struct OutputFiles {
 // embeds it in a document of its own (run.json) without printing and
 // parsing it again.
 nlohmann::ordered_json toJson(const CompareResult& result, const OutputFiles& outputs = {});
+
+// The optional `flip` object (compare --flip): the figures of `flip` (its
+// mode, ppd and, for HDR, the exposures), the rule and whether it failed,
+// the mean and max per region when `regions` is given (frames with ids),
+// and the map's path when one was written.
+nlohmann::ordered_json flipJson(const FlipResult& flip, const FlipRule& rule,
+                                const FlipVerdict& verdict,
+                                const std::array<FlipRegionStats, kRegionCount>* regions,
+                                const std::string& mapPath);
 
 // Pretty-printed (2-space indent) JSON text, ending with a newline.
 std::string toJsonText(const CompareResult& result, const OutputFiles& outputs = {});

@@ -10,7 +10,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 #include <string>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validator.hpp>
 #include <vector>
 
 #include "compare/flip.h"
@@ -385,6 +390,126 @@ TEST(Flip, HdrToneMappersAgreeWithTheReferenceTool) {
     EXPECT_NEAR(r.stopExposure, 6.0134, 1e-4);
     EXPECT_EQ(r.exposures, 10);
     expectReference(r, {0.240956, 0.458619, 0.280158, 0.619375, 0.967804});
+}
+
+// ---- shadediff compare --flip, as a process -----------------------------
+
+using testing_support::shell;
+
+testing_support::Process cli(const std::string& args) {
+    return shell(std::string(SHADEDIFF_CLI) + " " + args);
+}
+
+nlohmann::json validatedJson(const std::string& path) {
+    std::ifstream schemaFile(std::string(SHADEDIFF_SOURCE_DIR) +
+                             "/compare/compare_result.schema.json");
+    const nlohmann::json schemaDoc = nlohmann::json::parse(schemaFile);
+    valijson::Schema schema;
+    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
+    valijson::adapters::NlohmannJsonAdapter schemaAdapter(schemaDoc);
+    parser.populateSchema(schemaAdapter, schema);
+    std::ifstream in(path);
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    valijson::Validator validator;
+    valijson::ValidationResults results;
+    valijson::adapters::NlohmannJsonAdapter docAdapter(doc);
+    std::ostringstream errors;
+    if (!validator.validate(schema, docAdapter, &results)) {
+        valijson::ValidationResults::Error e;
+        while (results.popError(e)) {
+            for (const std::string& c : e.context) errors << c;
+            errors << ": " << e.description << "\n";
+        }
+    }
+    EXPECT_EQ(errors.str(), "");
+    return doc;
+}
+
+TEST(FlipCli, LdrFiguresMapAndJson) {
+    testing::TempDir dir("flip");
+    const std::string json = dir.file("f.json"), map = dir.file("f.png");
+    const auto p = cli("compare " + kData + "sphere-exact.png " + kData +
+                       "sphere-gouraud.png --flip --json " + json + " --flip-map " + map);
+    EXPECT_EQ(p.code, 2) << p.out;  // the per-channel rule's default thresholds fail
+    EXPECT_NE(p.out.find("FLIP        LDR, 67.02 pixels per degree"), std::string::npos) << p.out;
+    EXPECT_NE(p.out.find("mean 0.026070"), std::string::npos) << p.out;
+    const nlohmann::json j = validatedJson(json);
+    const nlohmann::json& f = j["flip"];
+    EXPECT_EQ(f["mode"], "ldr");
+    EXPECT_NEAR(f["mean"].get<double>(), 0.026070, 1e-4);
+    EXPECT_NEAR(f["max"].get<double>(), 0.690807, 1e-3);
+    EXPECT_NEAR(f["weighted_median"].get<double>(), 0.070493, 1e-3);
+    EXPECT_NEAR(f["weighted_quartiles"][0].get<double>(), 0.031535, 1e-3);
+    EXPECT_NEAR(f["weighted_quartiles"][1].get<double>(), 0.186956, 1e-3);
+    EXPECT_NEAR(f["ppd"].get<double>(), 67.0206, 1e-3);
+    EXPECT_FALSE(f.contains("start_exposure"));
+    EXPECT_TRUE(f["regions"].is_null());  // PNGs carry no ids
+    EXPECT_EQ(f["map"]["path"], map);
+    EXPECT_FALSE(f["failed"].get<bool>());
+    // The map is the reference tool's to 3/255.
+    const Frame ours = readFrame(map), theirs = readFrame(kData + "reference-map-sphere-ldr.png");
+    ASSERT_EQ(ours.pixelCount(), theirs.pixelCount());
+    int worst = 0;
+    for (std::size_t i = 0; i < ours.pixelCount(); ++i)
+        for (int c = 0; c < 3; ++c)
+            worst = std::max(
+                worst, std::abs(int(srgbByte(ours.rgba[i][c])) - int(srgbByte(theirs.rgba[i][c]))));
+    EXPECT_LE(worst, 3);
+}
+
+TEST(FlipCli, PassRuleExitCodes) {
+    // --fail 1: the per-channel rule passes, so the exit code is FLIP's.
+    const std::string pair = "compare " + kData + "sphere-exact.png " + kData +
+                             "sphere-gouraud.png -q --fail 1 --warn 1 ";
+    EXPECT_EQ(cli(pair + "--fail-flip-mean 0.5").code, 0);
+    EXPECT_EQ(cli(pair + "--fail-flip-mean 0.01").code, 2);          // mean 0.026
+    EXPECT_EQ(cli(pair + "--fail-flip-percentile 50:0.1").code, 0);  // weighted median 0.070
+    EXPECT_EQ(cli(pair + "--fail-flip-percentile 50:0.05").code, 2);
+    EXPECT_EQ(cli(pair + "--fail-flip-mean 2").code, 64);
+    EXPECT_EQ(cli(pair + "--fail-flip-mean -1").code, 64);
+    const auto bad = cli(pair + "--fail-flip-percentile 150:0.1");
+    EXPECT_EQ(bad.code, 64);
+    EXPECT_NE(bad.out.find("--fail-flip-percentile: '150:0.1': the percentile must be in [0, 100]"),
+              std::string::npos)
+        << bad.out;
+    EXPECT_EQ(cli(pair + "--fail-flip-percentile 50").code, 64);
+    EXPECT_EQ(cli(pair + "--flip --ppd 0").code, 64);
+    EXPECT_EQ(cli(pair + "--flip --flip-exposures 1").code, 64);
+    EXPECT_EQ(cli(pair + "--flip --flip-tonemapper filmic").code, 64);
+}
+
+// shadediff's own EXRs (every AOV channel), rendered here: HDR-FLIP, with
+// regions from the ids. The reference tool on the same two files:
+//   shadediff render sphere-point --size 256x192 --shading exact -o a.exr
+//   shadediff render sphere-point --size 256x192 --shading gouraud -o b.exr
+//   flip -r a.exr -t b.exr -tm hable
+//   (start 1.5274, stop 4.9071, 4 exposures; mean 0.027284, max 0.467053)
+TEST(FlipCli, HdrWithRegions) {
+    testing::TempDir dir("flip");
+    const std::string a = dir.file("a.exr"), b = dir.file("b.exr"), json = dir.file("f.json");
+    ASSERT_EQ(cli("render sphere-point --size 256x192 --shading exact -o " + a).code, 0);
+    ASSERT_EQ(cli("render sphere-point --size 256x192 --shading gouraud -o " + b).code, 0);
+    const auto p = cli("compare " + a + " " + b + " --flip --flip-tonemapper Hable --json " + json);
+    EXPECT_EQ(p.code, 2) << p.out;
+    const nlohmann::json j = validatedJson(json);
+    const nlohmann::json& f = j["flip"];
+    EXPECT_EQ(f["mode"], "hdr");
+    EXPECT_EQ(f["tone_mapper"], "hable");
+    EXPECT_FALSE(f["median_of_positive"].get<bool>());  // the background is 0.02, not black
+    EXPECT_NEAR(f["start_exposure"].get<double>(), 1.5274, 1e-4);
+    EXPECT_NEAR(f["stop_exposure"].get<double>(), 4.9071, 1e-4);
+    EXPECT_EQ(f["exposures"].get<int>(), 4);
+    EXPECT_NEAR(f["mean"].get<double>(), 0.027284, 1e-4);
+    EXPECT_NEAR(f["max"].get<double>(), 0.467053, 1e-3);
+    ASSERT_TRUE(f["regions"].is_object());
+    std::uint64_t pixels = 0;
+    for (const auto& [name, region] : f["regions"].items())
+        pixels += region["pixels"].get<std::uint64_t>();
+    EXPECT_EQ(pixels, 256u * 192u);
+    EXPECT_GT(f["regions"]["interior"]["mean"].get<double>(), 0.0);
+    // The filters spread the sphere's error a little into the background.
+    EXPECT_LT(f["regions"]["background"]["mean"].get<double>(),
+              f["regions"]["interior"]["mean"].get<double>());
 }
 
 }  // namespace
