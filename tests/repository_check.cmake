@@ -1,6 +1,7 @@
 # The repository stands alone and reads well (ctest repository.*):
 #   cmake -DSOURCE_DIR=... -DCHECK=alone|readme|links -P repository_check.cmake
-# alone:  no tracked text refers to ../shared or to a DESIGN.md outside it;
+# alone:  no tracked text refers to the shared folder beside a checkout or to a
+#         design contract outside the repository;
 # readme: README.md has at most 300 lines;
 # links:  every relative link in README.md and docs/*.md names a file that exists.
 cmake_minimum_required(VERSION 3.20)
