@@ -64,14 +64,13 @@ struct Glyph {
 // FreeType faces are not thread-safe: everything here runs under `mutex`.
 class Font {
 public:
+    // Never destroyed: the faces stay open until the process ends, so no
+    // static destructor closes them while another exit handler (pango's
+    // and fontconfig's release under the sanitizers, report/plot.cpp) or a
+    // late caption still uses FreeType.
     static Font& instance() {
-        static Font font;
-        return font;
-    }
-    ~Font() {
-        for (FT_Face face : faces_)
-            if (face) FT_Done_Face(face);
-        if (library_) FT_Done_FreeType(library_);
+        static Font* font = new Font;
+        return *font;
     }
     std::mutex mutex;
 
