@@ -104,6 +104,10 @@ std::vector<Command> registerRunCommands(CLI::App& app) {
     cmd->add_option("--fail-reference", a->failReference,
                     "T or MODE=T (repeatable): exit 2 when a mode's interior max shading error "
                     "against the exact reference exceeds T");
+    cmd->add_flag("--flip", o.flip,
+                  "Also HDR-FLIP of each mode against the exact reference: a FLIP mean column, "
+                  "run.json's vs_reference.flip, MODE-vs-reference-flip.png (costs ~2 s per "
+                  "Mpixel per mode: docs/commands.md)");
     return {{cmd, [a] { return runJob(*a); }}};
 }
 

@@ -136,8 +136,13 @@ std::vector<Command> registerSweepCommands(CLI::App& app) {
         ->check(nonNegativeNumber());
     addEnumOption(cmd, "--target-metric", o.targetMetric, pipeline::kSweepMetrics,
                   "The error --target-error reads (rmse...percent-over: pixel error, all "
-                  "pixels; interior-*: shading error, interior)")
+                  "pixels; interior-*: shading error, interior; flip-mean: HDR-FLIP against the "
+                  "supersampled reference, computed only then or with --flip)")
         ->default_str("rmse");
+    cmd->add_flag("--flip", o.flip,
+                  "Also HDR-FLIP of each configuration against the supersampled reference: a "
+                  "flip_mean column in sweep.csv, \"flip\" in sweep.json (~2 s per Mpixel per "
+                  "configuration)");
     cmd->add_option("--repeat", o.repeat, "Timed frames per configuration, after one warm-up")
         ->check(CLI::Range(1, 1000))
         ->default_str("5");

@@ -13,7 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compare/flip.h"
 #include "compare/images.h"
+#include "compare/regions.h"
 
 #include "src/camera.h"
 #include "src/error.h"
@@ -156,7 +158,9 @@ std::vector<std::pair<Shading, double>> parseModeBounds(const std::vector<std::s
     return out;
 }
 
-int runProgressSteps(const RunOptions& options) { return 3 + 5 * int(options.modes.size()); }
+int runProgressSteps(const RunOptions& options) {
+    return 3 + (options.flip ? 6 : 5) * int(options.modes.size());
+}
 
 std::string fingerprintText(std::uint64_t f) {
     char b[17];
@@ -299,6 +303,36 @@ RunResult run(const Scene& scene, const RunOptions& options) {
             advance();
         });
     };
+    // HDR-FLIP of `test` against the exact reference into `slot`, its map
+    // written beside the comparison's (STEM-flip.png).
+    auto flipTask = [&](const Frame& test, const std::string& stem, std::optional<RunFlip>& slot) {
+        outputs.run([&, b = &test, c = &slot, stem] {
+            const Clock::time_point tf = Clock::now();
+            compare::FlipOptions f;
+            f.hdr = true;  // the frames are linear float
+            f.threads = options.threads;
+            RunFlip out;
+            out.result = compare::flipFrames(reference, *b, f);
+            if (reference.hasIds() && b->hasIds()) {
+                const std::vector<compare::Region> regions = compare::classifyRegions(
+                    reference, *b, copt.regions, options.threads, copt.transparentObjects);
+                out.regions = compare::flipByRegion(out.result.map, regions);
+                out.hasRegions = true;
+            }
+            out.map = stem + "-flip.png";
+            compare::RgbImage map = compare::renderFlipMap(out.result);
+            out.result.map = {};
+            out.result.exposureMap = {};
+            *c = std::move(out);
+            sum.add(times.compares, since(tf));
+            writers.run([&, image = std::move(map), path = dir + "/" + stem + "-flip.png"] {
+                const Clock::time_point w = Clock::now();
+                compare::writeImage(image, path);
+                wrote(since(w));
+            });
+            advance();
+        });
+    };
     std::exception_ptr pixelFailure;
     std::jthread pixelThread([&] {
         try {
@@ -350,6 +384,7 @@ RunResult run(const Scene& scene, const RunOptions& options) {
             throw Error(ExitCode::RenderFailure,
                         "run: the GL sampled " + m + " at other positions than the first mode");
         compareTask(reference, r.reference, raster, e.raster, m + "-vs-reference", e.vsReference);
+        if (options.flip) flipTask(raster, m + "-vs-reference", e.flip);
         // The twin: the ray tracer in the same mode, at the GL's own sample positions.
         RenderJob& tj = twinJobs[i];
         tj = ref;

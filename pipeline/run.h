@@ -5,6 +5,7 @@
 // report.html.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "compare/compare.h"
+#include "compare/flip.h"
 #include "compare/json.h"
 #include "pipeline/render.h"
 #include "src/scene.h"
@@ -46,6 +48,11 @@ struct RunOptions {
     // Two neighbouring pixels lie on one surface when their depths differ by
     // at most this fraction of the larger (compare/regions.h).
     double silhouetteDepth = compare::kDefaultSilhouetteDepth;
+    // HDR-FLIP (compare/flip.h) of each raster mode against the exact
+    // reference (ModeRun::flip), and its map per mode. Off by default:
+    // HDR-FLIP runs one LDR-FLIP pass per exposure (docs/commands.md says
+    // what it costs per frame).
+    bool flip = false;
     // Called with the finished fraction in [0, 1]: after the reference,
     // each render and each comparison, and the report (the caller's last step).
     std::function<void(double)> progress;
@@ -64,6 +71,18 @@ struct RunComparison {
     compare::OutputFiles files;  // heatmap and attribution map
 };
 
+// HDR-FLIP of a raster image against the exact reference (RunOptions::flip):
+// the figures of compare/flip.h (the frames are linear float, so HDR, at the
+// default ppd, exposures and tone mapper), the per-pixel map left out.
+struct RunFlip {
+    compare::FlipResult result;  // map and exposureMap empty; stats over every pixel
+    // FLIP per region (the shading error's regions: compare/regions.h);
+    // hasRegions false when the frames carry no object ids.
+    bool hasRegions = false;
+    std::array<compare::FlipRegionStats, compare::kRegionCount> regions{};
+    std::string map;  // the magma map, relative to the folder: "phong-vs-reference-flip.png"
+};
+
 struct ModeRun {
     Shading mode = Shading::Phong;
     RunImage raster, twin;
@@ -75,6 +94,9 @@ struct ModeRun {
     // Pixel error: against the supersampled exact reference (adds aliasing).
     RunComparison vsPixelReference;
     RunComparison vsTwin;  // the raster image against its ray-traced twin
+    // With RunOptions::flip: HDR-FLIP against the exact reference (the
+    // shading-error comparison's pair); nullopt without.
+    std::optional<RunFlip> flip;
     // The gate for this mode: the interior maxima against the twin and the
     // reference (nullopt: the interior has no finite pixel), and whether
     // either is over its bound. A gated comparison whose interior is empty
@@ -94,7 +116,8 @@ struct RunTimings {
     double reference = 0;       // the exact reference at the GL's positions
     double pixelReference = 0;  // the supersampled reference
     double twins = 0;           // every mode's ray-traced twin
-    double compares = 0;        // every comparison: figures, heatmap and attribution map rendered
+    double compares = 0;        // every comparison: figures, heatmap and attribution map rendered;
+                                // with RunOptions::flip, FLIP and its map too
     double writes = 0;          // every EXR and PNG encoded and written (images and maps)
     double waiting = 0;         // the calling thread waiting for the tasks after its renders
 };
@@ -143,7 +166,8 @@ std::vector<std::pair<Shading, double>> parseModeBounds(const std::vector<std::s
                                                         const std::string& option);
 
 // The number of progress steps run() reports (the report is the last one,
-// the caller's): 2 references + 5 per mode + 1.
+// the caller's): 2 references + 5 per mode + 1, and 1 more per mode with
+// RunOptions::flip.
 int runProgressSteps(const RunOptions& options);
 
 // A scene fingerprint as run.json and sweep.json write it (16 hex digits).

@@ -242,6 +242,13 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
     m.pixel = pixel.get().all;
     m.interior = s.interior;
     m.shading = s.all;
+    if (o.wantsFlip()) {
+        // The frames are linear float: HDR-FLIP, with the defaults of compare --flip.
+        compare::FlipOptions f;
+        f.hdr = true;
+        f.threads = o.threads;
+        m.flip = compare::flipFrames(pixelReference, frame, f).stats;
+    }
     return m;
 }
 
@@ -404,6 +411,8 @@ const char* toString(SweepMetric m) {
             return "interior-p99";
         case SweepMetric::InteriorMax:
             return "interior-max";
+        case SweepMetric::FlipMean:
+            return "flip-mean";
     }
     return "?";
 }
@@ -426,6 +435,8 @@ double metric(const SweepMeasured& m, SweepMetric which) {
             return m.interior.p99;
         case SweepMetric::InteriorMax:
             return m.interior.max;
+        case SweepMetric::FlipMean:
+            return m.flip ? m.flip->mean : NAN;
     }
     return NAN;
 }
@@ -439,6 +450,7 @@ SweepResult sweep(const Scene& base, const SweepOptions& o) {
     r.threshold = o.threshold;
     r.silhouetteDepth = o.silhouetteDepth;
     r.referenceSpp = o.referenceSpp;
+    r.flip = o.wantsFlip();
     if (o.repeat < 1) throw Error(ExitCode::Usage, "sweep: --repeat must be at least 1");
 
     SweepConfig first;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "compare/figures.h"
+#include "compare/flip.h"
 #include "pipeline/render.h"
 #include "src/scene.h"
 
@@ -67,12 +68,14 @@ enum class SweepMetric {
     InteriorRmse,  // shading error, interior
     InteriorP99,   // shading error, interior
     InteriorMax,   // shading error, interior
+    FlipMean,      // HDR-FLIP mean against the pixel-error reference, all pixels
+                   // (computed only when asked for: SweepOptions::wantsFlip)
 };
-const char* toString(SweepMetric m);  // "rmse", "mean-abs", ..., "interior-max"
-inline constexpr SweepMetric kSweepMetrics[] = {SweepMetric::Rmse,        SweepMetric::MeanAbs,
-                                                SweepMetric::P99,         SweepMetric::Max,
-                                                SweepMetric::PercentOver, SweepMetric::InteriorRmse,
-                                                SweepMetric::InteriorP99, SweepMetric::InteriorMax};
+const char* toString(SweepMetric m);  // "rmse", "mean-abs", ..., "interior-max", "flip-mean"
+inline constexpr SweepMetric kSweepMetrics[] = {
+    SweepMetric::Rmse,        SweepMetric::MeanAbs,     SweepMetric::P99,
+    SweepMetric::Max,         SweepMetric::PercentOver, SweepMetric::InteriorRmse,
+    SweepMetric::InteriorP99, SweepMetric::InteriorMax, SweepMetric::FlipMean};
 
 struct SweepOptions {
     std::string dir = "out/sweep";     // output folder; references are cached in DIR/cache
@@ -90,6 +93,11 @@ struct SweepOptions {
     int threads = 0;                    // ray tracer threads; 0 = all cores
     std::optional<double> targetError;  // find the cheapest config with metric <= this
     SweepMetric targetMetric = SweepMetric::Rmse;
+    // HDR-FLIP (compare/flip.h) of each configuration against the pixel-error
+    // reference (SweepMeasured::flip); also when targetMetric is FlipMean.
+    // Off by default: ~2 s per Mpixel per configuration (docs/sweep.md).
+    bool flip = false;
+    bool wantsFlip() const { return flip || targetMetric == SweepMetric::FlipMean; }
     std::function<void(double)> progress;  // finished fraction in [0, 1]
 };
 
@@ -102,7 +110,10 @@ struct SweepMeasured {
     compare::ErrorFigures pixel;              // pixel error over all pixels
     compare::ErrorFigures interior;           // shading error over the interior
     compare::ErrorFigures shading;            // shading error over all pixels
-    bool pareto = false;                      // on the front of (frame time, rmse)
+    // SweepOptions::wantsFlip: HDR-FLIP against the supersampled (pixel-error)
+    // reference, over all pixels; nullopt otherwise.
+    std::optional<compare::FlipStats> flip;
+    bool pareto = false;  // on the front of (frame time, rmse)
 };
 
 // One exact reference the sweep compared with.
@@ -150,8 +161,10 @@ struct SweepResult {
     int referenceSpp = 16;
     double referenceTessellation = 1;
     std::optional<SweepTarget> target;
+    bool flip = false;  // SweepMeasured::flip was computed (SweepOptions::wantsFlip)
 };
 
+// NaN for FlipMean when FLIP was not computed.
 double metric(const SweepMeasured& m, SweepMetric which);
 
 // Throws Error(Usage) when no configuration can run, Error(BadInput) when

@@ -103,6 +103,43 @@ data comparisonView(const RunComparison& rc) {
     return d;
 }
 
+// A mode's FLIP as compare's JSON has it (compare::flipJson): no rule, so
+// "rule" holds nulls and "failed" is false.
+nlohmann::ordered_json runFlipJson(const pipeline::RunFlip& f) {
+    return compare::flipJson(f.result, compare::FlipRule{}, compare::FlipVerdict{},
+                             f.hasRegions ? &f.regions : nullptr, f.map);
+}
+
+// The report's view of a mode's FLIP: the figures formatted, the map.
+data flipView(const pipeline::RunFlip& f) {
+    const compare::FlipStats& s = f.result.stats;
+    data d;
+    d.set("mean", s.pixels ? num(s.mean) : "–");
+    d.set("median", s.pixels ? num(s.weightedMedian) : "–");
+    d.set("max", s.pixels ? num(s.max) : "–");
+    d.set("map", f.map);
+    d.set("ppd", num(f.result.ppd));
+    d.set("toneMapper", compare::toString(f.result.toneMapper));
+    d.set("startExposure", num(f.result.startExposure));
+    d.set("stopExposure", num(f.result.stopExposure));
+    d.set("exposures", num(f.result.exposures));
+    data regions = data::type::list;
+    if (f.hasRegions)
+        for (int k = 0; k < compare::kRegionCount; ++k) {
+            const compare::Region region = compare::Region(k);
+            if (region == compare::Region::PrimitiveEdge) continue;  // twins only
+            const compare::FlipRegionStats& g = f.regions[std::size_t(k)];
+            data row;
+            row.set("name", compare::regionWords(region));
+            row.set("pixels", num(double(g.pixels)));
+            row.set("mean", g.pixels ? num(g.mean) : "–");
+            row.set("max", g.pixels ? num(g.max) : "–");
+            regions.push_back(row);
+        }
+    d.set("regions", regions);
+    return d;
+}
+
 json modeJson(const RunResult& r, const ModeRun& e) {
     const raster::Timings& rt = e.rasterTimings;
     json entry;
@@ -116,6 +153,9 @@ json modeJson(const RunResult& r, const ModeRun& e) {
                        {"renderer", rt.renderer}};
     entry["twin"] = {{"image", e.twin.png}, {"exr", e.twin.exr}, {"seconds", e.twinSeconds}};
     entry["vs_reference"] = json(compare::toJson(e.vsReference.result, e.vsReference.files));
+    // With --flip, as `compare REF TEST --flip --json` puts it: beside the
+    // comparison's keys.
+    if (e.flip) entry["vs_reference"]["flip"] = json(runFlipJson(*e.flip));
     entry["vs_supersampled"] =
         json(compare::toJson(e.vsPixelReference.result, e.vsPixelReference.files));
     entry["vs_twin"] = json(compare::toJson(e.vsTwin.result, e.vsTwin.files));
@@ -221,6 +261,11 @@ data pageView(const RunResult& r, const std::string& commandLine) {
     displaySize.set("width", num(std::round(r.width * shown)));
     displaySize.set("height", num(std::round(r.height * shown)));
     view.set("display", displaySize);
+    // The FLIP column and maps only with --flip (RunOptions::flip); a
+    // mode's "flip" then shadows this one.
+    const bool anyFlip =
+        std::any_of(r.modes.begin(), r.modes.end(), [](const ModeRun& e) { return bool(e.flip); });
+    view.set("flip", anyFlip);
     data modes = data::type::list;
     for (const ModeRun& e : r.modes) {
         data mv;
@@ -239,6 +284,7 @@ data pageView(const RunResult& r, const std::string& commandLine) {
         mv.set("vsReference", comparisonView(e.vsReference));
         mv.set("vsPixelReference", comparisonView(e.vsPixelReference));
         mv.set("vsTwin", comparisonView(e.vsTwin));
+        if (e.flip) mv.set("flip", flipView(*e.flip));
         modes.push_back(mv);
     }
     view.set("modes", modes);
@@ -377,10 +423,19 @@ std::string explanationText(const std::vector<Claim>& claims) {
 std::string runSummary(const RunResult& r) {
     std::string out;
     char line[512];
-    SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", "mode", "interior max", "% int. > ",
+    // The FLIP column only with --flip: without, the summary is as before.
+    const bool flip =
+        std::any_of(r.modes.begin(), r.modes.end(), [](const ModeRun& e) { return bool(e.flip); });
+    auto flipCell = [&](const std::string& text) {
+        if (flip) SD_APPEND(" %10s", text.c_str());
+    };
+    SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s", "mode", "interior max", "% int. > ",
               "RMSE all px", "max all px", "int. max vs", "gate", "draw ms");
-    SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", "", "(shading)",
+    flipCell("FLIP mean");
+    SD_APPEND("\n%-8s %14s %14s %14s %14s %12s %8s %8s", "", "(shading)",
               formatNumber(r.threshold).c_str(), "(pixel)", "(pixel)", "twin", "", "");
+    flipCell("(HDR)");
+    SD_APPEND("\n");
     for (const ModeRun& e : r.modes) {
         const compare::CompareResult& s = e.vsReference.result;
         const compare::CompareResult& p = e.vsPixelReference.result;
@@ -391,17 +446,23 @@ std::string runSummary(const RunResult& r) {
         const std::string pct =
             in.finite ? num(100.0 * double(in.overFail) / double(in.pixels)) : none;
         const std::string twin = e.twinInteriorMax ? num(*e.twinInteriorMax) : none;
-        SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s\n", toString(e.mode), max.c_str(),
+        SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s", toString(e.mode), max.c_str(),
                   pct.c_str(), formatNumber(p.rmsError).c_str(), formatNumber(p.max.value).c_str(),
                   twin.c_str(),
                   e.twinFails || e.referenceFails || !e.gateError.empty() ? "FAIL" : "pass",
                   formatNumber(1e3 * e.rasterTimings.drawSeconds).c_str());
+        flipCell(e.flip && e.flip->result.stats.pixels ? num(e.flip->result.stats.mean) : none);
+        SD_APPEND("\n");
     }
     SD_APPEND(
         "shading error: against the exact reference at %s; pixel error: against %d "
         "samples per pixel; interior: same object, away from silhouettes and depth jumps; "
         "-: no interior pixels\n",
         r.referencePositions.c_str(), r.pixelReferenceSpp);
+    if (flip)
+        SD_APPEND(
+            "FLIP mean: HDR-FLIP against the exact reference, all pixels (0: identical, 1: "
+            "most visible)\n");
     return out;
 }
 
@@ -416,8 +477,15 @@ void writeRunReport(const RunResult& r, const std::string& dir, const std::strin
     for (const ModeRun& e : r.modes)
         for (const RunComparison* c : {&e.vsReference, &e.vsPixelReference, &e.vsTwin})
             writes.push_back(
-                std::async(std::launch::async, [c, path = dir + "/" + c->stem + ".json"] {
-                    compare::writeJson(c->result, c->files, path);
+                std::async(std::launch::async, [c, &e, path = dir + "/" + c->stem + ".json"] {
+                    if (c != &e.vsReference || !e.flip) {
+                        compare::writeJson(c->result, c->files, path);
+                        return;
+                    }
+                    // With --flip, STEM.json is run.json's vs_reference, flip included.
+                    nlohmann::ordered_json doc = compare::toJson(c->result, c->files);
+                    doc["flip"] = runFlipJson(*e.flip);
+                    writeFileAtomically(path, doc.dump(2) + "\n");
                 }));
     writes.push_back(std::async(std::launch::async,
                                 [path = dir + "/run.json", text = runJson(r, commandLine).dump(2)] {

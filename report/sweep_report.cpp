@@ -51,7 +51,10 @@ void writeCsv(const SweepResult& r, const std::string& path) {
         "renderer,shading,reflection,tessellation,msaa,spp,width,height,triangles,setup_ms,"
         "frame_ms_median,frame_ms_min,frame_ms_max,peak_rss_mib,rss_growth_mib,rmse,mean_abs,p99,"
         "max,percent_over,interior_pixels,interior_rmse,interior_mean_abs,interior_p99,"
-        "interior_max,interior_percent_over,shading_rmse,shading_max,pareto\n";
+        "interior_max,interior_percent_over,shading_rmse,shading_max,pareto";
+    // FLIP's column only when it was computed (SweepOptions::wantsFlip), last,
+    // so that the other columns keep their places.
+    out += r.flip ? ",flip_mean\n" : "\n";
     // An empty CSV field for a figure over no pixels.
     auto field = [](double v) { return std::isnan(v) ? std::string() : num(v, "%.6g"); };
     for (std::size_t i = 0; i < r.configs.size(); ++i) {
@@ -68,7 +71,9 @@ void writeCsv(const SweepResult& r, const std::string& path) {
                "," + field(a.percentOver) + "," + std::to_string(n.pixels) + "," + field(n.rmse) +
                "," + field(n.meanAbs) + "," + field(n.p99) + "," + field(n.max) + "," +
                field(n.percentOver) + "," + field(m.shading.rmse) + "," + field(m.shading.max) +
-               "," + (m.pareto ? "1" : "0") + "\n";
+               "," + (m.pareto ? "1" : "0");
+        if (r.flip) out += "," + (m.flip && m.flip->pixels ? field(m.flip->mean) : std::string());
+        out += "\n";
     }
     writeFileAtomically(path, out);
 }
@@ -91,6 +96,10 @@ json sweepJson(const SweepResult& r, const std::string& commandLine) {
          "shading error over the interior: against the exact render at the configuration's "
          "own sample positions (coverage and sampling cancel)"},
         {"shading_error", "shading error over all pixels"}};
+    if (r.flip)
+        out["errors"]["flip"] =
+            "HDR-FLIP over all pixels against the supersampled exact reference (compare --flip's "
+            "defaults: ACES, exposures from the reference, 67 pixels per degree)";
     out["references"] = json::array();
     for (const pipeline::SweepReference& ref : r.references)
         out["references"].push_back({{"kind", ref.kind},
@@ -126,6 +135,15 @@ json sweepJson(const SweepResult& r, const std::string& commandLine) {
              {"interior", figuresJson(m.interior)},
              {"shading_error", figuresJson(m.shading)},
              {"pareto", m.pareto}});
+        if (m.flip) {
+            json& config = out["configurations"].back();
+            const compare::FlipStats& f = *m.flip;
+            const bool any = f.pixels > 0;
+            config["flip"] = {{"pixels", f.pixels},
+                              {"mean", any ? json(f.mean) : json(nullptr)},
+                              {"weighted_median", any ? json(f.weightedMedian) : json(nullptr)},
+                              {"max", any ? json(f.max) : json(nullptr)}};
+        }
     }
     out["convergence"] = json::array();
     for (const pipeline::SweepSeries& s : r.series) {
@@ -240,25 +258,30 @@ bool convergencePlot(const SweepResult& r, const std::string& dir) {
 std::string sweepTable(const SweepResult& r) {
     std::string out;
     char line[512];
-    SD_APPEND("%-8s %-7s %-11s %6s %4s %4s %9s %9s %10s %10s %10s %10s %9s %s\n", "renderer",
-              "shading", "reflection", "tess", "msaa", "spp", "size", "triangles", "setup ms",
-              "frame ms", "RMSE", "int. RMSE", "% over", "pareto");
+    SD_APPEND("%-8s %-7s %-11s %6s %4s %4s %9s %9s %10s %10s %10s %10s %9s", "renderer", "shading",
+              "reflection", "tess", "msaa", "spp", "size", "triangles", "setup ms", "frame ms",
+              "RMSE", "int. RMSE", "% over");
+    // FLIP's column only when it was computed.
+    if (r.flip) SD_APPEND(" %10s", "FLIP mean");
+    SD_APPEND(" %s\n", "pareto");
     for (std::size_t i = 0; i < r.configs.size(); ++i) {
         const SweepConfig& c = r.configs[i];
         const SweepMeasured& m = r.measured[i];
         // "-" for a figure over no pixels.
         auto cell = [](double v) { return std::isnan(v) ? std::string("-") : num(v, "%.3g"); };
-        SD_APPEND("%-8s %-7s %-11s %6g %4d %4d %9s %9zu %10.3g %10.3g %10s %10s %9s %s\n",
+        SD_APPEND("%-8s %-7s %-11s %6g %4d %4d %9s %9zu %10.3g %10.3g %10s %10s %9s",
                   toString(c.renderer), toString(c.shading), toString(c.reflection), c.tessellation,
                   c.msaa, c.spp, (std::to_string(c.width) + "x" + std::to_string(c.height)).c_str(),
                   m.triangles, m.setupMs, m.frameMedianMs, cell(m.pixel.rmse).c_str(),
-                  cell(m.interior.rmse).c_str(), cell(m.pixel.percentOver).c_str(),
-                  m.pareto ? "*" : "");
+                  cell(m.interior.rmse).c_str(), cell(m.pixel.percentOver).c_str());
+        if (r.flip) SD_APPEND(" %10s", cell(m.flip && m.flip->pixels ? m.flip->mean : NAN).c_str());
+        SD_APPEND(" %s\n", m.pareto ? "*" : "");
     }
     SD_APPEND(
         "RMSE: pixel error against the supersampled reference (all pixels); int. RMSE: "
         "shading error at the same sample positions (interior: %s; -: no pixels)\n",
         compare::describeRule(rule(r), true).c_str());
+    if (r.flip) SD_APPEND("FLIP mean: HDR-FLIP against the supersampled reference (all pixels)\n");
     auto slope = [](double s) { return std::isfinite(s) ? std::to_string(s).substr(0, 5) : "n/a"; };
     for (const pipeline::SweepSeries& s : r.series)
         SD_APPEND(
