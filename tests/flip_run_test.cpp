@@ -13,6 +13,10 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validator.hpp>
 
 #include "pipeline/run.h"
 #include "pipeline/sweep.h"
@@ -29,6 +33,29 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 std::string slurp(const std::string& path) { return testing::readBytes(path); }
+
+// The schema's complaints about the compare document at `path`; empty when it is valid.
+std::string schemaErrors(const std::string& path) {
+    const json schemaDoc = json::parse(
+        slurp(std::string(SHADEDIFF_SOURCE_DIR) + "/compare/compare_result.schema.json"));
+    valijson::Schema schema;
+    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
+    valijson::adapters::NlohmannJsonAdapter schemaAdapter(schemaDoc);
+    parser.populateSchema(schemaAdapter, schema);
+    const json doc = json::parse(slurp(path));
+    valijson::Validator validator;
+    valijson::ValidationResults results;
+    valijson::adapters::NlohmannJsonAdapter docAdapter(doc);
+    std::ostringstream errors;
+    if (!validator.validate(schema, docAdapter, &results)) {
+        valijson::ValidationResults::Error e;
+        while (results.popError(e)) {
+            for (const std::string& c : e.context) errors << c;
+            errors << ": " << e.description << "\n";
+        }
+    }
+    return errors.str();
+}
 
 bool noGl(const Error& e) {
     return std::string(e.what()).find("cannot create") != std::string::npos;
@@ -111,9 +138,11 @@ TEST(RunFlip, GivesGouraudALargerFlipThanPhongInRunJsonTheSummaryAndTheReport) {
         // No FLIP against the supersampled reference or the twin.
         EXPECT_FALSE(run.at("modes").at(i).at("vs_supersampled").contains("flip"));
         EXPECT_FALSE(run.at("modes").at(i).at("vs_twin").contains("flip"));
-        // STEM.json is the same document.
-        const json stem = json::parse(slurp(dir + "/" + r.modes[i].vsReference.stem + ".json"));
+        // STEM.json is the same document, valid by compare's schema.
+        const std::string stemPath = dir + "/" + r.modes[i].vsReference.stem + ".json";
+        const json stem = json::parse(slurp(stemPath));
         EXPECT_EQ(stem.at("flip"), f);
+        EXPECT_EQ(schemaErrors(stemPath), "");
     }
 
     // The summary's column, the report's column and maps.
