@@ -29,9 +29,21 @@ gtest_discover_tests(shadediff_tests DISCOVERY_TIMEOUT 60
 # tests (the list of their names is shadediff_tests_TESTS).
 if(SHADEDIFF_SANITIZE)
     set(sanitizer_environment_script ${CMAKE_CURRENT_BINARY_DIR}/sanitizer_environment.cmake)
+    # Sweep.ReusesTheCachedReference... runs `shadediff sweep` with cached
+    # references, a process that has the image I/O module (OIIO) loaded beside
+    # Embree, llvmpipe and librsvg: at its exit LeakSanitizer's tracer crashes
+    # (SIGSEGV) while it scans the threads' TLS (glibc 2.36, GCC 12's LSan),
+    # before it reports anything; without TLS as roots it reports fontconfig's
+    # and the loader's TLS-held caches. That one process runs without the leak
+    # check (ASan's other checks stay on); the sweep's code is leak-checked by
+    # the other sweep tests, in process and as a command without the cache.
+    string(REPLACE "detect_leaks=1" "detect_leaks=0" no_leak_check_environment
+                   "${SHADEDIFF_SANITIZER_ENVIRONMENT}")
     file(WRITE ${sanitizer_environment_script}
          "set_tests_properties(\${shadediff_tests_TESTS} PROPERTIES ENVIRONMENT\n"
-         "    [==[${SHADEDIFF_SANITIZER_ENVIRONMENT}]==])\n")
+         "    [==[${SHADEDIFF_SANITIZER_ENVIRONMENT}]==])\n"
+         "set_tests_properties(Sweep.ReusesTheCachedReferenceAndAnUnmetTargetIsExit2\n"
+         "    PROPERTIES ENVIRONMENT [==[${no_leak_check_environment}]==])\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${sanitizer_environment_script})
 endif()
 
