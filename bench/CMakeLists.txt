@@ -18,6 +18,11 @@ target_link_libraries(compare_bench PRIVATE shadediff::core shadediff::warnings)
 target_compile_definitions(compare_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
 add_dependencies(compare_bench shadediff)
 
+# What compare's regions cost: the same 4096x4096 pair with and without ids.
+add_executable(regions_bench regions_bench.cpp)
+shadediff_uses_imageio(regions_bench)
+target_link_libraries(regions_bench PRIVATE shadediff::core shadediff::compare shadediff::warnings)
+
 # FLIP (compare/flip.h) against NVIDIA's reference tool, when its path is given.
 add_executable(flip_bench flip_bench.cpp)
 shadediff_uses_imageio(flip_bench)
