@@ -43,8 +43,8 @@ void makePair(Frame& a, Frame& b) {
                 fr.primitiveId[i] = std::uint32_t((x % 64) / 4 + 16 * ((y % 64) / 4));
                 fr.depth[i] = 10.0f - 0.05f * std::sqrt(radius * radius - r2);
                 const float s = 0.5f + 0.4f * std::sqrt(1.0f - r2 / (radius * radius));
-                fr.rgba[i] = glm::vec4(s + (f ? 0.003f * std::sin(0.1f * float(x)) : 0.0f), s, s,
-                                       1.0f);
+                fr.rgba[i] =
+                    glm::vec4(s + (f ? 0.003f * std::sin(0.1f * float(x)) : 0.0f), s, s, 1.0f);
             }
         }
 }
@@ -89,8 +89,9 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(interior));
     std::printf("  without ids (no regions)       %.4f\n", n);
     std::printf("  regions cost                   %.2fx\n", w / n);
-    std::printf("{\"bench\": \"regions\", \"with_ids_s\": %.5f, \"without_ids_s\": %.5f, "
-                "\"ratio\": %.4f, \"interior_pixels\": %llu}\n",
-                w, n, w / n, static_cast<unsigned long long>(interior));
+    std::printf(
+        "{\"bench\": \"regions\", \"with_ids_s\": %.5f, \"without_ids_s\": %.5f, "
+        "\"ratio\": %.4f, \"interior_pixels\": %llu}\n",
+        w, n, w / n, static_cast<unsigned long long>(interior));
     return 0;
 }
