@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "bench/bench_common.h"
+#include "bench/synthetic.h"
 #include "src/error.h"
 #include "src/frame.h"
 
@@ -36,56 +37,13 @@ namespace fs = std::filesystem;
 
 constexpr int kSize = 4096;
 
-struct Sphere {
-    float cx, cy, r;  // pixels
-    glm::vec3 colour;
-};
+const shadediff::bench::SyntheticSphere kSpheres[] = {{1200, 1500, 900, {0.8f, 0.3f, 0.2f}},
+                                                      {2900, 1300, 700, {0.2f, 0.6f, 0.8f}},
+                                                      {2300, 3000, 1000, {0.7f, 0.7f, 0.6f}}};
 
-const Sphere kSpheres[] = {{1200, 1500, 900, {0.8f, 0.3f, 0.2f}},
-                           {2900, 1300, 700, {0.2f, 0.6f, 0.8f}},
-                           {2300, 3000, 1000, {0.7f, 0.7f, 0.6f}}};
-
-// Lambert + Blinn-Phong-ish highlight on a sphere's analytic normal at (x, y).
-glm::vec3 shade(const Sphere& s, float x, float y) {
-    const float dx = (x - s.cx) / s.r, dy = (y - s.cy) / s.r;
-    const float dz = std::sqrt(std::max(0.0f, 1.0f - dx * dx - dy * dy));
-    const glm::vec3 n(dx, -dy, dz);
-    const glm::vec3 l = glm::normalize(glm::vec3(-0.4f, 0.6f, 0.7f));
-    const float diffuse = std::max(0.0f, glm::dot(n, l));
-    const glm::vec3 h = glm::normalize(l + glm::vec3(0, 0, 1));
-    const float specular = std::pow(std::max(0.0f, glm::dot(n, h)), 40.0f);
-    return 0.05f + s.colour * diffuse + glm::vec3(0.5f * specular);
-}
-
-// The reference (exact = true: shading at every pixel) or the test (shading
-// bilinearly interpolated from a 16-pixel grid, radius + 0.5 px).
+// The reference (exact = true) or the test (bench/synthetic.h).
 shadediff::Frame makeFrame(bool exact) {
-    shadediff::Frame f(kSize, kSize);
-    constexpr float kGrid = 16.0f;
-    for (int y = 0; y < kSize; ++y)
-        for (int x = 0; x < kSize; ++x) {
-            const float px = x + 0.5f, py = y + 0.5f;
-            glm::vec3 c(0.1f + 0.2f * py / kSize, 0.12f, 0.2f - 0.1f * px / kSize);
-            for (const Sphere& s0 : kSpheres) {
-                Sphere s = s0;
-                if (!exact) s.r += 0.5f;
-                const float d2 = (px - s.cx) * (px - s.cx) + (py - s.cy) * (py - s.cy);
-                if (d2 > s.r * s.r) continue;
-                if (exact) {
-                    c = shade(s, px, py);
-                } else {
-                    const float gx = std::floor(px / kGrid) * kGrid,
-                                gy = std::floor(py / kGrid) * kGrid;
-                    const float tx = (px - gx) / kGrid, ty = (py - gy) / kGrid;
-                    c = glm::mix(
-                        glm::mix(shade(s, gx, gy), shade(s, gx + kGrid, gy), tx),
-                        glm::mix(shade(s, gx, gy + kGrid), shade(s, gx + kGrid, gy + kGrid), tx),
-                        ty);
-                }
-            }
-            f.at(x, y) = glm::vec4(c, 1.0f);
-        }
-    return f;
+    return shadediff::bench::syntheticRender(kSize, kSize, kSpheres, exact, 0.5f);
 }
 
 // Uniform noise in every channel, alpha included, from a seed.

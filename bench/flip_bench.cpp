@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "bench/bench_common.h"
+#include "bench/synthetic.h"
 #include "compare/flip.h"
 #include "src/error.h"
 #include "src/frame.h"
@@ -41,54 +42,13 @@ using shadediff::bench::runQuiet;
 
 constexpr int kWidth = 1920, kHeight = 1080;
 
-struct Sphere {
-    float cx, cy, r;  // pixels
-    glm::vec3 colour;
-};
-const Sphere kSpheres[] = {{560, 560, 420, {0.8f, 0.3f, 0.2f}},
-                           {1360, 480, 330, {0.2f, 0.6f, 0.8f}},
-                           {1100, 820, 260, {0.7f, 0.7f, 0.6f}}};
+const shadediff::bench::SyntheticSphere kSpheres[] = {{560, 560, 420, {0.8f, 0.3f, 0.2f}},
+                                                      {1360, 480, 330, {0.2f, 0.6f, 0.8f}},
+                                                      {1100, 820, 260, {0.7f, 0.7f, 0.6f}}};
 
-glm::vec3 shade(const Sphere& s, float x, float y, float highlight) {
-    const float dx = (x - s.cx) / s.r, dy = (y - s.cy) / s.r;
-    const float dz = std::sqrt(std::max(0.0f, 1.0f - dx * dx - dy * dy));
-    const glm::vec3 n(dx, -dy, dz);
-    const glm::vec3 l = glm::normalize(glm::vec3(-0.4f, 0.6f, 0.7f));
-    const float diffuse = std::max(0.0f, glm::dot(n, l));
-    const glm::vec3 h = glm::normalize(l + glm::vec3(0, 0, 1));
-    const float specular = std::pow(std::max(0.0f, glm::dot(n, h)), 40.0f);
-    return 0.05f + s.colour * diffuse + glm::vec3(highlight * specular);
-}
-
-// exact: shading at every pixel; else from a 16-pixel grid, radius + 0.5 px.
+// exact: shading at every pixel; else from a 16-pixel grid (bench/synthetic.h).
 shadediff::Frame makeFrame(bool exact, float highlight) {
-    shadediff::Frame f(kWidth, kHeight);
-    constexpr float kGrid = 16.0f;
-    for (int y = 0; y < kHeight; ++y)
-        for (int x = 0; x < kWidth; ++x) {
-            const float px = x + 0.5f, py = y + 0.5f;
-            glm::vec3 c(0.1f + 0.2f * py / kHeight, 0.12f, 0.2f - 0.1f * px / kWidth);
-            for (const Sphere& s0 : kSpheres) {
-                Sphere s = s0;
-                if (!exact) s.r += 0.5f;
-                const float d2 = (px - s.cx) * (px - s.cx) + (py - s.cy) * (py - s.cy);
-                if (d2 > s.r * s.r) continue;
-                if (exact) {
-                    c = shade(s, px, py, highlight);
-                } else {
-                    const float gx = std::floor(px / kGrid) * kGrid,
-                                gy = std::floor(py / kGrid) * kGrid;
-                    const float tx = (px - gx) / kGrid, ty = (py - gy) / kGrid;
-                    c = glm::mix(glm::mix(shade(s, gx, gy, highlight),
-                                          shade(s, gx + kGrid, gy, highlight), tx),
-                                 glm::mix(shade(s, gx, gy + kGrid, highlight),
-                                          shade(s, gx + kGrid, gy + kGrid, highlight), tx),
-                                 ty);
-                }
-            }
-            f.at(x, y) = glm::vec4(c, 1.0f);
-        }
-    return f;
+    return shadediff::bench::syntheticRender(kWidth, kHeight, kSpheres, exact, highlight);
 }
 
 // A command's output and wall time.

@@ -20,14 +20,11 @@
 // valijson's string handling trips GCC 12's -Wrestrict false positive
 // (GCC bug 105329); src/scene_loader.cpp shows the same.
 #pragma GCC diagnostic ignored "-Wrestrict"
-#include <valijson/adapters/nlohmann_json_adapter.hpp>
-#include <valijson/schema.hpp>
-#include <valijson/schema_parser.hpp>
-#include <valijson/validator.hpp>
 
 #include "compare/images.h"
 #include "compare/json.h"
 #include "src/error.h"
+#include "tests/compare_schema.h"
 
 namespace shadediff::compare {
 namespace {
@@ -655,26 +652,8 @@ TEST(CompareImages, WriteImageIsAtomicAndChecksItsPath) {
 // ---- JSON -----------------------------------------------------------------
 
 nlohmann::json validated(const std::string& text) {
-    std::ifstream in(std::string(SHADEDIFF_SOURCE_DIR) + "/compare/compare_result.schema.json");
-    EXPECT_TRUE(in) << "schema file missing";
-    const nlohmann::json schemaDoc = nlohmann::json::parse(in);
-    valijson::Schema schema;
-    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
-    valijson::adapters::NlohmannJsonAdapter schemaAdapter(schemaDoc);
-    parser.populateSchema(schemaAdapter, schema);
     const nlohmann::json doc = nlohmann::json::parse(text);
-    valijson::Validator validator;
-    valijson::ValidationResults results;
-    valijson::adapters::NlohmannJsonAdapter docAdapter(doc);
-    std::ostringstream errors;
-    if (!validator.validate(schema, docAdapter, &results)) {
-        valijson::ValidationResults::Error e;
-        while (results.popError(e)) {
-            for (const std::string& c : e.context) errors << c;
-            errors << ": " << e.description << "\n";
-        }
-    }
-    EXPECT_EQ(errors.str(), "");
+    EXPECT_EQ(testing_support::compareSchemaErrors(doc), "");
     return doc;
 }
 

@@ -13,10 +13,6 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
-#include <valijson/adapters/nlohmann_json_adapter.hpp>
-#include <valijson/schema.hpp>
-#include <valijson/schema_parser.hpp>
-#include <valijson/validator.hpp>
 
 #include "pipeline/run.h"
 #include "pipeline/sweep.h"
@@ -24,6 +20,7 @@
 #include "report/sweep_report.h"
 #include "src/error.h"
 #include "src/scene_loader.h"
+#include "tests/compare_schema.h"
 #include "tests/temp_dir.h"
 
 namespace shadediff {
@@ -36,25 +33,7 @@ std::string slurp(const std::string& path) { return testing::readBytes(path); }
 
 // The schema's complaints about the compare document at `path`; empty when it is valid.
 std::string schemaErrors(const std::string& path) {
-    const json schemaDoc = json::parse(
-        slurp(std::string(SHADEDIFF_SOURCE_DIR) + "/compare/compare_result.schema.json"));
-    valijson::Schema schema;
-    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
-    valijson::adapters::NlohmannJsonAdapter schemaAdapter(schemaDoc);
-    parser.populateSchema(schemaAdapter, schema);
-    const json doc = json::parse(slurp(path));
-    valijson::Validator validator;
-    valijson::ValidationResults results;
-    valijson::adapters::NlohmannJsonAdapter docAdapter(doc);
-    std::ostringstream errors;
-    if (!validator.validate(schema, docAdapter, &results)) {
-        valijson::ValidationResults::Error e;
-        while (results.popError(e)) {
-            for (const std::string& c : e.context) errors << c;
-            errors << ": " << e.description << "\n";
-        }
-    }
-    return errors.str();
+    return shadediff::testing_support::compareSchemaErrors(json::parse(slurp(path)));
 }
 
 bool noGl(const Error& e) {

@@ -12,10 +12,6 @@
 #include <random>
 #include <sstream>
 #include <string>
-#include <valijson/adapters/nlohmann_json_adapter.hpp>
-#include <valijson/schema.hpp>
-#include <valijson/schema_parser.hpp>
-#include <valijson/validator.hpp>
 #include <vector>
 
 #include "compare/flip.h"
@@ -23,6 +19,7 @@
 #include "compare/read.h"
 #include "src/error.h"
 #include "src/frame.h"
+#include "tests/compare_schema.h"
 #include "tests/shell.h"
 #include "tests/temp_dir.h"
 
@@ -401,27 +398,9 @@ testing_support::Process cli(const std::string& args) {
 }
 
 nlohmann::json validatedJson(const std::string& path) {
-    std::ifstream schemaFile(std::string(SHADEDIFF_SOURCE_DIR) +
-                             "/compare/compare_result.schema.json");
-    const nlohmann::json schemaDoc = nlohmann::json::parse(schemaFile);
-    valijson::Schema schema;
-    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
-    valijson::adapters::NlohmannJsonAdapter schemaAdapter(schemaDoc);
-    parser.populateSchema(schemaAdapter, schema);
     std::ifstream in(path);
     const nlohmann::json doc = nlohmann::json::parse(in);
-    valijson::Validator validator;
-    valijson::ValidationResults results;
-    valijson::adapters::NlohmannJsonAdapter docAdapter(doc);
-    std::ostringstream errors;
-    if (!validator.validate(schema, docAdapter, &results)) {
-        valijson::ValidationResults::Error e;
-        while (results.popError(e)) {
-            for (const std::string& c : e.context) errors << c;
-            errors << ": " << e.description << "\n";
-        }
-    }
-    EXPECT_EQ(errors.str(), "");
+    EXPECT_EQ(testing_support::compareSchemaErrors(doc), "");
     return doc;
 }
 
