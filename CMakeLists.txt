@@ -10,6 +10,14 @@ endif()
 
 option(SHADEDIFF_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SHADEDIFF_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The Python module (python/, docs/python.md); not in sanitizer builds: an
+# ASan-instrumented extension does not load into an uninstrumented python3
+# (nor in fuzzing builds).
+if(SHADEDIFF_SANITIZE OR SHADEDIFF_FUZZ)
+    option(SHADEDIFF_BUILD_PYTHON "Build the Python module (import shadediff)" OFF)
+else()
+    option(SHADEDIFF_BUILD_PYTHON "Build the Python module (import shadediff)" ON)
+endif()
 
 # One INTERFACE target carries the warning flags for every module.
 add_library(shadediff_warnings INTERFACE)
@@ -32,7 +40,11 @@ add_subdirectory(raster)
 add_subdirectory(compare)
 add_subdirectory(pipeline)
 add_subdirectory(report)
+add_subdirectory(serve)
 add_subdirectory(cli)
+if(SHADEDIFF_BUILD_PYTHON)
+    add_subdirectory(python)
+endif()
 include(cmake/install.cmake)
 
 if(SHADEDIFF_BUILD_BENCH)

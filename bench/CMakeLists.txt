@@ -52,7 +52,34 @@ target_link_libraries(pipeline_bench PRIVATE shadediff::core shadediff::pipeline
 target_compile_definitions(pipeline_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
 add_dependencies(pipeline_bench shadediff)
 
+# shadediff explore's latency per kind of change (pipeline/explore.h).
+add_executable(explore_bench explore_bench.cpp)
+shadediff_uses_imageio(explore_bench)
+target_link_libraries(explore_bench PRIVATE shadediff::core shadediff::pipeline shadediff::warnings)
+
 foreach(bench raytrace_bench raster_bench compare_bench flip_bench scaling_bench model_bench
-              pipeline_bench)
+              pipeline_bench explore_bench)
     shadediff_export_folder(${bench} bench)
 endforeach()
+
+# shadediff.render against pipeline::renderFrame (issue 34), with the module.
+if(SHADEDIFF_BUILD_PYTHON)
+    add_executable(python_bench python_bench.cpp)
+    shadediff_uses_imageio(python_bench)
+    target_link_libraries(python_bench PRIVATE shadediff::core shadediff::pipeline
+                          shadediff::warnings nlohmann_json::nlohmann_json)
+    target_compile_definitions(python_bench PRIVATE
+        SHADEDIFF_PYTHON="${SHADEDIFF_PYTHON_EXECUTABLE}"
+        SHADEDIFF_PYTHON_PATH="${PROJECT_BINARY_DIR}/python"
+        SHADEDIFF_PYTHON_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/python_render.py")
+    add_dependencies(python_bench shadediff_python)
+    shadediff_export_folder(python_bench bench)
+endif()
+
+# A class of 200 lab submissions through validate --submissions (docs/shader-interface.md).
+add_executable(class_bench class_bench.cpp)
+target_include_directories(class_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(class_bench PRIVATE shadediff::warnings nlohmann_json::nlohmann_json)
+target_compile_definitions(class_bench PRIVATE SHADEDIFF_CLI="$<TARGET_FILE:shadediff>"
+                           SHADEDIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(class_bench shadediff)

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <string>
 #include <vector>
+#include "src/util/clock.h"
 
 extern char** environ;
 
@@ -74,7 +75,7 @@ inline ProcessRun runQuiet(const std::vector<std::string>& args) {
         int status = 0;
         rusage usage{};
         wait4(pid, &status, 0, &usage);
-        r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        r.wall = secondsSince(t0);
         r.cpu = double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
                 1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
         r.maxRssMiB = usage.ru_maxrss / 1024.0;

@@ -28,8 +28,8 @@
 
 #include "bench/bench_common.h"
 #include "bench/synthetic.h"
-#include "src/error.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
+#include "src/util/error.h"
 
 namespace {
 

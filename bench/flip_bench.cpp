@@ -31,10 +31,14 @@
 #include "bench/bench_common.h"
 #include "bench/synthetic.h"
 #include "compare/flip.h"
-#include "src/error.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
+#include "src/util/clock.h"
+#include "src/util/error.h"
 
 namespace {
+
+using shadediff::Clock;
+using shadediff::secondsSince;
 
 namespace fs = std::filesystem;
 using shadediff::bench::median;
@@ -65,7 +69,7 @@ Captured capture(const std::string& command) {
     std::array<char, 4096> buf;
     while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) c.out.append(buf.data(), n);
     const int status = pclose(p);
-    c.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    c.wall = secondsSince(t0);
     c.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return c;
 }
@@ -98,8 +102,7 @@ Timings measure(const shadediff::Frame& a, const shadediff::Frame& b, bool hdr,
     for (int i = 0; i <= rounds; ++i) {  // round 0 warms up
         const auto t0 = std::chrono::steady_clock::now();
         const shadediff::compare::FlipResult r = shadediff::compare::flipFrames(a, b, options);
-        const double dt =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double dt = secondsSince(t0);
         t.mean = r.stats.mean;
         const shadediff::bench::ProcessRun p = runQuiet({"sh", "-c", ours});
         Captured c;

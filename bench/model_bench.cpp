@@ -24,11 +24,15 @@
 #include <tiny_obj_loader.h>
 
 #include "bench/bench_common.h"
-#include "src/error.h"
-#include "src/model_loader.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/mesh/model_loader.h"
+#include "src/util/clock.h"
+#include "src/util/error.h"
 
 namespace {
+
+using shadediff::Clock;
+using shadediff::secondsSince;
 
 namespace fs = std::filesystem;
 
@@ -40,8 +44,7 @@ double medianSeconds(const std::function<void()>& f) {
     for (int i = 0; i < kRuns; ++i) {
         const auto start = std::chrono::steady_clock::now();
         f();
-        t.push_back(
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        t.push_back(secondsSince(start));
     }
     return shadediff::bench::median(t);
 }

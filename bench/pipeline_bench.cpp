@@ -44,22 +44,21 @@
 #include "pipeline/run.h"
 #include "pipeline/sweep.h"
 #include "report/run_report.h"
-#include "src/error.h"
-#include "src/files.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/util/clock.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
 
 namespace {
 
+using shadediff::Clock;
+using shadediff::secondsSince;
+
 namespace fs = std::filesystem;
 using shadediff::bench::median;
-using Clock = std::chrono::steady_clock;
 
 constexpr double kRunGoalSeconds = 1.0;
 constexpr double kSweepGoalMs = 5.0;
-
-double since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 double loadAverage() {
     double load[1] = {0};
@@ -93,7 +92,7 @@ SweepOverhead sweepOverhead(const shadediff::Scene& scene,
     o.repeat = 5;
     std::vector<double> ends;
     Clock::time_point start = Clock::now();
-    o.progress = [&](double) { ends.push_back(since(start)); };
+    o.progress = [&](double) { ends.push_back(secondsSince(start)); };
     const pl::SweepResult r = pl::sweep(scene, o);
     SweepOverhead out;
     out.configs = r.configs.size();
@@ -173,7 +172,7 @@ int main(int argc, char** argv) {
         for (int k = 0; k < rounds; ++k) {
             const Clock::time_point t = Clock::now();
             shadediff::report::writeRunReport(r, ro.dir, "pipeline_bench");
-            reportMs.push_back(1e3 * since(t));
+            reportMs.push_back(1e3 * secondsSince(t));
         }
 
         // 3. Sweep overhead: settings only, then with a tessellation change.

@@ -23,16 +23,16 @@
 #include "bench/bench_common.h"
 #include "raster/gl_context.h"
 #include "raster/rasterizer.h"
-#include "src/camera.h"
-#include "src/error.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/scene/camera.h"
+#include "src/util/clock.h"
+#include "src/util/error.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
+using shadediff::Clock;
+using shadediff::secondsSince;
+
 constexpr int kSize = 1024, kWarmup = 3, kFrames = 15;
 
 const char* kBareVertex = R"(#version 450 core
@@ -106,7 +106,7 @@ struct BareLoop {
                             &scene.lights[0].position.x);
         glEnable(GL_DEPTH_TEST);
         glFinish();
-        setupSeconds = since(start);
+        setupSeconds = secondsSince(start);
         pixels.resize(std::size_t(kSize) * kSize * 4);
     }
 
@@ -123,7 +123,7 @@ struct BareLoop {
         glFinish();
         glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
         glReadPixels(0, 0, kSize, kSize, GL_RGBA, GL_FLOAT, pixels.data());
-        return since(t);
+        return secondsSince(t);
     }
 };
 

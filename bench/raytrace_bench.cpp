@@ -11,7 +11,7 @@
 // And the exact teapot (Newell's 32 Bezier patches, Newton in double per
 // hit) against the phong teapot at tessellation 8 (4096 triangles), same
 // scene, 1024x1024, 1 spp, 2 threads, one run: the cost of the exact
-// reference (goal: no worse than 2x slower).
+// reference (goal, issue 38: at most 1.5x the time).
 //
 // Usage: raytrace_bench [MODELS_DIR]   (default: models/ of the source tree)
 //        raytrace_bench --teapot       (the teapot figures alone)
@@ -31,8 +31,8 @@
 
 #include "bench/bench_common.h"
 #include "raytrace/raytracer.h"
-#include "src/error.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/util/error.h"
 
 namespace {
 
@@ -216,12 +216,13 @@ void teapotComparison(std::string& json) {
         "  exact (32 Bezier patches, Newton in double): %.2f Mrays/s median of %d (min %.2f, max "
         "%.2f), scene build %.1f ms, %zu Newton fallbacks\n",
         exact.mrays, kFrames, exact.minMrays, exact.maxMrays, exact.buildMs, exact.fallbacks);
-    std::printf("  exact takes %.2fx the time of phong (goal: at most 2x; frames taken in turns)\n",
-                phong.mrays / exact.mrays);
+    std::printf(
+        "  exact takes %.2fx the time of phong (goal: at most 1.5x; frames taken in turns)\n",
+        phong.mrays / exact.mrays);
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "\"teapot_phong_t8_mrays_per_s\": %.3f, \"teapot_exact_mrays_per_s\": %.3f, "
-                  "\"teapot_exact_slowdown\": %.3f",
+                  "\"teapot_exact_slowdown\": %.3f, \"teapot_exact_slowdown_goal\": 1.5",
                   phong.mrays, exact.mrays, phong.mrays / exact.mrays);
     json += buf;
 }

@@ -16,8 +16,12 @@
 #include <vector>
 
 #include "compare/compare.h"
+#include "src/util/clock.h"
 
 namespace {
+
+using shadediff::Clock;
+using shadediff::secondsSince;
 
 using shadediff::Frame;
 constexpr int kSize = 4096;
@@ -54,7 +58,7 @@ double seconds(const Frame& a, const Frame& b, const shadediff::compare::Compare
     const auto start = std::chrono::steady_clock::now();
     const shadediff::compare::CompareResult r = shadediff::compare::compareFrames(a, b, o);
     interior = r.regions[int(shadediff::compare::Region::Interior)].pixels;
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return secondsSince(start);
 }
 
 double median(std::vector<double> v) {

@@ -17,8 +17,8 @@
 #include "raster/rasterizer.h"
 #include "raytrace/raytracer.h"
 #include "report/plot.h"
-#include "src/error.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/util/error.h"
 
 namespace {
 
@@ -40,7 +40,8 @@ struct Point {
     std::size_t triangles = 0;
     int size = 0;                             // width = height, pixels
     double rasterSetup = 0, rasterFrame = 0;  // seconds (frame: draw + readback, colour only)
-    double raySetup = 0, rayFrame = 0;        // seconds (setup: Embree build; frame: casting)
+    double raySetup = 0, rayFrame = 0;        // seconds (setup: Embree build; frame: casting,
+                                              // colour only)
 };
 
 Point measure(double tessellation, int size) {
@@ -69,6 +70,7 @@ Point measure(double tessellation, int size) {
         shadediff::raytrace::Options o;
         o.render = scene.render;
         o.width = o.height = size;
+        o.aovs = false;  // colour only, like the rasterizer's: the method's own frame
         std::vector<double> build, frame;
         for (int i = 0; i < kWarmup + kFrames; ++i) {
             shadediff::raytrace::Timings t;

@@ -9,7 +9,7 @@
 
 #include <glm/glm.hpp>
 
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::bench {
 

@@ -33,7 +33,7 @@ _shadediff() {
         return
     fi
     if [[ "$sub" == render || "$sub" == check || "$sub" == run || "$sub" == sweep ||
-        "$sub" == stability || "$sub" == camera || "$sub" == validate ]]; then
+        "$sub" == stability || "$sub" == camera || "$sub" == validate || "$sub" == animate || "$sub" == explore ]]; then
         local scenes
         scenes=$("${words[0]}" scenes 2>/dev/null | awk '/^[a-z]/ {print $1}')
         COMPREPLY=($(compgen -W "$scenes" -- "$cur"))

@@ -2,17 +2,42 @@
 // catch of shadediff::Error is here; it maps the error's kind to the exit code.
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
-#include "cli/common.h"
-#include "cli/idiff_flags.h"
-#include "src/error.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
+#include "src/util/error.h"
+
+namespace {
+
+using namespace shadediff::cli;
+
+// What runs each subcommand; the function returns the exit code.
+using Handlers = std::map<CLI::App*, std::function<int()>>;
+
+void registerCommands(CLI::App& app, Handlers& handlers) {
+    // In the order --help lists them.
+    for (auto add : {registerSceneCommands, registerRenderCommands, registerCompareCommands,
+                     registerRunCommands, registerSweepCommands, registerStabilityCommands,
+                     registerTextureCommands, registerValidateCommands,
+                     registerShaderTemplateCommands, registerCameraCommands, registerSuiteCommands,
+                     registerAnimateCommands, registerExploreCommands})
+        for (auto& [sub, run] : add(app)) handlers[sub] = std::move(run);
+}
+
+int runSelected(CLI::App& app, const Handlers& handlers) {
+    for (CLI::App* sub : app.get_subcommands())
+        if (auto it = handlers.find(sub); it != handlers.end()) return it->second();
+    return 64;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace shadediff;
@@ -26,7 +51,8 @@ int main(int argc, char** argv) {
     app.failure_message([](const CLI::App*, const CLI::Error& e) {
         return "shadediff: " + std::string(e.what()) + " (--help lists the options)\n";
     });
-    cli::registerCommands(app);
+    Handlers handlers;
+    registerCommands(app, handlers);
     cli::setCommandLine(argc, argv);
     try {
         try {
@@ -40,7 +66,7 @@ int main(int argc, char** argv) {
             app.exit(e);
             return int(ExitCode::Usage);
         }
-        return cli::runSelected(app);
+        return runSelected(app, handlers);
     } catch (const Error& e) {
         std::fflush(stdout);
         std::cerr << "shadediff: " << e.what() << "\n";

@@ -1,13 +1,14 @@
-#include "cli/render_command.h"
+#include "cli/commands.h"
 
 #include <cstdio>
 #include <memory>
 
-#include "cli/progress.h"
 #include "pipeline/render.h"
-#include "src/error.h"
-#include "src/frame.h"
-#include "src/frame_info.h"
+#include "report/progress.h"
+#include "report/render_text.h"
+#include "src/image/frame.h"
+#include "src/scene/frame_info.h"
+#include "src/util/error.h"
 
 namespace shadediff::cli {
 namespace {
@@ -23,41 +24,9 @@ struct RenderArgs {
     bool time = false;
 };
 
-void printTimings(const pipeline::RenderJob& job, const pipeline::RenderTimings& t) {
-    if (job.renderer == pipeline::Renderer::Raster) {
-        const raster::Timings& r = t.raster;
-        std::printf(
-            "%s\ncontext  %.3f s\nsetup    %.3f s  (program %.3f s%s)\n"
-            "draw     %.3f s  (%d sample%s per pixel)\nreadback %.3f s\n",
-            r.renderer.c_str(), r.contextSeconds, r.setupSeconds, r.compileSeconds,
-            r.programFromCache ? ", from the cache" : ", compiled", r.drawSeconds, r.samples,
-            r.samples == 1 ? "" : "s", r.readbackSeconds);
-    } else {
-        std::printf("scene build %.3f s\nrender      %.3f s  (%zu rays, %.2f Mrays/s)\n",
-                    t.setupSeconds, t.renderSeconds, t.rays,
-                    t.renderSeconds > 0 ? double(t.rays) / t.renderSeconds / 1e6 : 0.0);
-    }
-}
-
-// A flag the chosen renderer ignores is named on stderr: the image would
-// otherwise silently be what the user did not ask for.
-void warnIgnoredFlags(const RenderArgs& a) {
-    if (a.job.renderer == pipeline::Renderer::Raytrace && a.msaa->count())
-        std::fprintf(stderr,
-                     "shadediff: warning: --msaa does nothing for --renderer raytrace (it sets "
-                     "the rasterizer's samples; the ray tracer's are --spp)\n");
-    if (a.job.renderer == pipeline::Renderer::Raster && a.spp->count())
-        std::fprintf(stderr,
-                     "shadediff: warning: --spp does nothing for --renderer raster (it sets the "
-                     "ray tracer's samples; the rasterizer's are --msaa)\n");
-    if (a.job.renderer == pipeline::Renderer::Raytrace && a.job.backend != raster::Backend::OSMesa)
-        std::fprintf(stderr,
-                     "shadediff: warning: --gl-backend does nothing for --renderer raytrace\n");
-}
-
 int render(const RenderArgs& a) {
     checkOutputPath(a.output);
-    warnIgnoredFlags(a);
+    std::fputs(report::ignoredFlagsText(a.job, a.msaa->count(), a.spp->count()).c_str(), stderr);
     pipeline::RenderJob job = a.job;
     if (!a.size.empty()) parseSize(a.size, job.width, job.height);
     Scene scene = loadSceneArgument(a.scene);
@@ -68,20 +37,13 @@ int render(const RenderArgs& a) {
     if (a.interpolation->count()) job.render.interpolation = given.interpolation;
     if (a.spp->count()) job.render.spp = given.spp;
     if (a.msaa->count()) job.render.msaa = given.msaa;
-    ProgressBar bar(std::string(toString(job.renderer)) + " " + scene.name);
+    report::ProgressBar bar(std::string(toString(job.renderer)) + " " + scene.name);
     if (job.renderer == pipeline::Renderer::Raytrace)
         job.progress = [&bar](double f) { bar.update(f); };
     const pipeline::RenderOutput out = pipeline::renderFrame(scene, job);
     writeFrame(out.frame, a.output,
                describeFrame(scene, job.render, toString(job.renderer), out.frame));
-    if (a.time) printTimings(job, out.timings);
-    const int samples = job.renderer == pipeline::Renderer::Raster
-                            ? out.timings.raster.samples
-                            : int(out.samplePositions.size());
-    std::printf("wrote %s (%dx%d, %s, shading %s, reflection %s, %d sample%s per pixel)\n",
-                a.output.c_str(), out.frame.width, out.frame.height, toString(job.renderer),
-                toString(job.render.shading), toString(job.render.reflection), samples,
-                samples == 1 ? "" : "s");
+    std::fputs(report::renderText(a.output, job, out, a.time).c_str(), stdout);
     return 0;
 }
 

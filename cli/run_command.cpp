@@ -1,17 +1,14 @@
-#include "cli/run_command.h"
+#include "cli/commands.h"
 
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <memory>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
-#include "cli/progress.h"
 #include "pipeline/run.h"
+#include "report/progress.h"
 #include "report/run_report.h"
-#include "src/error.h"
+#include "src/util/error.h"
+#include "src/util/memory.h"
 
 namespace shadediff::cli {
 namespace {
@@ -23,28 +20,17 @@ struct RunArgs {
     pipeline::RunOptions options;
 };
 
-// glibc gives large freed blocks back to the kernel (those over the mmap
-// threshold are unmapped, the heap's top is trimmed), and the next frame
-// page-faults its memory in again, at ~3 ms per MiB on this project's VM: a
-// run allocates and frees some 60 buffers of 2.7-13 MB (frames, EXR pixel
-// blocks, encoded files). Kept in the process instead, they are reused:
-// 9% less CPU time for `run teapot` (docs/perf-pipeline.md) for ~10 MB more
-// peak memory. The process ends with the run, so nothing is held for long.
-void keepFreedMemory() {
-#if defined(__GLIBC__)
-    mallopt(M_MMAP_THRESHOLD, 1 << 30);  // bytes; blocks below come from the heap
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);  // bytes of free heap top kept
-#endif
-}
-
 int runJob(const RunArgs& a) {
-    keepFreedMemory();
+    // A run allocates and frees some 60 buffers of 2.7-13 MB (frames, EXR
+    // pixel blocks, encoded files); kept, they are reused (docs/perf-pipeline.md).
+    // The process ends with the run, so nothing is held for long.
+    keepFreedMemory(std::size_t(1) << 30);
     pipeline::RunOptions options = a.options;
     if (!a.size.empty()) parseSize(a.size, options.width, options.height);
     Scene scene = loadSceneArgument(a.scene);
     options.failReference =
         pipeline::parseModeBounds(a.failReference, options.modes, "--fail-reference");
-    ProgressBar bar("run " + scene.name);
+    report::ProgressBar bar("run " + scene.name);
     options.progress = [&bar](double f) { bar.update(f); };
     const pipeline::RunResult r = pipeline::run(scene, options);
     report::writeRunReport(r, options.dir, commandLine());
@@ -52,13 +38,8 @@ int runJob(const RunArgs& a) {
     std::fputs(report::runSummary(r).c_str(), stdout);
     namespace fs = std::filesystem;
     std::printf("report: %s\n", fs::absolute(fs::path(options.dir) / "report.html").c_str());
-    for (const pipeline::ModeRun& e : r.modes)
-        if (!e.gateError.empty()) std::fprintf(stderr, "shadediff: run: %s\n", e.gateError.c_str());
-    if (r.failed) {
-        std::fprintf(stderr, "shadediff: run: the gate failed (see the gate column)\n");
-        return int(ExitCode::Fail);
-    }
-    return 0;
+    std::fputs(report::runProblems(r).c_str(), stderr);
+    return r.failed ? int(ExitCode::Fail) : 0;
 }
 
 }  // namespace

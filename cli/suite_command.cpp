@@ -1,18 +1,16 @@
-#include "cli/suite_command.h"
+#include "cli/commands.h"
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <iostream>
 #include <memory>
-#include <regex>
-#include <thread>
 
-#include "cli/progress.h"
+#include "pipeline/shard.h"
 #include "pipeline/suite.h"
+#include "report/progress.h"
+#include "report/suite_files.h"
 #include "report/suite_report.h"
-#include "src/error.h"
-#include "src/files.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
 
 namespace shadediff::cli {
 namespace {
@@ -32,107 +30,46 @@ struct SuiteArgs {
     std::string mergeJunit, mergeJson;
 };
 
-// A whole number of an environment variable, or nullopt when unset.
-std::optional<int> environmentInt(const char* name) {
-    const char* v = std::getenv(name);
-    if (!v || !*v) return std::nullopt;
-    char* end = nullptr;
-    const long n = std::strtol(v, &end, 10);
-    if (*end || n < 0 || n > 1000000)
-        throw Error(ExitCode::Usage, std::string(name) + "=\"" + v + "\": expected a whole number");
-    return int(n);
-}
-
-// --shard I/N, else a Slurm job array's task (SLURM_ARRAY_TASK_ID counted
-// from SLURM_ARRAY_TASK_MIN, of SLURM_ARRAY_TASK_COUNT), else 1/1.
-void chooseShard(const std::string& shard, pipeline::SuiteOptions& o) {
-    if (!shard.empty()) {
-        static const std::regex form("([0-9]{1,6})/([0-9]{1,6})");
-        std::smatch m;
-        if (!std::regex_match(shard, m, form))
-            throw Error(ExitCode::Usage, "--shard \"" + shard + "\": expected I/N, e.g. 2/4");
-        o.shardIndex = std::stoi(m[1]);
-        o.shardCount = std::stoi(m[2]);
-        return;
-    }
-    const std::optional<int> count = environmentInt("SLURM_ARRAY_TASK_COUNT");
-    const std::optional<int> id = environmentInt("SLURM_ARRAY_TASK_ID");
-    if (!count || !id) return;
-    const int min = environmentInt("SLURM_ARRAY_TASK_MIN").value_or(0);
-    o.shardIndex = *id - min + 1;
-    o.shardCount = *count;
-}
-
-int listCases(const pipeline::Manifest& manifest, const pipeline::SuiteOptions& o) {
-    std::size_t filtered = 0;
-    const std::vector<pipeline::SuiteCase> cases = pipeline::selectCases(manifest, o, &filtered);
-    for (const pipeline::SuiteCase& c : cases)
-        std::printf("%s  %s %s\n", c.name.c_str(), c.scene.c_str(),
-                    pipeline::describeCase(c).c_str());
-    std::printf("%zu cases of %zu in %s (shard %d/%d, %zu left out by --filter)\n", cases.size(),
-                manifest.cases.size(), manifest.file.c_str(), o.shardIndex, o.shardCount, filtered);
-    return 0;
-}
-
 int runSuiteCommand(SuiteArgs& a) {
     pipeline::SuiteOptions o = a.options;
     o.passingImages = !a.failingImagesOnly;
-    chooseShard(a.shard, o);
+    const pipeline::Shard shard = pipeline::chooseShard(a.shard);
+    o.shardIndex = shard.index;
+    o.shardCount = shard.count;
     const pipeline::Manifest manifest = pipeline::loadManifest(a.manifest);
-    if (a.list) return listCases(manifest, o);
+    if (a.list) {
+        std::fputs(report::suiteCasesText(manifest, o).c_str(), stdout);
+        return 0;
+    }
     if (!a.json.empty()) checkWritableLocation(a.json);
     if (!a.junit.empty()) checkWritableLocation(a.junit);
-    // llvmpipe's threads come from the environment, read when the first
-    // context is made: the job's share of the budget unless the user set it.
-    const int cores =
-        o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-    const std::string perJob = std::to_string(std::max(1, cores / std::max(1, o.jobs)));
-    setenv("LP_NUM_THREADS", perJob.c_str(), 0);
+    pipeline::shareLlvmpipeThreads(o);
 
-    ProgressBar bar("suite " + fs::path(a.manifest).filename().string());
+    report::ProgressBar bar("suite " + fs::path(a.manifest).filename().string());
     o.progress = [&bar](std::size_t done, std::size_t total) {
         bar.update(total ? double(done) / double(total) : 1.0);
+    };
+    // The folder says "started, not finished" until the run ends: a shard
+    // killed or failed on the way is never read as passed (suite merge).
+    o.started = [&o](const pipeline::SuiteResult& started) {
+        report::writeSuiteReport(started, o.dir, commandLine());
     };
     const pipeline::SuiteResult r = pipeline::runSuite(manifest, o);
     report::writeSuiteReport(r, o.dir, commandLine(), a.json, a.junit);
     bar.update(1.0);
     std::fputs(report::suiteSummary(r).c_str(), stdout);
-    std::printf("summary: %s\n", fs::absolute(fs::path(o.dir) / "index.html").c_str());
+    std::fputs(report::suitePageLine(o.dir).c_str(), stdout);
     const int code = pipeline::suiteExitCode(r);
     if (code) std::fprintf(stderr, "shadediff: suite: not every case passed (exit %d)\n", code);
     return code;
 }
 
 int mergeCommand(const SuiteArgs& a) {
-    std::vector<pipeline::SuiteResult> shards;
-    const fs::path out = fs::absolute(a.mergeDir);
-    for (const std::string& dir : a.dirs) {
-        pipeline::SuiteResult s = report::readSuiteJson((fs::path(dir) / "suite.json").string());
-        // Each case's files as seen from the merged folder.
-        s.dir = fs::relative(fs::absolute(dir), out).generic_string();
-        shards.push_back(std::move(s));
-    }
-    pipeline::SuiteResult m = pipeline::mergeSuites(shards);
-    std::error_code ec;
-    fs::create_directories(out, ec);
-    if (ec || !fs::is_directory(out))
-        throw Error(ExitCode::BadInput, "suite merge: cannot create the output folder " +
-                                            a.mergeDir + ": " + ec.message());
-    // Which shards were expected and which came.
-    std::set<int> seen;
-    int count = 0;
-    for (const pipeline::SuiteResult& s : shards) {
-        seen.insert(s.shardIndex);
-        count = std::max(count, s.shardCount);
-    }
-    m.shardCount = count;
-    m.shardIndex = int(seen.size());
+    const pipeline::SuiteResult m = report::mergeSuiteFolders(a.dirs, a.mergeDir);
     report::writeSuiteReport(m, a.mergeDir, commandLine(), a.mergeJson, a.mergeJunit);
     std::fputs(report::suiteSummary(m).c_str(), stdout);
-    if (int(seen.size()) != count)
-        std::fprintf(stderr, "shadediff: warning: suite merge: %zu of %d shards merged\n",
-                     seen.size(), count);
-    std::printf("summary: %s\n", (out / "index.html").c_str());
+    std::fputs(report::suiteMergeProblems(m).c_str(), stderr);
+    std::fputs(report::suitePageLine(a.mergeDir).c_str(), stdout);
     return pipeline::suiteExitCode(m);
 }
 

@@ -1,64 +1,120 @@
 // shadediff validate SCENE --fragment F [--vertex F] [--json OUT] [-o DIR]
 // [--reflection R]: the user's shader against shadediff's model on the scene
-// and the probe scenes (pipeline/validate.h), each failing probe diagnosed.
-#include "cli/validate.h"
+// and the probe scenes (pipeline/validate.h), each failing probe diagnosed;
+// --submissions: a class, each submission in its own process
+// (pipeline/validate_class.h); validate merge: a class's shards as one.
+#include "cli/commands.h"
 
+#include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <map>
 #include <memory>
 
-#include "cli/progress.h"
-#include "pipeline/validate.h"
-#include "report/validate_report.h"
-#include "src/error.h"
-#include "src/files.h"
+#include "pipeline/validate_request.h"
+#include "report/progress.h"
+#include "report/validate_class_report.h"
+#include "report/validate_files.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
 
 namespace shadediff::cli {
 namespace {
 
 struct ValidateArgs {
-    std::string scene, fragment, vertex, json, dir, reflection;
-    int probeSize = 64;
-    raster::Backend backend = raster::Backend::OSMesa;
+    std::string scene;
+    pipeline::ValidateRequest request;
+    report::ValidateFiles files;    // -o, --json and a class's child's --row
+    pipeline::ClassRequest class_;  // --submissions and the options of a class
+    std::string junit;
+    std::vector<std::string> mergeDirs;
+    std::string mergeOut = "out/validate-merged", mergeJunit;
 };
 
 int runValidate(const ValidateArgs& a) {
+    pipeline::checkValidateRequest(a.request);
     const Scene scene = loadSceneArgument(a.scene);
-    pipeline::ValidateOptions o;
-    o.shader.fragment = readTextFile(a.fragment);
-    o.shader.fragmentFile = a.fragment;
-    if (!a.vertex.empty()) {
-        o.shader.vertex = readTextFile(a.vertex);
-        o.shader.vertexFile = a.vertex;
-    }
-    o.reflection = scene.render.reflection;
-    if (!a.reflection.empty()) {
-        const auto r = parseEnum(a.reflection, kReflections);
-        if (!r) throw Error(ExitCode::Usage, "validate: unknown --reflection " + a.reflection);
-        o.reflection = *r;
-    }
-    if (o.reflection != Reflection::Phong && o.reflection != Reflection::BlinnPhong)
-        throw Error(ExitCode::Usage,
-                    std::string("validate: the scene's reflection is ") + toString(o.reflection) +
-                        "; the shader interface has phong and blinn-phong (--reflection)");
-    o.twoSided = scene.render.twoSided;
-    o.probeSize = a.probeSize;
-    o.backend = a.backend;
-    if (!a.json.empty() && a.json != "-") checkWritableLocation(a.json);
-    ProgressBar bar("validate " + a.fragment);
+    pipeline::ValidateOptions o = pipeline::validateOptions(scene, a.request);
+    const std::string& json = a.files.json;
+    if (!json.empty() && json != "-") checkWritableLocation(json);
+    report::ProgressBar bar("validate " + (o.bound ? o.bound->fragmentFile : a.request.fragment));
     o.progress = [&bar](double f) { bar.update(f); };
     const pipeline::ValidateResult r = pipeline::validate(scene, o);
-    if (!a.dir.empty()) report::writeValidateReport(r, a.dir, commandLine());
     bar.update(1.0);
-    if (!a.json.empty()) writeOutput(a.json, report::validateJson(r, commandLine(), false));
-    // With --json - the summary goes to stderr, leaving stdout to the JSON.
-    std::fputs(report::validateSummary(r).c_str(), a.json == "-" ? stderr : stdout);
-    if (!a.dir.empty())
-        std::fprintf(
-            a.json == "-" ? stderr : stdout, "report: %s\n",
-            std::filesystem::absolute(std::filesystem::path(a.dir) / "report.html").c_str());
+    // With --json - the text goes to stderr, leaving stdout to the JSON.
+    const std::string text = report::writeValidateFiles(r, a.files, commandLine());
+    std::fputs(text.c_str(), json == "-" ? stderr : stdout);
     return r.pass ? 0 : int(ExitCode::Fail);
+}
+
+// A class's child: its row whatever happens (a compile error is a row).
+int runValidateChild(const ValidateArgs& a) {
+    try {
+        return runValidate(a);
+    } catch (const std::exception& e) {
+        const std::string& name = a.files.submissionName;
+        writeOutput(a.files.row, pipeline::classRowJson(pipeline::classRowOfError(name, e)));
+        throw;
+    }
+}
+
+// A class: every submission in its own process (pipeline/validate_class.h).
+int runValidateClass(const ValidateArgs& a) {
+    pipeline::ClassRequest c = a.class_;
+    c.scene = a.scene;
+    c.validate = a.request;
+    c.dir = a.files.dir;
+    pipeline::ClassOptions o = pipeline::classOptions(c);
+    const Scene scene = loadSceneArgument(a.scene);
+    const std::vector<pipeline::Submission> subs = pipeline::prepareClass(scene, c, o);
+    report::ProgressBar bar("validate " + std::to_string(subs.size()) + " submissions");
+    o.progress = [&bar](std::size_t done, std::size_t total) {
+        bar.update(double(done) / double(std::max<std::size_t>(total, 1)));
+    };
+    if (!a.junit.empty() && a.junit != "-") checkWritableLocation(a.junit);
+    const pipeline::ClassResult r = pipeline::validateClass(subs, o);
+    bar.update(1.0);
+    report::writeClassReport(r, o.dir, commandLine(), a.junit);
+    std::fputs(report::classText(r, o.dir).c_str(), a.junit == "-" ? stderr : stdout);
+    return r.pass() ? 0 : int(ExitCode::Fail);
+}
+
+// validate merge DIR...: the shards of a class as one.
+int runValidateMerge(const ValidateArgs& a) {
+    const pipeline::ClassResult m =
+        pipeline::mergeClasses(report::readClassShards(a.mergeDirs, a.mergeOut));
+    report::writeClassReport(m, a.mergeOut, commandLine(), a.mergeJunit);
+    std::fputs(report::classSummary(m).c_str(), a.mergeJunit == "-" ? stderr : stdout);
+    return m.pass() ? 0 : int(ExitCode::Fail);
+}
+
+// --submissions and its options, the child's hidden ones, and `merge`.
+CLI::App* addClassOptions(CLI::App* cmd, ValidateArgs& a) {
+    cmd->add_option("--submissions", a.class_.submissions,
+                    "A class: a glob of folders ('DIR/*', quoted), each with the files the "
+                    "bindings name; each validated in its own process");
+    cmd->add_option("--jobs", a.class_.jobs, "With --submissions: submissions run at once")
+        ->check(CLI::Range(1, 256))
+        ->default_str("1");
+    cmd->add_option("--shard", a.class_.shard,
+                    "With --submissions: run shard I of N (by a hash of each submission's name)");
+    cmd->add_option("--timeout", a.class_.timeoutSeconds,
+                    "With --submissions: seconds one submission may take")
+        ->check(CLI::Range(0.1, 86400.0))
+        ->default_str("60");
+    cmd->add_option("--junit", a.junit,
+                    "With --submissions: also write the JUnit XML here (- = stdout)");
+    // A class's child process (validate_class.cpp); not for people.
+    cmd->add_option("--references", a.request.references)->group("");
+    cmd->add_option("--row", a.files.row)->group("");
+    cmd->add_option("--submission-name", a.files.submissionName)->group("");
+    CLI::App* merge =
+        cmd->add_subcommand("merge",
+                            "Join the shards of a class (validate --submissions --shard) into one "
+                            "class.csv, junit.xml and index.html");
+    merge->add_option("DIR", a.mergeDirs, "The shards' output folders")->required();
+    merge->add_option("-o,--output", a.mergeOut, "Output folder")
+        ->default_str("out/validate-merged");
+    merge->add_option("--junit", a.mergeJunit, "Also write the JUnit XML here (- = stdout)");
+    return merge;
 }
 
 }  // namespace
@@ -69,24 +125,62 @@ std::vector<Command> registerValidateCommands(CLI::App& app) {
         "validate",
         "Check a user's GLSL shader (the sd_* interface, docs/shader-interface.md) against "
         "shadediff's model on the scene and probe scenes, naming each mistake");
-    cmd->add_option("SCENE", a->scene, "Scene file or built-in scene name")->required();
-    cmd->add_option("--fragment", a->fragment, "The fragment stage (GLSL, you write main())")
-        ->required();
-    cmd->add_option("--vertex", a->vertex,
-                    "A vertex stage (Gouraud-style: validated in gouraud mode)");
-    cmd->add_option("--json", a->json, "Write validate.json's content here ('-': stdout)");
-    cmd->add_option("-o,--output", a->dir, "Folder for report.html, validate.json and images");
-    cmd->add_option("--reflection", a->reflection,
+    cmd->add_option("SCENE", a->scene, "Scene file or built-in scene name");
+    cmd->add_option("--fragment", a->request.fragment,
+                    "The fragment stage (GLSL, you write main()); with --bindings: the "
+                    "program's, in place of the bindings' \"fragment\"");
+    cmd->add_option("--vertex", a->request.vertex,
+                    "A vertex stage (Gouraud-style: validated in gouraud mode); with "
+                    "--bindings: the program's, in place of the bindings' \"vertex\"");
+    cmd->add_option("--bindings", a->request.bindings,
+                    "A bindings file (shadediff-bindings/1): validate a complete program as "
+                    "written, its names mapped to shadediff's quantities");
+    cmd->add_option("--json", a->files.json, "Write validate.json's content here ('-': stdout)");
+    cmd->add_option("-o,--output", a->files.dir,
+                    "Folder for report.html, validate.json and images");
+    cmd->add_option("--reflection", a->request.reflection,
                     "The model the shader implements: phong or blinn-phong (default: the "
                     "scene's)")
         ->check(CLI::IsMember({"phong", "blinn-phong"}));
-    cmd->add_option("--probe-size", a->probeSize, "Probe image side in pixels")
+    cmd->add_option("--probe-size", a->request.probeSize, "Probe image side in pixels")
         ->check(CLI::Range(16, 512))
         ->default_str("64");
-    addEnumOption(cmd, "--gl-backend", a->backend, raster::kBackends,
+    addEnumOption(cmd, "--gl-backend", a->request.backend, raster::kBackends,
                   "Headless GL for the rasterizer")
         ->default_str("osmesa");
-    return {{cmd, [a] { return runValidate(*a); }}};
+    CLI::App* merge = addClassOptions(cmd, *a);
+    cmd->require_subcommand(0, 1);
+    return {{cmd, [a, merge] {
+                 if (merge->parsed()) return runValidateMerge(*a);
+                 if (a->scene.empty())
+                     throw Error(ExitCode::Usage,
+                                 "validate: a SCENE is needed (or: validate merge DIR...)");
+                 if (!a->class_.submissions.empty()) return runValidateClass(*a);
+                 if (!a->files.row.empty()) return runValidateChild(*a);
+                 return runValidate(*a);
+             }}};
+}
+
+// shadediff shader-template [--gouraud [--stage vertex|fragment]]: a
+// correct, commented starting point in the shader interface.
+std::vector<Command> registerShaderTemplateCommands(CLI::App& app) {
+    struct Args {
+        bool gouraud = false;
+        std::string stage = "fragment";
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = app.add_subcommand(
+        "shader-template",
+        "Print a correct, commented shader for `shadediff validate` (docs/shader-interface.md)");
+    cmd->add_flag("--gouraud", a->gouraud, "The Gouraud pair (per-vertex shading)");
+    cmd->add_option("--stage", a->stage, "With --gouraud: which stage to print")
+        ->check(CLI::IsMember({"vertex", "fragment"}))
+        ->default_str("fragment");
+    return {{cmd, [a] {
+                 std::fputs(pipeline::shaderTemplate(a->gouraud, a->stage == "vertex").c_str(),
+                            stdout);
+                 return 0;
+             }}};
 }
 
 }  // namespace shadediff::cli

@@ -4,10 +4,10 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(OpenImageIO REQUIRED)
-# EXR files are written with OpenEXR itself (src/frame_exr.cpp): each channel
+# EXR files are written with OpenEXR itself (src/image/frame_exr.cpp): each channel
 # read straight from a frame's planes, with no interleaved copy.
 find_package(OpenEXR CONFIG REQUIRED)
-# PLY, STL and glTF models (src/model_loader.cpp); Debian's libassimp-dev.
+# PLY, STL and glTF models (src/mesh/model_loader.cpp); Debian's libassimp-dev.
 find_package(assimp REQUIRED)
 # CLI11 through the CMake package Debian ships (/usr/share/cmake/CLI11):
 # CLI11::CLI11. valijson's (/usr/share/cmake/valijson) is not used: its target
@@ -38,6 +38,12 @@ pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 # AddressSanitizer (src/plot.cpp).
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo pangocairo fontconfig)
 
+# FFmpeg's libraries encode and decode the animations' videos (report/video.cpp).
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+
+# cpp-httplib: the local web server of `shadediff explore` (serve/explore_server.cpp).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+
 # MurmurHash3 (x86, 32-bit) for the Cryptomatte ids in EXR files
-# (src/cryptomatte.cpp): the hash the Cryptomatte specification names.
+# (src/image/cryptomatte.cpp): the hash the Cryptomatte specification names.
 pkg_check_modules(MURMURHASH REQUIRED IMPORTED_TARGET libmurmurhash)

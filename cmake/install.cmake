@@ -13,7 +13,7 @@ set_target_properties(shadediff_core PROPERTIES EXPORT_NAME core)
 set_target_properties(shadediff_compare PROPERTIES EXPORT_NAME compare)
 install(TARGETS shadediff_core shadediff_compare EXPORT shadediffTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-# Headers keep their folder, as the code includes them: "src/frame.h".
+# Headers keep their folder, as the code includes them: "src/image/frame.h".
 foreach(folder src compare)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
             DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/shadediff/${folder}

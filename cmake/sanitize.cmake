@@ -35,8 +35,13 @@ endif()
 # The runtime options of every sanitized test (tests/CMakeLists.txt sets them
 # as the tests' ENVIRONMENT; the shadediff processes the tests start inherit
 # them). Leaks inside Mesa and LLVM are suppressed by
-# tests/sanitizer/lsan.supp, nothing else.
+# tests/sanitizer/lsan.supp, nothing else. intercept_tls_get_addr=0: GCC
+# 12's sanitizer runtime takes a dynamic TLS block whose address happens to
+# sit at a page offset equal to glibc 2.19's TLS header size for one with
+# that header, reads a bogus range from it, and LeakSanitizer's tracer dies
+# at exit ("Tracer caught signal 11", google/sanitizers#1322); `validate
+# --bindings` hit it. Without the interceptor, dynamic TLS is not scanned.
 set(SHADEDIFF_SANITIZER_ENVIRONMENT
-    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:intercept_tls_get_addr=0"
     "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizer/lsan.supp:print_suppressions=0"
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")

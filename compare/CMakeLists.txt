@@ -18,7 +18,7 @@ add_custom_command(OUTPUT ${colormaps_cpp}
     DEPENDS shadediff_colormaps_gen
     COMMENT "Sampling OIIO's colour maps into colormaps.cpp")
 
-add_library(shadediff_compare STATIC colormap_magma256.cpp compare.cpp diff_image.cpp figures.cpp flip.cpp images.cpp json.cpp
+add_library(shadediff_compare STATIC colormap_magma256.cpp compare.cpp coverage.cpp diff_image.cpp figures.cpp flip.cpp images.cpp json.cpp
             perceptual.cpp read.cpp regions.cpp select.cpp text.cpp ${colormaps_cpp})
 add_library(shadediff::compare ALIAS shadediff_compare)
 shadediff_export_folder(shadediff_compare compare)

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "compare/colormaps.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::compare::colormap_sampling {
 

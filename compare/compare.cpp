@@ -18,8 +18,8 @@
 #include <unordered_map>
 #include <utility>
 
-#include "src/error.h"
-#include "src/parallel.h"
+#include "src/util/error.h"
+#include "src/util/parallel.h"
 
 namespace shadediff::compare {
 

@@ -26,7 +26,7 @@
 #include <glm/glm.hpp>
 
 #include "compare/regions.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::compare {
 

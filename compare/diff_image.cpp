@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "compare/compare.h"
-#include "src/error.h"
-#include "src/files.h"
-#include "src/imageio.h"
-#include "src/parallel.h"
+#include "src/image/imageio.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
+#include "src/util/parallel.h"
 
 namespace shadediff::compare {
 namespace {

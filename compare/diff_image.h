@@ -5,7 +5,7 @@
 #include <span>
 #include <string>
 
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::compare {
 
@@ -27,7 +27,7 @@ struct DifferenceImageOptions {
 // Writes the difference by extension: .exr (float32, zip; channels R G B
 // [A] [Y]), .tif/.tiff (float32), or any format OIIO writes (converted by
 // OIIO to what the format holds, as idiff does), through writeOutput
-// (src/files.h). Throws Error(SizeMismatch) when the sizes differ,
+// (src/util/files.h). Throws Error(SizeMismatch) when the sizes differ,
 // Error(Usage) for an unknown extension, Error(BadInput) "cannot write
 // PATH: reason".
 void writeDifferenceImage(const Frame& ref, const Frame& test,

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "compare/compare.h"
-#include "src/error.h"
-#include "src/parallel.h"
+#include "src/util/error.h"
+#include "src/util/parallel.h"
 
 namespace shadediff::compare {
 namespace {

@@ -10,7 +10,7 @@
 #include <glm/glm.hpp>
 
 #include "compare/regions.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::compare {
 

@@ -4,7 +4,7 @@
 // order, so that its figures are reproduced to rounding.
 //
 // Layout: two passes over the rows, each split into chunks of rows
-// (src/parallel.h). Pass 1 converts a row of both images to YCxCz and
+// (src/util/parallel.h). Pass 1 converts a row of both images to YCxCz and
 // filters it horizontally (colour: the CSF filters; features: Gaussian and
 // its first and second derivatives) into planes of w x h floats; pass 2
 // filters those vertically and turns each pixel into its FLIP value. Each
@@ -21,8 +21,8 @@
 #include <stdexcept>
 
 #include "compare/colormaps.h"
-#include "src/error.h"
-#include "src/parallel.h"
+#include "src/util/error.h"
+#include "src/util/parallel.h"
 
 namespace shadediff::compare {
 

@@ -37,7 +37,7 @@
 
 #include "compare/images.h"
 #include "compare/regions.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::compare {
 

@@ -23,12 +23,12 @@
 #include <filesystem>
 #include <memory>
 
-#include "src/error.h"
-#include "src/files.h"
-#include "src/imageio.h"
-#include "src/memory.h"
-#include "src/parallel.h"
-#include "src/png.h"
+#include "src/image/imageio.h"
+#include "src/image/png.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
+#include "src/util/memory.h"
+#include "src/util/parallel.h"
 
 namespace shadediff::compare {
 
@@ -459,6 +459,57 @@ RgbImage renderSideBySide(const Frame& ref, const Frame& test, const CompareResu
     return canvas;
 }
 
+RgbImage frameToRgb(const Frame& frame, int threads) {
+    RgbImage image = blank(frame.width, frame.height, kHeatmapBackground);
+    pasteFrame(image, 0, 0, frame, frame.width, frame.height, threads);
+    return image;
+}
+
+RgbImage renderPanelGrid(const std::vector<Panel>& panels, int columns) {
+    if (columns < 1) throw Error(ExitCode::Usage, "a panel grid needs at least one column");
+    int cellW = kMinCaptionWidth;
+    for (const Panel& p : panels) cellW = std::max(cellW, p.image.width);
+    const int font = std::clamp(cellW / 40, 12, 32);
+    const int margin = std::max(8, font / 2);
+    const int rows = (int(panels.size()) + columns - 1) / columns;
+    // Each caption line fitted to the cell; a row's height is its tallest
+    // caption over its tallest picture.
+    std::vector<std::vector<Fitted>> captions(panels.size());
+    std::vector<int> rowTop(std::size_t(rows) + 1, margin), captionH(std::size_t(rows), 0);
+    for (int r = 0; r < rows; ++r) {
+        int pictureH = 0;
+        for (int c = 0; c < columns && r * columns + c < int(panels.size()); ++c) {
+            const std::size_t i = std::size_t(r) * columns + c;
+            int h = 0;
+            for (const std::string& line : panels[i].caption) {
+                captions[i].push_back(fitText(line, font, cellW));
+                h += font + captions[i].back().extraHeight() + font / 4;
+            }
+            captionH[r] = std::max(captionH[r], h);
+            pictureH = std::max(pictureH, panels[i].image.height);
+        }
+        rowTop[r + 1] =
+            rowTop[r] + captionH[r] + (captionH[r] ? margin / 2 : 0) + pictureH + margin;
+    }
+    const int width = columns * cellW + (columns + 1) * margin;
+    RgbImage canvas = blank(width, rowTop[rows], kHeatmapBackground);
+    for (std::size_t i = 0; i < panels.size(); ++i) {
+        const int r = int(i) / columns, c = int(i) % columns;
+        const int x = margin + c * (cellW + margin);
+        int y = rowTop[r];
+        for (const Fitted& line : captions[i]) {
+            drawLines(canvas, x, y, line, cellW, -1);
+            y += line.size + line.extraHeight() + font / 4;
+        }
+        const RgbImage& p = panels[i].image;
+        const int top = rowTop[r] + captionH[r] + (captionH[r] ? margin / 2 : 0);
+        for (int py = 0; py < p.height; ++py)
+            std::copy_n(&p.pixels[std::size_t(py) * p.width * 3], std::size_t(p.width) * 3,
+                        &canvas.pixels[(std::size_t(top + py) * width + x) * 3]);
+    }
+    return canvas;
+}
+
 Colour causeColour(Cause c) {
     // Paul Tol's "bright" qualitative scheme (colour-blind safe), black for
     // no difference, and the heatmap's cyan for non-finite.
@@ -541,7 +592,7 @@ void writeImage(const RgbImage& image, const std::string& path) {
         image.pixels.size() != std::size_t(image.width) * image.height * 3)
         throw Error(ExitCode::BadInput, "cannot write " + path + ": invalid image");
     if (format.oiioFormat == std::string("png")) {
-        // Deflated on every core (src/png.h): no row filter, as heatmaps
+        // Deflated on every core (src/image/png.h): no row filter, as heatmaps
         // and maps are large flat or smooth areas where filtering gains
         // nothing; zlib level 1: a heatmap of noise does not compress at any
         // level, and level 1 deflates it several times faster than libpng's

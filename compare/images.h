@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "compare/compare.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::compare {
 
@@ -109,6 +109,25 @@ struct SideBySideOptions {
 RgbImage renderSideBySide(const Frame& ref, const Frame& test, const CompareResult& result,
                           const HeatmapOptions& options, const SideBySideOptions& layout = {});
 
+// One cell of renderPanelGrid: a picture and the caption above it.
+struct Panel {
+    RgbImage image;  // 8-bit sRGB, shown at its size; may be empty (0 x 0): the caption alone
+    // Lines above the picture, each shrunk to fit the cell (down to 8 pixels), then wrapped.
+    std::vector<std::string> caption;
+};
+
+// Panels in rows of `columns` (left to right, then top to bottom) on the
+// heatmap's grey: each cell as wide as the widest picture (at least 16
+// pixels), each row as tall as its tallest caption and picture, the pictures
+// at their top-left. The font is the side by side's (cell width / 40, 12 to
+// 32 pixels). The bytes depend on the panels alone. Throws Error(Usage) for
+// columns < 1.
+RgbImage renderPanelGrid(const std::vector<Panel>& panels, int columns);
+
+// A frame's colour at its size, sRGB-encoded and clamped to [0, 1] (alpha
+// dropped): how reference and test panels are shown.
+RgbImage frameToRgb(const Frame& frame, int threads = 0);
+
 // The colour of each cause in the attribution map.
 RgbImage::Colour causeColour(Cause c);
 
@@ -118,7 +137,7 @@ RgbImage renderAttributionMap(const Frame& ref, const Frame& test, const Compare
                               const CompareOptions& options);
 
 // Writes an image by extension: .png (recommended), .jpg, .jpeg, .tif,
-// .tiff, .bmp, through writeOutput (src/files.h): links written through,
+// .tiff, .bmp, through writeOutput (src/util/files.h): links written through,
 // FIFOs and devices written directly, regular files replaced atomically.
 // Throws Error(BadInput) "cannot write PATH: reason".
 void writeImage(const RgbImage& image, const std::string& path);

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "src/files.h"
+#include "src/util/files.h"
 
 namespace shadediff::compare {
 

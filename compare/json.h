@@ -44,7 +44,7 @@ nlohmann::ordered_json flipJson(const FlipResult& flip, const FlipRule& rule,
 // Pretty-printed (2-space indent) JSON text, ending with a newline.
 std::string toJsonText(const CompareResult& result, const OutputFiles& outputs = {});
 
-// Writes toJsonText through writeOutput (src/files.h): "-" is standard output.
+// Writes toJsonText through writeOutput (src/util/files.h): "-" is standard output.
 // Throws Error(BadInput) "cannot write PATH: reason".
 void writeJson(const CompareResult& result, const OutputFiles& outputs, const std::string& path);
 

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "src/error.h"
-#include "src/imageio.h"
+#include "src/image/imageio.h"
+#include "src/util/error.h"
 
 namespace shadediff::compare {
 
@@ -33,7 +33,7 @@ PerceptualResult perceptualCompare(const Frame& ref, const Frame& test,
         }
         shown = &masked;
     }
-    // OIIO's compare_Yee, in the image I/O module (src/imageio.h).
+    // OIIO's compare_Yee, in the image I/O module (src/image/imageio.h).
     imageio::YeeResult yee;
     const std::string why =
         imageio::backend().yee(&ref.rgba[0][0], &shown->rgba[0][0], ref.width, ref.height,

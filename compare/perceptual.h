@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <span>
 
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::compare {
 

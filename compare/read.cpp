@@ -1,7 +1,7 @@
 #include "compare/read.h"
 
-#include "src/error.h"
-#include "src/imageio.h"
+#include "src/image/imageio.h"
+#include "src/util/error.h"
 
 namespace shadediff::compare {
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::compare {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "src/error.h"
-#include "src/parallel.h"
+#include "src/util/error.h"
+#include "src/util/parallel.h"
 
 namespace shadediff::compare {
 

@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::compare {
 

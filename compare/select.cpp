@@ -2,7 +2,7 @@
 
 #include <cctype>
 
-#include "src/error.h"
+#include "src/util/error.h"
 
 namespace shadediff::compare {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::compare {
 

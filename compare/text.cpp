@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "src/error.h"
+#include "src/util/error.h"
 
 namespace shadediff::compare::text {
 namespace {

@@ -20,8 +20,8 @@
 #include "compare/json.h"
 #include "compare/read.h"
 #include "fuzz/fuzz_files.h"
-#include "src/error.h"
-#include "src/imageio.h"
+#include "src/image/imageio.h"
+#include "src/util/error.h"
 
 namespace {
 
@@ -66,7 +66,7 @@ void exercise(const std::string& path) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    // The image I/O module (src/imageio.h) must load: without it every
+    // The image I/O module (src/image/imageio.h) must load: without it every
     // input would end in the same Error and nothing of OIIO would be fuzzed.
     // Its failure to load is thrown out of here, a finding.
     static const bool loaded = (shadediff::imageio::backend(), true);

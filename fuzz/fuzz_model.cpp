@@ -14,8 +14,8 @@
 #include <string_view>
 
 #include "fuzz/fuzz_files.h"
-#include "src/error.h"
-#include "src/model_loader.h"
+#include "src/mesh/model_loader.h"
+#include "src/util/error.h"
 
 namespace {
 

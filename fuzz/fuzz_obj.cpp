@@ -11,8 +11,8 @@
 #include <string_view>
 
 #include "fuzz/fuzz_files.h"
-#include "src/error.h"
-#include "src/obj_loader.h"
+#include "src/mesh/obj_loader.h"
+#include "src/util/error.h"
 
 namespace {
 

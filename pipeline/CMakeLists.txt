@@ -14,8 +14,16 @@ shadediff_embed_files(OUTPUT ${embedded_manifest_schema_cpp}
                       BASE ${CMAKE_CURRENT_SOURCE_DIR}
                       FILES ${CMAKE_CURRENT_SOURCE_DIR}/manifest.schema.json)
 find_package(TBB REQUIRED)  # run's tasks (renders, writes and comparisons overlap)
-add_library(shadediff_pipeline STATIC render.cpp run.cpp sweep.cpp validate.cpp manifest.cpp
-            suite.cpp ${validate_files_cpp} ${embedded_manifest_schema_cpp})
+set(embedded_bindings_schema_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_bindings_schema.cpp)
+shadediff_embed_files(OUTPUT ${embedded_bindings_schema_cpp}
+                      NAMESPACE shadediff::pipeline::bindings_schema
+                      BASE ${CMAKE_CURRENT_SOURCE_DIR}
+                      FILES ${CMAKE_CURRENT_SOURCE_DIR}/bindings.schema.json)
+add_library(shadediff_pipeline STATIC animate.cpp bindings.cpp comparison.cpp compare_images.cpp
+            explore.cpp render.cpp run.cpp scene_argument.cpp shard.cpp stability.cpp sweep.cpp
+            sweep_axes.cpp validate.cpp validate_class.cpp validate_request.cpp manifest.cpp
+            suite.cpp ${validate_files_cpp} ${embedded_manifest_schema_cpp}
+            ${embedded_bindings_schema_cpp})
 add_library(shadediff::pipeline ALIAS shadediff_pipeline)
 shadediff_export_folder(shadediff_pipeline pipeline)
 target_link_libraries(shadediff_pipeline

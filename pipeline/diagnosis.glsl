@@ -12,6 +12,13 @@
 // and a fragment stage that picks front or back and applies the texture.
 
 uniform uint sdx_bugs;
+// The object's model matrix (world from object), set per object by the
+// rasterizer for the normal variants; the view matrix of the interface's
+// camera (the fragment stage's prelude declares it already).
+uniform mat4 sdx_world_from_object;
+#ifdef SD_VERTEX_STAGE
+uniform mat4 u_viewFromWorld;
+#endif
 
 #define SDX_UNNORMALISED_NORMAL 0
 #define SDX_UNCLAMPED_DIFFUSE 1
@@ -37,8 +44,30 @@ uniform uint sdx_bugs;
 #define SDX_GAMMA_POW 21
 #define SDX_GAMMA_SRGB 22
 #define SDX_TEXTURE_NOT_APPLIED 23
+#define SDX_NORMAL_BY_MODEL 24
+#define SDX_NORMAL_OBJECT_AS_WORLD 25
+#define SDX_NORMAL_OBJECT_AS_VIEW 26
+#define SDX_LIGHTS_IN_VIEW 27
+#define SDX_SURFACE_IN_VIEW 28
+#define SDX_SURFACE_IN_VIEW_EYE_ORIGIN 29
+#define SDX_EYE_WORLD_IN_VIEW 30
 
 bool sdxBug(int k) { return (sdx_bugs & (1u << uint(k))) != 0u; }
+
+// The world normal N (unit) as a program that transforms normals wrongly
+// would have it: back to object space (the transpose of the model's 3x3 is
+// the inverse of the normal matrix), then by the model's 3x3 (normal-matrix),
+// or not at all, lit as a world normal or as a view-space one
+// (normal-not-transformed).
+vec3 sdxNormal(vec3 N) {
+    mat3 m = mat3(sdx_world_from_object);
+    vec3 object = transpose(m) * N;
+    object = length(object) > 0.0 ? normalize(object) : N;
+    if (sdxBug(SDX_NORMAL_BY_MODEL)) return normalize(m * object);
+    if (sdxBug(SDX_NORMAL_OBJECT_AS_WORLD)) return object;
+    if (sdxBug(SDX_NORMAL_OBJECT_AS_VIEW)) return transpose(mat3(u_viewFromWorld)) * object;
+    return N;
+}
 
 float sdxPow(float x, float e) {
     if (e <= 0.0) return 1.0;
@@ -95,13 +124,28 @@ float sdxAttenuation(vec3 k, vec3 toLight) {
 // The colour at P with the facing-corrected normal N and diffuse
 // reflectance kd, every light summed.
 vec3 sdxShade(vec3 P, vec3 N, vec3 kd) {
-    vec3 V = normalize(sd_eye - P);
+    // space-mismatch: the point and normal in view space with the lights
+    // or the eye still in world coordinates, or the other way round.
+    vec3 eye = sd_eye;
+    bool surfaceView = sdxBug(SDX_SURFACE_IN_VIEW) || sdxBug(SDX_SURFACE_IN_VIEW_EYE_ORIGIN) ||
+                       sdxBug(SDX_EYE_WORLD_IN_VIEW);
+    bool lightsView = sdxBug(SDX_LIGHTS_IN_VIEW) || sdxBug(SDX_EYE_WORLD_IN_VIEW);
+    if (surfaceView) {
+        P = (u_viewFromWorld * vec4(P, 1.0)).xyz;
+        N = mat3(u_viewFromWorld) * N;
+    }
+    if (sdxBug(SDX_SURFACE_IN_VIEW_EYE_ORIGIN)) eye = vec3(0.0);
+    vec3 V = normalize(eye - P);
     if (sdxBug(SDX_VIEW_FROM_ORIGIN)) V = normalize(-P);
-    if (sdxBug(SDX_VIEW_UNNORMALISED)) V = sd_eye - P;
-    if (sdxBug(SDX_VIEW_REVERSED)) V = normalize(P - sd_eye);
+    if (sdxBug(SDX_VIEW_UNNORMALISED)) V = eye - P;
+    if (sdxBug(SDX_VIEW_REVERSED)) V = normalize(P - eye);
     vec3 c = sdxBug(SDX_AMBIENT_MISSING) ? vec3(0.0) : sd_material.ka * sd_ambient;
     for (int i = 0; i < sd_light_count; ++i) {
         SdLight l = sd_lights[i];
+        if (lightsView) {
+            l.position = (u_viewFromWorld * vec4(l.position, 1.0)).xyz;
+            l.direction = mat3(u_viewFromWorld) * l.direction;
+        }
         vec3 L;
         float a = 1.0;
         if (l.type == SD_DIRECTIONAL) {
@@ -140,14 +184,14 @@ vec3 sdxTexel() {
 
 #if defined(SD_FRAGMENT_STAGE) && !defined(SDX_GOURAUD)
 void main() {
-    vec3 N = sdxBug(SDX_UNNORMALISED_NORMAL) ? sd_normal : normalize(sd_normal);
+    vec3 N = sdxNormal(sdxBug(SDX_UNNORMALISED_NORMAL) ? sd_normal : normalize(sd_normal));
     if (SD_TWO_SIDED && !gl_FrontFacing) N = -N;
     sd_colour = vec4(sdxEncode(sdxShade(sd_position, N, sd_material.kd * sdxTexel())), 1.0);
 }
 #elif defined(SD_VERTEX_STAGE)
 out vec3 sdx_front, sdx_back, sdx_frontRest, sdx_backRest;
 void main() {
-    vec3 N = sdxBug(SDX_UNNORMALISED_NORMAL) ? sd_in_normal : normalize(sd_in_normal);
+    vec3 N = sdxNormal(sdxBug(SDX_UNNORMALISED_NORMAL) ? sd_in_normal : normalize(sd_in_normal));
     vec3 B = SD_TWO_SIDED ? -N : N;
     sdx_front = sdxShade(sd_in_position, N, sd_material.kd);
     sdx_back = sdxShade(sd_in_position, B, sd_material.kd);

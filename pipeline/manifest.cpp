@@ -13,11 +13,11 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/run.h"
-#include "src/embedded.h"
-#include "src/error.h"
-#include "src/files.h"
-#include "src/json_locations.h"
-#include "src/json_schema.h"
+#include "src/util/embedded.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
+#include "src/util/json_locations.h"
+#include "src/util/json_schema.h"
 
 namespace shadediff::pipeline {
 
@@ -32,8 +32,8 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 const JsonSchema& manifestSchema() {
-    static const JsonSchema schema(
-        std::string(manifest_schema::kFiles[0].data, manifest_schema::kFiles[0].size));
+    static const JsonSchema schema(embeddedText(
+        {manifest_schema::kFiles, manifest_schema::kFileCount}, "manifest.schema.json", "suite"));
     return schema;
 }
 
@@ -188,6 +188,13 @@ bool makeCase(const std::string& manifest, const std::map<std::string, Field>& f
     if (const json* v = plain("metric")) c.metric = enumValue(*v, kSuiteMetrics);
     if (const json* v = plain("mask")) c.mask = enumValue(*v, kSuiteMasks);
     if (const json* v = plain("fail_percent")) c.failPercent = v->get<double>();
+    if (const json* v = plain("flip")) {
+        if (v->contains("mean")) c.flipRule.failMean = v->at("mean").get<double>();
+        if (v->contains("percentile")) {
+            c.flipRule.percentile = v->at("percentile")[0].get<double>();
+            c.flipRule.percentileThreshold = v->at("percentile")[1].get<double>();
+        }
+    }
     if (c.renderer == Renderer::Raster && c.shading == Shading::Exact) {
         why = "the rasterizer has no exact shading";
         return false;
@@ -312,6 +319,7 @@ Manifest loadManifestFromText(const std::string& path, const std::string& text) 
             if (const auto [it, fresh] = lines.emplace(c.name, c.line); !fresh)
                 throwBadInput(nameAt, "duplicate case name \"" + c.name + "\" (first at line " +
                                           std::to_string(it->second) + ")");
+            c.order = int(m.cases.size());
             m.cases.push_back(std::move(c));
         }
     }

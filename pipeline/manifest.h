@@ -7,8 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "compare/flip.h"
 #include "pipeline/render.h"
-#include "src/scene.h"
+#include "src/scene/scene.h"
 
 namespace shadediff::pipeline {
 
@@ -50,7 +51,15 @@ struct SuiteCase {
     double failPercent = 0;  // % of the masked pixels allowed over `fail`
     SuiteMetric metric = SuiteMetric::Shading;
     SuiteMask mask = SuiteMask::Interior;
+    // "flip": {"mean": T, "percentile": [P, T]}: HDR-FLIP of the test against
+    // the reference over the same mask, failing by this rule too. Unset
+    // (flipRule.any() false): no FLIP is computed.
+    compare::FlipRule flipRule;
     int line = 0;  // the manifest line of the case (its "name")
+    // Its place in Manifest::cases (0-based, expansions in key order): the
+    // order one run reports and a merge of shards restores. -1: unknown (a
+    // suite.json written before it was recorded).
+    int order = -1;
 };
 
 struct Manifest {

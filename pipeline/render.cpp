@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "src/camera.h"
+#include "src/scene/camera.h"
 
 namespace shadediff::pipeline {
 

@@ -12,8 +12,8 @@
 #include "compare/compare.h"
 #include "raster/rasterizer.h"
 #include "raytrace/raytracer.h"
-#include "src/frame.h"
-#include "src/scene.h"
+#include "src/image/frame.h"
+#include "src/scene/scene.h"
 
 namespace shadediff::pipeline {
 

@@ -1,4 +1,5 @@
 #include "pipeline/run.h"
+#include "pipeline/comparison.h"
 
 #include <chrono>
 #include <cstdio>
@@ -13,25 +14,22 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compare/coverage.h"
 #include "compare/flip.h"
 #include "compare/images.h"
 #include "compare/regions.h"
 
-#include "src/camera.h"
-#include "src/error.h"
-#include "src/files.h"
-#include "src/frame.h"
-#include "src/frame_info.h"
+#include "src/image/frame.h"
+#include "src/scene/camera.h"
+#include "src/scene/frame_info.h"
+#include "src/util/clock.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
 
 namespace shadediff::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // Seconds summed from several threads (RunTimings' parts).
 class Accumulated {
@@ -97,32 +95,27 @@ private:
 
 // Compares, and renders the heatmap and the attribution map of the
 // comparison (in `compareSeconds`), which `writers` write.
-RunComparison compareAndWrite(const Frame& ref, const Frame& test,
-                              const compare::CompareOptions& options, const std::string& dir,
-                              const std::string& stem, double& compareSeconds, Writers& writers,
-                              const std::function<void(double)>& wrote) {
+RunComparison compareForRun(const Frame& ref, const Frame& test,
+                            const compare::CompareOptions& options, const std::string& dir,
+                            const std::string& stem, double& compareSeconds, Writers& writers,
+                            const std::function<void(double)>& wrote) {
     const Clock::time_point t = Clock::now();
     RunComparison c;
     c.stem = stem;
     c.result = compare::compareFrames(ref, test, options);
-    compare::HeatmapOptions heat;
-    heat.threads = options.threads;
-    c.files.heatmap = stem + "-heatmap.png";
-    c.files.colormap = compare::toString(heat.colormap);
-    c.files.heatmapScale = compare::heatmapScale(c.result, heat);
-    compare::RgbImage heatmap = compare::renderHeatmap(ref, test, c.result, heat);
-    c.files.attribution = stem + "-attribution.png";
-    compare::RgbImage attribution = compare::renderAttributionMap(ref, test, c.result, options);
-    compareSeconds = since(t);
-    auto write = [&](compare::RgbImage&& image, const std::string& name) {
-        writers.run([&wrote, image = std::move(image), path = dir + "/" + name] {
-            const Clock::time_point w = Clock::now();
-            compare::writeImage(image, path);
-            wrote(since(w));
+    ComparisonFiles files;
+    files.dir = dir;
+    files.heatmap = stem + "-heatmap.png";
+    files.attribution = stem + "-attribution.png";
+    ComparisonOutputs outputs = renderComparisonFiles(ref, test, c.result, options, files);
+    c.files = outputs.files;
+    compareSeconds = secondsSince(t);
+    for (ComparisonWrite& w : outputs.writes)
+        writers.run([&wrote, write = std::move(w.write)] {
+            const Clock::time_point start = Clock::now();
+            write();
+            wrote(secondsSince(start));
         });
-    };
-    write(std::move(heatmap), c.files.heatmap);
-    write(std::move(attribution), c.files.attribution);
     return c;
 }
 
@@ -156,6 +149,10 @@ std::vector<std::pair<Shading, double>> parseModeBounds(const std::vector<std::s
         out.emplace_back(*mode, t);
     }
     return out;
+}
+
+bool modeFails(const ModeRun& e) {
+    return e.twinFails || e.referenceFails || !e.gateError.empty() || !e.coverageGaps.empty();
 }
 
 int runProgressSteps(const RunOptions& options) {
@@ -285,7 +282,7 @@ RunResult run(const Scene& scene, const RunOptions& options) {
         writers.run([&, job = &job, frame = &frame, image] {
             const Clock::time_point t = Clock::now();
             writeImages(scene, *job, *frame, dir, image);
-            wrote(since(t));
+            wrote(secondsSince(t));
         });
     };
     // Compares `test` with `refFrame` into `slot`, each labelled by its EXR.
@@ -298,7 +295,7 @@ RunResult run(const Scene& scene, const RunOptions& options) {
         o.testLabel = testImage.exr;
         outputs.run([&, a = &refFrame, b = &test, c = &slot, o, stem] {
             double compareSeconds = 0;
-            *c = compareAndWrite(*a, *b, o, dir, stem, compareSeconds, writers, wrote);
+            *c = compareForRun(*a, *b, o, dir, stem, compareSeconds, writers, wrote);
             sum.add(times.compares, compareSeconds);
             advance();
         });
@@ -320,15 +317,20 @@ RunResult run(const Scene& scene, const RunOptions& options) {
                 out.hasRegions = true;
             }
             out.map = stem + "-flip.png";
-            compare::RgbImage map = compare::renderFlipMap(out.result);
+            ComparisonFiles files;
+            files.dir = dir;
+            files.flipMap = out.map;
+            // The map is rendered here; its write needs nothing of `out`.
+            ComparisonOutputs map =
+                renderComparisonFiles(reference, *b, {}, copt, files, &out.result);
             out.result.map = {};
             out.result.exposureMap = {};
             *c = std::move(out);
-            sum.add(times.compares, since(tf));
-            writers.run([&, image = std::move(map), path = dir + "/" + stem + "-flip.png"] {
+            sum.add(times.compares, secondsSince(tf));
+            writers.run([&, write = std::move(map.writes.front().write)] {
                 const Clock::time_point w = Clock::now();
-                compare::writeImage(image, path);
-                wrote(since(w));
+                write();
+                wrote(secondsSince(w));
             });
             advance();
         });
@@ -338,7 +340,7 @@ RunResult run(const Scene& scene, const RunOptions& options) {
         try {
             const Clock::time_point t = Clock::now();
             pixelReference = renderFrame(scene, pixel).frame;
-            r.pixelReferenceSeconds = since(t);
+            r.pixelReferenceSeconds = secondsSince(t);
             times.pixelReference = r.pixelReferenceSeconds;
         } catch (...) {
             pixelFailure = std::current_exception();
@@ -360,14 +362,14 @@ RunResult run(const Scene& scene, const RunOptions& options) {
         write(rj, rasters[i].frame, e.raster);
         advance();
     }
-    times.rasters = since(t);
+    times.rasters = secondsSince(t);
 
     // The references: exact, at those positions (shading error), and
     // supersampled (pixel error, in pixelThread).
     ref.samplePositions = rasters.empty() ? samplePattern(1) : rasters[0].samplePositions;
     t = Clock::now();
     reference = renderFrame(scene, ref).frame;
-    r.referenceSeconds = since(t);
+    r.referenceSeconds = secondsSince(t);
     times.reference = r.referenceSeconds;
     r.referenceSpp = int(ref.samplePositions.size());
     r.referencePositions = positionsName(ref.samplePositions);
@@ -391,13 +393,13 @@ RunResult run(const Scene& scene, const RunOptions& options) {
         tj.render.shading = e.mode;
         const Clock::time_point tt = Clock::now();
         twins[i] = renderFrame(scene, tj).frame;
-        e.twinSeconds = since(tt);
+        e.twinSeconds = secondsSince(tt);
         e.twin = imageNames("twin-" + m);
         write(tj, twins[i], e.twin);
         advance();
         compareTask(twins[i], e.twin, raster, e.raster, m + "-vs-twin", e.vsTwin, true);
     }
-    times.twins = since(t);
+    times.twins = secondsSince(t);
 
     t = Clock::now();
     pixelThread.join();
@@ -411,9 +413,16 @@ RunResult run(const Scene& scene, const RunOptions& options) {
     }
     outputs.wait();
     writers.wait();
-    times.waiting = since(t);
+    times.waiting = secondsSince(t);
 
-    for (ModeRun& e : r.modes) {
+    for (std::size_t i = 0; i < modes; ++i) {
+        ModeRun& e = r.modes[i];
+        const Frame& raster = rasters[i].frame;
+        for (const auto& [other, image] :
+             {std::pair{&twins[i], &e.twin}, std::pair{&reference, &r.reference}})
+            for (const compare::CoverageGap& g :
+                 compare::coverageGaps(*other, raster, copt.objectNames))
+                e.coverageGaps.push_back(compare::describeGap(g, image->exr, e.raster.exr));
         e.twinInteriorMax = interiorMax(e.vsTwin.result);
         e.referenceInteriorMax = interiorMax(e.vsReference.result);
         const std::string size = std::to_string(r.width) + "x" + std::to_string(r.height);
@@ -433,10 +442,10 @@ RunResult run(const Scene& scene, const RunOptions& options) {
             else if (*e.referenceInteriorMax > bound)
                 e.referenceFails = true;
         }
-        r.failed = r.failed || e.twinFails || e.referenceFails || !e.gateError.empty();
+        r.failed = r.failed || modeFails(e);
     }
     findSweep(dir, r.fingerprint, r);
-    times.total = since(start);
+    times.total = secondsSince(start);
     return r;
 }
 

@@ -16,7 +16,7 @@
 #include "compare/flip.h"
 #include "compare/json.h"
 #include "pipeline/render.h"
-#include "src/scene.h"
+#include "src/scene/scene.h"
 
 namespace shadediff::pipeline {
 
@@ -42,7 +42,9 @@ struct RunOptions {
     // The gate (RunResult::failed): a mode fails when its interior error
     // against its twin exceeds failTwin, or, where failReference names the
     // mode, when its interior shading error against the exact reference
-    // exceeds that (both: max over the interior, linear units).
+    // exceeds that (both: max over the interior, linear units), and when an
+    // object covers 1% of the pixels in the raster image and none in its
+    // twin or the reference, or the reverse (ModeRun::coverageGaps).
     double failTwin = kDefaultFailTwin;
     std::vector<std::pair<Shading, double>> failReference;
     // Two neighbouring pixels lie on one surface when their depths differ by
@@ -104,7 +106,14 @@ struct ModeRun {
     std::optional<double> twinInteriorMax, referenceInteriorMax;
     bool twinFails = false, referenceFails = false;
     std::string gateError;
+    // An object the raster image draws and its twin or the exact reference
+    // misses, or the reverse (compare/coverage.h): the interior cannot see
+    // it, so the gate fails on it, one sentence per object.
+    std::vector<std::string> coverageGaps;
 };
+
+// Whether the mode fails the gate, for any of ModeRun's reasons.
+bool modeFails(const ModeRun& e);
 
 // Where run()'s time went (seconds of wall time, each part timed by the
 // thread that did it). The parts overlap: the supersampled reference renders

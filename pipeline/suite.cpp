@@ -1,9 +1,13 @@
 #include "pipeline/suite.h"
+#include "pipeline/comparison.h"
+#include "pipeline/shard.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <future>
@@ -15,21 +19,18 @@
 #include <set>
 #include <thread>
 
+#include "compare/coverage.h"
 #include "compare/images.h"
 #include "compare/json.h"
-#include "src/error.h"
-#include "src/frame_info.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/scene/frame_info.h"
+#include "src/util/clock.h"
+#include "src/util/error.h"
 
 namespace shadediff::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 std::string format(const char* f, double v) {
     char b[64];
@@ -74,7 +75,7 @@ public:
             try {
                 const Clock::time_point t = Clock::now();
                 promise.set_value(std::make_shared<const T>(make()));
-                seconds = since(t);
+                seconds = secondsSince(t);
             } catch (...) {
                 promise.set_exception(std::current_exception());
             }
@@ -153,6 +154,54 @@ void judge(const SuiteCase& c, const compare::CompareResult& r, CaseResult& out)
                   format("%g", c.failPercent) + "%";
 }
 
+// An object one frame draws and the other misses (compare/coverage.h) fails
+// the case whatever its mask: the interior leaves such pixels out, so a
+// reference that draws nothing would otherwise pass (or leave an empty
+// interior, which says less).
+void missedObjects(const Frame& ref, const Frame& test, const compare::CompareOptions& copt,
+                   CaseResult& out) {
+    std::string gaps;
+    for (const compare::CoverageGap& g : compare::coverageGaps(ref, test, copt.objectNames))
+        gaps += (gaps.empty() ? "" : "; ") + compare::describeGap(g, "the reference", "the test");
+    if (gaps.empty()) return;
+    out.message = out.status == CaseStatus::Error ? gaps : gaps + "; " + out.message;
+    out.status = CaseStatus::Fail;
+    out.errorCode = 0;
+}
+
+// The case's "flip" rule: HDR-FLIP (the frames are linear float) of the
+// test against the reference, its figures over the mask judge() used.
+void judgeFlip(const SuiteCase& c, const Frame& ref, const Frame& test,
+               const compare::CompareResult& r, const compare::CompareOptions& copt, int threads,
+               CaseResult& out) {
+    std::vector<std::uint8_t> mask;
+    if (c.mask == SuiteMask::Interior && r.hasIds) {
+        const std::vector<compare::Region> regions =
+            compare::classifyRegions(ref, test, copt.regions, threads, copt.transparentObjects);
+        mask.resize(regions.size());
+        for (std::size_t i = 0; i < regions.size(); ++i)
+            mask[i] = regions[i] == compare::Region::Interior;
+    }
+    compare::FlipOptions f;
+    f.hdr = true;
+    f.threads = threads;
+    f.mask = mask;
+    const compare::FlipResult flip = compare::flipFrames(ref, test, f);
+    const compare::FlipVerdict v = compare::applyFlipRule(flip, c.flipRule, mask);
+    CaseFigures& fig = out.figures;
+    fig.flipMean = flip.stats.mean;
+    fig.flipMax = flip.stats.max;
+    fig.flipPercentile = v.percentileValue;
+    out.message += "; FLIP mean " + format("%.4g", fig.flipMean);
+    if (c.flipRule.failMean == c.flipRule.failMean)
+        out.message += " (bound " + format("%g", c.flipRule.failMean) + ")";
+    if (c.flipRule.percentile == c.flipRule.percentile)
+        out.message += ", weighted p" + format("%g", c.flipRule.percentile) + " " +
+                       format("%.4g", fig.flipPercentile) + " (bound " +
+                       format("%g", c.flipRule.percentileThreshold) + ")";
+    if (v.failed) out.status = CaseStatus::Fail;
+}
+
 // The golden of a case for --update: written when new or different, with
 // what changed; `test` is the render.
 void updateGolden(const SuiteCase& c, const Scene& scene, const RenderJob& job, const Frame& test,
@@ -219,7 +268,7 @@ CaseResult runCase(const SuiteCase& c, Shared& shared) {
                         "no golden " + c.golden + " (shadediff suite --update writes it)");
         const Clock::time_point t = Clock::now();
         reference = std::make_shared<const Frame>(readFrame(c.golden));
-        out.timings.referenceSeconds = since(t);
+        out.timings.referenceSeconds = secondsSince(t);
         out.referenceKind = "golden " + c.golden;
     } else {
         RenderJob ref = job;
@@ -256,11 +305,14 @@ CaseResult runCase(const SuiteCase& c, Shared& shared) {
     copt.testLabel = c.name;
     const compare::CompareResult r = compare::compareFrames(*reference, test.frame, copt);
     judge(c, r, out);
-    out.timings.compareSeconds = since(t);
+    missedObjects(*reference, test.frame, copt, out);
+    if (c.flipRule.any() && out.status != CaseStatus::Error)
+        judgeFlip(c, *reference, test.frame, r, copt, shared.threads, out);
+    out.timings.compareSeconds = secondsSince(t);
     const Clock::time_point written = Clock::now();
 
     if (out.status == CaseStatus::Pass && !options.passingImages) {
-        out.timings.totalSeconds = since(start);
+        out.timings.totalSeconds = secondsSince(start);
         return out;
     }
     const std::string rel = "cases/" + c.name;
@@ -273,17 +325,14 @@ CaseResult runCase(const SuiteCase& c, Shared& shared) {
     out.json = rel + "/compare.json";
     writeFrame(test.frame, (fs::path(options.dir) / out.test).string());
     writeFrame(*reference, (fs::path(options.dir) / out.reference).string());
-    compare::HeatmapOptions heat;
-    heat.threads = shared.threads;
-    compare::OutputFiles files;
+    ComparisonFiles files;
+    files.dir = folder.string();
     files.heatmap = "heatmap.png";
-    files.colormap = compare::toString(heat.colormap);
-    files.heatmapScale = compare::heatmapScale(r, heat);
-    compare::writeImage(compare::renderHeatmap(*reference, test.frame, r, heat),
-                        (fs::path(options.dir) / out.heatmap).string());
-    compare::writeJson(r, files, (fs::path(options.dir) / out.json).string());
-    out.timings.writeSeconds = since(written);
-    out.timings.totalSeconds = since(start);
+    files.json = "compare.json";
+    files.heat.threads = shared.threads;
+    writeComparisonFiles(renderComparisonFiles(*reference, test.frame, r, copt, files));
+    out.timings.writeSeconds = secondsSince(written);
+    out.timings.totalSeconds = secondsSince(start);
     return out;
 }
 
@@ -329,6 +378,7 @@ std::vector<SuiteCase> selectCases(const Manifest& manifest, const SuiteOptions&
 SuiteResult runSuite(const Manifest& manifest, const SuiteOptions& options) {
     const Clock::time_point start = Clock::now();
     SuiteResult result;
+    result.startedAt = unixSeconds();
     result.manifest = manifest.file;
     result.description = manifest.description;
     result.fingerprint = manifest.fingerprint;
@@ -336,12 +386,18 @@ SuiteResult runSuite(const Manifest& manifest, const SuiteOptions& options) {
     result.shardIndex = options.shardIndex;
     result.shardCount = options.shardCount;
     result.manifestCases = manifest.cases.size();
+    result.filter = options.filter;
     const std::vector<SuiteCase> cases = selectCases(manifest, options, &result.filtered);
     std::error_code ec;
     fs::create_directories(options.dir, ec);
     if (ec || !fs::is_directory(options.dir))
         throw Error(ExitCode::BadInput,
                     "suite: cannot create the output folder " + options.dir + ": " + ec.message());
+    if (options.started) {
+        result.finished = false;
+        options.started(result);
+        result.finished = true;
+    }
 
     // The thread budget: jobs x threads <= cores.
     const int cores = options.threads > 0 ? options.threads
@@ -377,13 +433,13 @@ SuiteResult runSuite(const Manifest& manifest, const SuiteOptions& options) {
                 r.status = CaseStatus::Error;
                 r.errorCode = int(e.code());
                 r.message = e.what();
-                r.timings.totalSeconds = since(t);
+                r.timings.totalSeconds = secondsSince(t);
             } catch (const std::exception& e) {
                 r.spec = cases[i];
                 r.status = CaseStatus::Error;
                 r.errorCode = int(ExitCode::RenderFailure);
                 r.message = std::string("internal error: ") + e.what();
-                r.timings.totalSeconds = since(t);
+                r.timings.totalSeconds = secondsSince(t);
             }
             result.cases[i] = std::move(r);
             std::lock_guard<std::mutex> lock(progressMutex);
@@ -395,8 +451,17 @@ SuiteResult runSuite(const Manifest& manifest, const SuiteOptions& options) {
     for (int j = 1; j < result.jobs; ++j) workers.emplace_back(worker);
     worker();
     for (std::thread& w : workers) w.join();
-    result.wallSeconds = since(start);
+    result.wallSeconds = secondsSince(start);
+    result.endedAt = result.startedAt + result.wallSeconds;
+    result.cpuSeconds = processCpuSeconds();
     return result;
+}
+
+void shareLlvmpipeThreads(const SuiteOptions& o) {
+    const int cores =
+        o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const std::string perJob = std::to_string(std::max(1, cores / std::max(1, o.jobs)));
+    setenv("LP_NUM_THREADS", perJob.c_str(), 0);
 }
 
 int suiteExitCode(const SuiteResult& result) {
@@ -406,6 +471,7 @@ int suiteExitCode(const SuiteResult& result) {
         bad |= c.status == CaseStatus::Error && c.errorCode != int(ExitCode::RenderFailure);
         fail |= c.status == CaseStatus::Fail;
     }
+    fail |= !result.finished || !result.missingShards.empty();
     return render ? int(ExitCode::RenderFailure)
            : bad  ? int(ExitCode::BadInput)
            : fail ? int(ExitCode::Fail)
@@ -414,26 +480,66 @@ int suiteExitCode(const SuiteResult& result) {
 
 SuiteResult mergeSuites(const std::vector<SuiteResult>& shards) {
     if (shards.empty()) throw Error(ExitCode::Usage, "suite merge: no shard folders");
-    SuiteResult m = shards.front();
+    // The first shard that recorded its manifest (an unstarted folder did not).
+    const SuiteResult* first = &shards.front();
+    for (const SuiteResult& s : shards)
+        if (s.shardIndex > 0) {
+            first = &s;
+            break;
+        }
+    SuiteResult m = *first;
     m.cases.clear();
     m.shards.clear();
-    m.wallSeconds = 0;
+    m.finished = true;
+    m.wallSeconds = m.cpuSeconds = 0;
+    m.startedAt = m.endedAt = 0;
     m.filtered = 0;
     m.scenes = 0;
     m.sceneSeconds = 0;
-    m.shardIndex = 1;
-    m.shardCount = 1;
+    m.shardIndex = 0;
+    const auto shardName = [](const SuiteResult& s) {
+        return std::to_string(s.shardIndex) + "/" + std::to_string(s.shardCount);
+    };
+    std::map<int, std::string> byShard;       // shard index -> its folder
     std::map<std::string, std::string> seen;  // case -> the folder it came from
+    std::map<int, std::string> unfinished;    // shard index -> what was found
     for (const SuiteResult& s : shards) {
+        m.shards.push_back(s.dir);
+        if (s.shardIndex == 0) {  // no record at all: which shard it was is unknown
+            m.missingNotes.push_back(s.dir +
+                                     ": no suite.json (no such folder, or its shard "
+                                     "never started or was killed before it began)");
+            continue;
+        }
         if (s.fingerprint != m.fingerprint)
             throw Error(ExitCode::BadInput, "suite merge: " + s.dir + " ran another manifest (" +
-                                                s.manifest + ") than " + shards.front().dir + " (" +
+                                                s.manifest + ") than " + first->dir + " (" +
                                                 m.manifest + ") or another version of it");
-        m.shards.push_back(s.dir);
-        m.wallSeconds = std::max(m.wallSeconds, s.wallSeconds);
+        if (s.filter != m.filter)
+            throw Error(ExitCode::BadInput, "suite merge: " + s.dir + " ran --filter \"" +
+                                                s.filter + "\", " + first->dir + " --filter \"" +
+                                                m.filter + "\": not shards of one run");
+        if (s.shardCount != m.shardCount)
+            throw Error(ExitCode::BadInput,
+                        "suite merge: " + s.dir + " is shard " + shardName(s) + ", " + first->dir +
+                            " shard " + shardName(*first) +
+                            ": shards of different counts overlap (rerun a shard with --shard "
+                            "I/" +
+                            std::to_string(m.shardCount) + ")");
+        if (const auto [it, fresh] = byShard.emplace(s.shardIndex, s.dir); !fresh)
+            throw Error(ExitCode::BadInput, "suite merge: shard " + shardName(s) + " is in both " +
+                                                it->second + " and " + s.dir);
+        if (!s.finished) {
+            unfinished[s.shardIndex] = s.dir;
+            continue;
+        }
+        m.startedAt = m.startedAt == 0 ? s.startedAt : std::min(m.startedAt, s.startedAt);
+        m.endedAt = std::max(m.endedAt, s.endedAt);
+        m.cpuSeconds += s.cpuSeconds;
         m.filtered += s.filtered;
         m.scenes += s.scenes;  // loaded once per shard
         m.sceneSeconds += s.sceneSeconds;
+        m.mergedShards.push_back(s.shardIndex);
         for (CaseResult c : s.cases) {
             if (const auto [it, fresh] = seen.emplace(c.spec.name, s.dir); !fresh)
                 throw Error(ExitCode::BadInput, "suite merge: case \"" + c.spec.name +
@@ -444,7 +550,26 @@ SuiteResult mergeSuites(const std::vector<SuiteResult>& shards) {
             m.cases.push_back(std::move(c));
         }
     }
+    for (int i = 1; i <= m.shardCount; ++i) {
+        if (std::find(m.mergedShards.begin(), m.mergedShards.end(), i) != m.mergedShards.end())
+            continue;
+        m.missingShards.push_back(i);
+        const std::string name = "shard " + std::to_string(i) + "/" + std::to_string(m.shardCount);
+        const auto u = unfinished.find(i);
+        m.missingNotes.push_back(u == unfinished.end()
+                                     ? name + ": not among the folders merged"
+                                     : name + ": " + u->second +
+                                           " started but did not finish (killed, failed or still "
+                                           "running): rerun it with --shard " +
+                                           std::to_string(i) + "/" + std::to_string(m.shardCount));
+    }
+    if (byShard.empty())
+        throw Error(ExitCode::BadInput, "suite merge: no folder holds a shard's suite.json (" +
+                                            m.missingNotes.front() + ")");
+    std::sort(m.mergedShards.begin(), m.mergedShards.end());
+    m.wallSeconds = m.endedAt > m.startedAt ? m.endedAt - m.startedAt : 0;
     std::sort(m.cases.begin(), m.cases.end(), [](const CaseResult& a, const CaseResult& b) {
+        if (a.spec.order != b.spec.order) return a.spec.order < b.spec.order;
         return a.spec.line != b.spec.line ? a.spec.line < b.spec.line : a.spec.name < b.spec.name;
     });
     return m;

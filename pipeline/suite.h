@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@ namespace shadediff::pipeline {
 // The shard (1-based, of count) a case belongs to: FNV-1a of its name, so
 // adding or removing other cases never moves it.
 int shardOf(const std::string& caseName, int count);
+
+struct SuiteResult;
 
 struct SuiteOptions {
     std::string dir = "out/suite";       // output folder: DIR/cases/NAME/ per case
@@ -33,6 +36,11 @@ struct SuiteOptions {
     raster::Backend backend = raster::Backend::OSMesa;
     // Called after each case, from the worker that ran it (serialised).
     std::function<void(std::size_t done, std::size_t total)> progress;
+    // Called once the folder exists, before any scene loads, with the result
+    // as it stands (finished false, no cases): the CLI writes it as the
+    // shard's suite.json, so that a shard killed or failed before its end
+    // leaves a record that merge reports as unfinished, never as passed.
+    std::function<void(const SuiteResult& started)> started;
 };
 
 enum class CaseStatus { Pass, Fail, Error };
@@ -49,6 +57,11 @@ struct CaseFigures {
     double allMax = 0, allRms = 0;      // every pixel
     double psnr = 0;                    // dB, every pixel; +inf for equal images
     double interiorMax = 0;             // interior pixels; NaN without ids or interior pixels
+    // HDR-FLIP over the mask, with the case's "flip" rule only; NaN without
+    // it (and flipPercentile NaN when the rule has no percentile).
+    double flipMean = std::numeric_limits<double>::quiet_NaN();
+    double flipMax = std::numeric_limits<double>::quiet_NaN();
+    double flipPercentile = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct CaseTimings {
@@ -88,17 +101,29 @@ struct CaseResult {
 
 struct SuiteResult {
     std::string manifest, description;
-    std::uint64_t fingerprint = 0;  // the manifest's
-    std::string dir;                // where the case files are (merge: relative to its output)
-    int shardIndex = 1, shardCount = 1;
-    std::size_t manifestCases = 0;  // in the whole manifest
-    std::size_t filtered = 0;       // left out by --filter
+    std::uint64_t fingerprint = 0;       // the manifest's
+    std::string dir;                     // where the case files are (merge: relative to its output)
+    int shardIndex = 1, shardCount = 1;  // merged: index 0, count the shards' count
+    std::size_t manifestCases = 0;       // in the whole manifest
+    std::string filter;                  // --filter ("" = every case)
+    std::size_t filtered = 0;            // left out by --filter
     int jobs = 1, threadsPerJob = 1;
-    double wallSeconds = 0;
-    std::size_t scenes = 0;           // scenes loaded (once each, before the cases)
-    double sceneSeconds = 0;          // loading them
-    std::vector<CaseResult> cases;    // this shard's, in manifest order
-    std::vector<std::string> shards;  // merged: the folders merged (else empty)
+    // false: the record a run writes when it starts (SuiteOptions::started),
+    // left as it was by a run that was killed or failed before its end.
+    bool finished = true;
+    double startedAt = 0, endedAt = 0;  // Unix seconds; merged: first start, last end
+    double wallSeconds = 0;             // endedAt - startedAt
+    double cpuSeconds = 0;              // the process's CPU time (every thread); merged: the sum
+    std::size_t scenes = 0;             // scenes loaded (once each, before the cases)
+    double sceneSeconds = 0;            // loading them
+    std::vector<CaseResult> cases;      // this shard's, in manifest order
+    // merged (else empty): the folders merged, the shards (1-based, of
+    // shardCount) whose finished results are in `cases`, the shards that are
+    // not (no folder, or one whose run did not finish), and what was found
+    // of each of those.
+    std::vector<std::string> shards;
+    std::vector<int> mergedShards, missingShards;
+    std::vector<std::string> missingNotes;  // "shard 2/3: out/shard-2 started ..., did not finish"
 };
 
 // The cases of `manifest` this shard and filter select (manifest order).
@@ -110,15 +135,24 @@ std::vector<SuiteCase> selectCases(const Manifest& manifest, const SuiteOptions&
 // a case's own failure (render, missing golden) is its status, not a throw.
 SuiteResult runSuite(const Manifest& manifest, const SuiteOptions& options);
 
+// llvmpipe's threads come from the environment (LP_NUM_THREADS), read when
+// the first context is made: sets them to each job's share of the thread
+// budget, unless the user set them. Call it before runSuite.
+void shareLlvmpipeThreads(const SuiteOptions& options);
+
 // The exit code of a result: 5 if a case could not render, else 4 if a case
-// had bad input (a missing golden), else 2 if a case failed, else 0.
+// had bad input (a missing golden), else 2 if a case failed or a merge is
+// missing shards (or the run did not finish), else 0.
 int suiteExitCode(const SuiteResult& result);
 
 // Shards' results as one, each case's files prefixed with its shard's
 // folder (give the folders as seen from where the merged files go); cases
-// in manifest order (by line, then name).
-// throws Error(BadInput) when they come from different manifests or a
-// case appears twice.
+// in manifest order (SuiteCase::order; for older records by line, then name). An unfinished shard
+// (finished false; shardIndex 0 when not even its start was recorded) contributes no case: it and
+// every shard of the count that is absent are missingShards, and the result is partial (exit 2 at
+// least). Wall time: the first start to the last end; CPU: the sum (of the finished shards). Throws
+// Error(BadInput) when they come from different manifests (or filters), are shards of different
+// counts, a shard or a case appears twice.
 SuiteResult mergeSuites(const std::vector<SuiteResult>& shards);
 
 }  // namespace shadediff::pipeline

@@ -9,27 +9,24 @@
 #include <filesystem>
 #include <future>
 #include <map>
+#include <optional>
 #include <set>
 #include <tuple>
 
 #include <nlohmann/json.hpp>
 
-#include "src/camera.h"
-#include "src/error.h"
-#include "src/files.h"
-#include "src/memory.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/scene/camera.h"
+#include "src/util/clock.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
+#include "src/util/memory.h"
 
 namespace shadediff::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -166,16 +163,19 @@ private:
 // across configurations (fresh, it page-faults in: compare/figures.h).
 using Scratch = std::array<compare::SweepScratch, 2>;
 
-// Renders one configuration `repeat` times after a warm-up; compares the
-// last frame with the pixel reference and with the exact render at its own
-// sample positions. `frame` is the caller's, kept across configurations: the
-// rasterizer draws into its memory when the size is the same, so no
-// configuration page-faults a new frame in (~7 MiB at 480x360 with every AOV,
-// ~3 ms per MiB on this project's VM). The rasterizer's warm-up is a draw
-// clipped to one pixel (Rasterizer::warmUp): the program's first-draw cost
-// without a frame's work.
+// Renders one configuration `repeat` times after a warm-up, colour only
+// (the method's own frame: SweepMeasured::Instrument), then once, untimed,
+// with the ids and depth the regions need; compares the last timed frame's
+// colour, with those AOVs, with the pixel reference and with the exact
+// render at its own sample positions. `frame` and `aovFrame` are the
+// caller's, kept across configurations: the rasterizer draws into their
+// memory when the size is the same, so no configuration page-faults a new
+// frame in (~3 ms per MiB on this project's VM). The rasterizer's warm-up is
+// a draw clipped to one pixel (Rasterizer::warmUp): the program's first-draw
+// cost without a frame's work. On return `aovFrame` holds the timed colour
+// with the AOV pass's AOVs.
 SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptions& o,
-                      References& refs, Frame& frame, Scratch& scratch) {
+                      References& refs, Frame& frame, Frame& aovFrame, Scratch& scratch) {
     SweepMeasured m;
     m.triangles = scene.triangleCount();
     const bool peak = resetPeakResident();
@@ -194,20 +194,41 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
     job.backend = o.backend;
     std::vector<glm::vec2> positions;
     std::string positionsName;
+    SweepMeasured::Instrument& instrument = m.instrument;
+    // The memory of the timed pass: read before the AOV pass.
+    auto memory = [&] {
+        const std::size_t high = peakResidentBytes();
+        m.peakRssMiB = double(peak ? high : std::max(high, residentBytes())) / 1048576.0;
+        m.rssGrowthMiB = (double(high) - double(before)) / 1048576.0;
+    };
     if (c.renderer == Renderer::Raster) {
+        raster::Options timed = rasterOptions(job);
+        timed.aovs = false;
         Clock::time_point t = Clock::now();
-        raster::Rasterizer r(scene, rasterOptions(job));
-        setups.push_back(since(t));
-        r.warmUp(frame);  // the program's machine code, GL's lazy state, the frame's memory
+        std::optional<raster::Rasterizer> r(std::in_place, scene, timed);
+        setups.push_back(secondsSince(t));
+        r->warmUp(frame);  // the program's machine code, GL's lazy state, the frame's memory
         for (int i = 0; i < o.repeat; ++i) {
             t = Clock::now();
-            r.draw(frame);
-            frames.push_back(since(t));
+            r->draw(frame);
+            frames.push_back(secondsSince(t));
         }
-        positions = r.samplePositions();
-        positionsName = c.msaa > 1 ? "gl-msaa-" + std::to_string(r.timings().samples) : "centre";
+        positions = r->samplePositions();
+        positionsName = c.msaa > 1 ? "gl-msaa-" + std::to_string(r->timings().samples) : "centre";
+        instrument.timedAovTargets = r->timings().aovTargets;
+        instrument.timedAovValues = r->timings().aovValuesRead;
+        memory();
+        r.reset();  // its program and targets back to the context's pool
+        raster::Options withAovs = rasterOptions(job);
+        withAovs.normals = false;  // the regions read ids and depth
+        raster::Rasterizer a(scene, withAovs);
+        a.warmUp(aovFrame);
+        t = Clock::now();
+        a.draw(aovFrame);
+        instrument.aovPassMs = 1e3 * secondsSince(t);
     } else {
-        const raytrace::Options ro = raytraceOptions(job);
+        raytrace::Options ro = raytraceOptions(job);
+        ro.aovs = false;
         raytrace::Timings t;
         frame = raytrace::render(scene, ro, &t);  // warm-up
         for (int i = 0; i < o.repeat; ++i) {
@@ -215,17 +236,24 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
             setups.push_back(t.sceneBuildSeconds);
             frames.push_back(t.renderSeconds);
         }
+        instrument.timedAovValues = t.aovPixels;
+        memory();
         positions = samplePattern(std::max(1, c.spp));
         positionsName = c.spp > 1 ? "spp-" + std::to_string(c.spp) : "centre";
+        ro.aovs = true;
+        aovFrame = raytrace::render(scene, ro, &t);
+        instrument.aovPassMs = 1e3 * t.renderSeconds;
     }
+    // The timed colour with the AOV pass's AOVs (both rgba planes kept).
+    instrument.colourIdentical = frame.rgba.size() == aovFrame.rgba.size() &&
+                                 std::memcmp(frame.rgba.data(), aovFrame.rgba.data(),
+                                             frame.rgba.size() * sizeof(glm::vec4)) == 0;
+    frame.rgba.swap(aovFrame.rgba);
     m.setupMs = 1e3 * median(setups);
     m.frameMedianMs = 1e3 * median(frames);
     m.frameMinMs = 1e3 * *std::min_element(frames.begin(), frames.end());
     m.frameMaxMs = 1e3 * *std::max_element(frames.begin(), frames.end());
     for (double f : frames) m.framesTotalMs += 1e3 * f;
-    const std::size_t high = peakResidentBytes();
-    m.peakRssMiB = double(peak ? high : std::max(high, residentBytes())) / 1048576.0;
-    m.rssGrowthMiB = (double(high) - double(before)) / 1048576.0;
     // The references first (rendered here when neither cached nor kept;
     // a map's elements stay put as others are added), then the two
     // comparisons side by side: each is single-threaded (~1.6 ms at 480x360).
@@ -235,10 +263,10 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
     compare::RegionRule rule;
     rule.silhouetteDepth = o.silhouetteDepth;
     std::future<compare::SweepErrors> pixel = std::async(std::launch::async, [&] {
-        return compare::sweepErrors(pixelReference, frame, o.threshold, 3, &scratch[0], rule);
+        return compare::sweepErrors(pixelReference, aovFrame, o.threshold, 3, &scratch[0], rule);
     });
     const compare::SweepErrors s =
-        compare::sweepErrors(shadingReference, frame, o.threshold, 3, &scratch[1], rule);
+        compare::sweepErrors(shadingReference, aovFrame, o.threshold, 3, &scratch[1], rule);
     m.pixel = pixel.get().all;
     m.interior = s.interior;
     m.shading = s.all;
@@ -247,7 +275,7 @@ SweepMeasured measure(const Scene& scene, const SweepConfig& c, const SweepOptio
         compare::FlipOptions f;
         f.hdr = true;
         f.threads = o.threads;
-        m.flip = compare::flipFrames(pixelReference, frame, f).stats;
+        m.flip = compare::flipFrames(pixelReference, aovFrame, f).stats;
     }
     return m;
 }
@@ -490,11 +518,12 @@ SweepResult sweep(const Scene& base, const SweepOptions& o) {
     References refs(refScene, o, r.referenceTessellation);
 
     const double steps = double(r.configs.size());
-    Frame frame;  // every configuration's frames, in turn
+    Frame frame, aovFrame;  // every configuration's timed and AOV frames, in turn
     Scratch scratch;
     for (std::size_t i = 0; i < r.configs.size(); ++i) {
         const SweepConfig& c = r.configs[i];
-        r.measured.push_back(measure(sceneAt(c.tessellation), c, o, refs, frame, scratch));
+        r.measured.push_back(
+            measure(sceneAt(c.tessellation), c, o, refs, frame, aovFrame, scratch));
         if (o.progress) o.progress(double(i + 1) / steps);
     }
     markPareto(r.measured, SweepMetric::Rmse);

@@ -20,7 +20,7 @@
 #include "compare/figures.h"
 #include "compare/flip.h"
 #include "pipeline/render.h"
-#include "src/scene.h"
+#include "src/scene/scene.h"
 
 namespace shadediff::pipeline {
 
@@ -114,6 +114,20 @@ struct SweepMeasured {
     // reference, over all pixels; nullopt otherwise.
     std::optional<compare::FlipStats> flip;
     bool pareto = false;  // on the front of (frame time, rmse)
+    // The instruments: the timed frames are the method's own (colour only,
+    // no AOV target written or read, no extra AOV ray); the ids and depth the
+    // regions need come from one untimed frame of a second pass, whose colour
+    // is compared bit for bit with the timed pass's last frame.
+    struct Instrument {
+        // Raster: the timed pass's AOV targets (Timings::aovTargets) and the
+        // AOV values its last frame read back; ray tracer: the pixels whose
+        // AOVs its last frame wrote. Empty and 0 where the timed frame is the
+        // method's.
+        std::vector<std::string> timedAovTargets;
+        std::size_t timedAovValues = 0;
+        double aovPassMs = 0;          // the AOV pass's frame: what the instruments cost
+        bool colourIdentical = false;  // its colour equals the timed colour bit for bit
+    } instrument;
 };
 
 // One exact reference the sweep compared with.

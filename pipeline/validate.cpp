@@ -5,9 +5,11 @@
 #include <limits>
 #include <string_view>
 
-#include "src/embedded.h"
-#include "src/error.h"
-#include "src/scene_loader.h"
+#include "compare/flip.h"
+#include "pipeline/bindings.h"
+#include "src/load/scene_loader.h"
+#include "src/util/embedded.h"
+#include "src/util/error.h"
 
 namespace shadediff {
 namespace validate_files {
@@ -19,10 +21,7 @@ namespace pipeline {
 namespace {
 
 std::string embedded(std::string_view path) {
-    for (std::size_t i = 0; i < validate_files::kFileCount; ++i)
-        if (path == validate_files::kFiles[i].path)
-            return std::string(validate_files::kFiles[i].data, validate_files::kFiles[i].size);
-    throw Error(ExitCode::RenderFailure, "validate: " + std::string(path) + " is not embedded");
+    return embeddedText({validate_files::kFiles, validate_files::kFileCount}, path, "validate");
 }
 
 // The diagnosis shader's switches (diagnosis.glsl: bit `bit` of sdx_bugs),
@@ -42,7 +41,7 @@ constexpr Variant kVariants[] = {
     {6, Finding::BlinnPhongSwapped, "the right lobe with exponent 4n"},
     {7, Finding::BlinnPhongSwapped, "the right lobe with exponent n/4"},
     {8, Finding::ReflectSign, "R = reflect(L, N) instead of reflect(-L, N)"},
-    {9, Finding::ViewVector, "V = normalize(-P): the eye taken at the world origin"},
+    {9, Finding::ViewVector, "V = normalize(-P) in world space: the eye taken at the origin"},
     {10, Finding::ViewVector, "V = eye - P, not normalised"},
     {11, Finding::ViewVector, "V = normalize(P - eye): pointing away from the eye"},
     {12, Finding::NoAttenuation, "a = 1: no distance attenuation"},
@@ -57,6 +56,18 @@ constexpr Variant kVariants[] = {
     {21, Finding::DoubleGamma, "sd_colour = pow(c, 1/2.2)"},
     {22, Finding::DoubleGamma, "sd_colour sRGB-encoded"},
     {23, Finding::TextureNotApplied, "kd not multiplied by the texel"},
+    {24, Finding::NormalMatrix,
+     "N = mat3(model) * normal (or mat3(model_view)): not the inverse transpose"},
+    {25, Finding::NormalNotTransformed, "the object-space normal lit as a world-space one"},
+    {26, Finding::NormalNotTransformed, "the object-space normal lit as a view-space one"},
+    {27, Finding::SpaceMismatch,
+     "lights in view space (view * position), the point and normal in world space"},
+    {28, Finding::SpaceMismatch,
+     "the point and normal in view space, the lights and the eye in world coordinates"},
+    {29, Finding::SpaceMismatch,
+     "the point and normal in view space (eye at the origin), the lights in world coordinates"},
+    {30, Finding::SpaceMismatch,
+     "the point, normal and lights in view space, the eye (viewPos) in world coordinates"},
 };
 
 const Variant& variantOf(std::uint32_t bit) {
@@ -71,6 +82,8 @@ struct ProbeSpec {
     const char* name;
     const char* description;
     const char* json;  // ambient, lights, materials, objects (the scene file's keys)
+    // The scene file's "camera"; nullptr: at (0, 0, 4) looking at the origin.
+    const char* camera = nullptr;
 };
 
 #define SD_SPHERE(material) \
@@ -154,16 +167,43 @@ constexpr ProbeSpec kProbes[] = {
         "materials": {"m": {"ka": [0, 0, 0], "kd": [1, 1, 1], "ks": [0, 0, 0],
                             "map_kd": "models/checker.png"}},
         "objects": [)" SD_WALL("m", "90") "]"},
+    // Object space and matrices: what the sd_* interface cannot get wrong
+    // (it is given world-space positions and normals) and a lab program can.
+    {"transformed",
+     "an ellipsoid (sphere scaled 1.5, 0.6, 1, rotated, moved), a turned camera away from the "
+     "origin, one point light: normal matrix and spaces",
+     R"("ambient": [0.1, 0.1, 0.1],
+        "lights": [{"type": "point", "position": [2.5, 3, 1.5], "intensity": 22}],
+        "materials": {"m": {"ka": [0.5, 0.5, 0.5], "kd": [0.7, 0.6, 0.5], "ks": [0.5, 0.5, 0.5], "ns": 24}},
+        "objects": [{"type": "sphere", "radius": 1, "segments": 16, "rings": 8, "material": "m",
+                     "transform": {"translate": [0.6, -0.4, 0.3], "rotate_deg": [35, 50, 20],
+                                   "scale": [1.5, 0.6, 1]}}])",
+     R"({"position": [3.5, 2.8, 4.5], "target": [0.6, -0.4, 0.3], "up": [0.2, 1, 0],
+         "fov_y_deg": 40, "near": 0.1, "far": 50})"},
+    {"transformed-directional",
+     "an ellipsoid (scaled 0.7, 1.4, 1.1, rotated, moved) under a directional light, a turned "
+     "camera: the light's direction and the normal matrix",
+     R"("ambient": [0, 0, 0],
+        "lights": [{"type": "directional", "direction": [-0.5, -0.6, -0.62], "intensity": 1}],
+        "materials": {"m": {"kd": [0.7, 0.7, 0.7], "ks": [0.5, 0.5, 0.5], "ns": 16}},
+        "objects": [{"type": "sphere", "radius": 1, "segments": 16, "rings": 8, "material": "m",
+                     "transform": {"translate": [-0.5, 0.3, -0.4], "rotate_deg": [-20, 30, 60],
+                                   "scale": [0.7, 1.4, 1.1]}}])",
+     R"({"position": [-3, 2, 4.5], "target": [-0.5, 0.3, -0.4], "up": [0, 1, 0.3],
+         "fov_y_deg": 45, "near": 0.1, "far": 50})"},
 };
 #undef SD_SPHERE
 #undef SD_WALL
 
 Scene probeScene(const ProbeSpec& p) {
-    const std::string text = std::string(R"({"version": 1, "name": "probe-)") + p.name + R"(",
+    const std::string text =
+        std::string(R"({"version": 1, "name": "probe-)") + p.name + R"(",
   "image": {"width": 64, "height": 64},
-  "camera": {"position": [0, 0, 4], "target": [0, 0, 0], "up": [0, 1, 0],
-             "fov_y_deg": 40, "near": 0.1, "far": 50},
-  )" + p.json + "}";
+  "camera": )" +
+        (p.camera ? std::string(p.camera)
+                  : std::string(R"({"position": [0, 0, 4], "target": [0, 0, 0], "up": [0, 1, 0],
+             "fov_y_deg": 40, "near": 0.1, "far": 50})")) +
+        ",\n  " + p.json + "}";
     return loadSceneFromText(std::string("builtin:probe-") + p.name + ".json", text);
 }
 
@@ -228,6 +268,13 @@ ProbeError measure(const Frame& ref, const Frame& test, const Coverage& c) {
     }
     e.badFraction = e.covered ? double(bad) / double(e.covered) : 0;
     e.relative = distance(c, test, ref);
+    if (e.covered > 0 && e.nonFinite == 0) {
+        std::vector<std::uint8_t> mask(ref.pixelCount(), 0);
+        for (std::size_t i = 0; i < ref.pixelCount(); ++i) mask[i] = ref.objectId[i] != kNoHit;
+        compare::FlipOptions f;
+        f.mask = mask;
+        e.flipMean = compare::flipFrames(ref, test, f).stats.mean;
+    }
     return e;
 }
 
@@ -262,9 +309,16 @@ raster::UserProgram diagnosisProgram(Shading mode) {
 
 // Names the nearest variant (or pair) of the diagnosis shader for a failing
 // probe; `explained` receives its image.
+// The object-space mistakes: a program in the sd_* interface is given
+// world-space positions, normals and lights, so it cannot make them.
+bool objectSpaceFinding(Finding f) {
+    return f == Finding::NormalMatrix || f == Finding::NormalNotTransformed ||
+           f == Finding::SpaceMismatch;
+}
+
 Explanation diagnose(const Scene& scene, const RenderSettings& settings, int width, int height,
                      raster::Backend backend, const Frame& test, const Coverage& c, double before,
-                     Frame& explained) {
+                     bool objectSpace, Frame& explained) {
     raster::Options o = rasterOptions(settings, width, height, backend);
     o.user = diagnosisProgram(settings.shading);
     o.aovs = false;  // colour only: coverage is the reference's
@@ -276,6 +330,7 @@ Explanation diagnose(const Scene& scene, const RenderSettings& settings, int wid
     };
     std::vector<Scored> singles;
     for (const Variant& v : kVariants) {
+        if (!objectSpace && objectSpaceFinding(v.finding)) continue;
         r.setUniform("sdx_bugs", 1u << v.bit);
         Frame f = r.draw();
         singles.push_back({1u << v.bit, distance(c, f, test), std::move(f)});
@@ -296,6 +351,7 @@ Explanation diagnose(const Scene& scene, const RenderSettings& settings, int wid
             const Variant& a = variantOf(singles[i].bugs);
             for (const Variant& b : kVariants) {
                 if (b.finding == a.finding || (tried & (1u << b.bit))) continue;
+                if (!objectSpace && objectSpaceFinding(b.finding)) continue;
                 const std::uint32_t bugs = singles[i].bugs | (1u << b.bit);
                 r.setUniform("sdx_bugs", bugs);
                 Frame f = r.draw();
@@ -324,6 +380,12 @@ Explanation diagnose(const Scene& scene, const RenderSettings& settings, int wid
             e.variants.push_back(std::string(toString(v.finding)) + ": " + v.what);
         }
     e.residual = best.after;
+    if (e.findings.size() == 1)
+        for (const Scored& s : singles) {
+            const Variant& v = variantOf(s.bugs);
+            if (s.bugs != best.bugs && s.after <= best.after + 1e-7 && v.finding != e.findings[0])
+                e.ties.push_back({v.finding, std::string(toString(v.finding)) + ": " + v.what});
+        }
     explained = std::move(best.frame);
     return e;
 }
@@ -335,10 +397,20 @@ ProbeResult runProbe(const std::string& name, const std::string& description, co
     p.name = name;
     p.description = description;
     p.mode = settings.shading;
-    p.reference = raster::render(scene, rasterOptions(settings, width, height, options.backend));
-    raster::Options user = rasterOptions(settings, width, height, options.backend);
-    user.user = options.shader;
-    p.test = raster::render(scene, user);
+    const auto cached = options.references.find(name);
+    if (cached != options.references.end() && cached->second.width == width &&
+        cached->second.height == height && cached->second.hasIds())
+        p.reference = cached->second;
+    else
+        p.reference =
+            raster::render(scene, rasterOptions(settings, width, height, options.backend));
+    if (options.bound) {
+        p.test = raster::renderBoundProgram(scene, *options.bound, width, height, options.backend);
+    } else {
+        raster::Options user = rasterOptions(settings, width, height, options.backend);
+        user.user = options.shader;
+        p.test = raster::render(scene, user);
+    }
     const Coverage c = coverage(p.reference, p.test);
     p.error = measure(p.reference, p.test, c);
     p.pass = p.error.nonFinite == 0 && !shadingFails(p.error);
@@ -347,7 +419,7 @@ ProbeResult runProbe(const std::string& name, const std::string& description, co
     if (shadingFails(p.error)) {
         if (options.diagnose && !c.pixels.empty())
             p.explanation = diagnose(scene, settings, width, height, options.backend, p.test, c,
-                                     p.error.relative, p.explained);
+                                     p.error.relative, options.bound.has_value(), p.explained);
         else
             p.explanation.findings = {Finding::Other};
     }
@@ -385,6 +457,12 @@ const char* toString(Finding f) {
             return "double-gamma";
         case Finding::TextureNotApplied:
             return "texture-not-applied";
+        case Finding::NormalMatrix:
+            return "normal-matrix";
+        case Finding::NormalNotTransformed:
+            return "normal-not-transformed";
+        case Finding::SpaceMismatch:
+            return "space-mismatch";
         case Finding::NonFinite:
             return "non-finite";
         case Finding::Other:
@@ -413,7 +491,8 @@ const char* findingAdvice(Finding f) {
                    "mirror direction of the light is reflect(-L, N).";
         case Finding::ViewVector:
             return "V must be the unit vector from the shaded point to the eye: "
-                   "normalize(sd_eye - sd_position), in world space.";
+                   "normalize(sd_eye - sd_position) (viewPos - FragPos) in world space; "
+                   "normalize(-P) is right only in view space, where the eye is the origin.";
         case Finding::NoAttenuation:
             return "Point and spot lights fall off with distance: multiply by "
                    "1 / (kc + kl d + kq d^2) from sd_lights[i].attenuation.";
@@ -434,6 +513,17 @@ const char* findingAdvice(Finding f) {
                    "pow(c, 1/2.2) or sRGB encoding from the shader.";
         case Finding::TextureNotApplied:
             return "Multiply kd by texture(sd_texture, sd_uv).rgb where sd_has_texture is true.";
+        case Finding::NormalMatrix:
+            return "Normals do not transform like positions under a non-uniform scale: use the "
+                   "normal matrix, transpose(inverse(mat3(model))) (or of model_view in view "
+                   "space), not mat3(model).";
+        case Finding::NormalNotTransformed:
+            return "The vertex normal is in object space: transform it by the normal matrix "
+                   "before lighting, into the space the lights and the eye are in.";
+        case Finding::SpaceMismatch:
+            return "Every vector of the lighting must be in one space: the point, the normal, "
+                   "the light and the eye all in world space (model, viewPos) or all in view "
+                   "space (view * model, view * lightPos, the eye at the origin).";
         case Finding::NonFinite:
             return "sd_colour is NaN or infinite at some pixels (cyan in the heatmap): look for "
                    "pow of a negative base (pow(dot(R, V), ns) without max), a division by "
@@ -474,26 +564,26 @@ Frame renderUserProgram(const Scene& scene, const raster::UserProgram& program,
     return r.draw();
 }
 
-ValidateResult validate(const Scene& scene, const ValidateOptions& options) {
-    if (options.reflection != Reflection::Phong && options.reflection != Reflection::BlinnPhong)
-        throw Error(ExitCode::Usage, std::string("validate: --reflection ") +
-                                         toString(options.reflection) +
-                                         ": the shader interface has phong and blinn-phong");
-    ValidateResult out;
-    out.sceneName = scene.name;
-    out.sceneFile = scene.file;
-    out.fragmentFile = options.shader.fragmentFile;
-    out.vertexFile = options.shader.vertexFile;
-    out.reflection = options.reflection;
-    out.mode = options.shader.vertex.empty() ? Shading::Phong : Shading::Gouraud;
-    out.reference = std::string("shadediff's own model in the rasterizer, ") + toString(out.mode) +
-                    " shading, the same mesh and pixel centres (only the shading differs)";
+namespace {
+
+Shading modeOf(const ValidateOptions& options) {
+    if (options.bound) return options.boundShading;
+    return options.shader.vertex.empty() ? Shading::Phong : Shading::Gouraud;
+}
+
+RenderSettings settingsOf(const ValidateOptions& options) {
     RenderSettings settings;
     settings.reflection = options.reflection;
-    settings.shading = out.mode;
+    settings.shading = modeOf(options);
     settings.twoSided = options.twoSided;
+    return settings;
+}
 
-    const double steps = 1.0 + double(std::size(kProbes));
+// Calls `run(name, description, scene, width, height, notRun)` for the
+// user's scene, then every probe, in validate's order; notRun: why the
+// program cannot be validated on it (lights it does not handle), else empty.
+template <typename Run>
+void forEachProbe(const Scene& scene, const ValidateOptions& options, Run run) {
     // The user's scene, every material shaded with illum 2 (the interface
     // has no illum), its longer side at most sceneSize pixels.
     Scene user = scene;
@@ -502,18 +592,88 @@ ValidateResult validate(const Scene& scene, const ValidateOptions& options) {
     const double scale = std::min(1.0, double(options.sceneSize) / longer);
     const int w = std::max(1, int(std::lround(scene.image.width * scale)));
     const int h = std::max(1, int(std::lround(scene.image.height * scale)));
-    out.probes.push_back(
-        runProbe("scene", "your scene: " + scene.name, user, settings, w, h, options));
-    if (options.progress) options.progress(1.0 / steps);
+    auto unsupported = [&](const Scene& s) {
+        return options.supports.empty() ? std::string()
+                                        : unsupportedLights(options.supports, s.lights);
+    };
+    run(std::string("scene"), "your scene: " + scene.name, user, w, h, unsupported(user));
     for (const ProbeSpec& spec : kProbes) {
         const Scene probe = probeScene(spec);
-        out.probes.push_back(runProbe(spec.name, spec.description, probe, settings,
-                                      options.probeSize, options.probeSize, options));
-        if (options.progress) options.progress(double(out.probes.size()) / steps);
+        run(std::string(spec.name), std::string(spec.description), probe, options.probeSize,
+            options.probeSize, unsupported(probe));
     }
+}
+
+}  // namespace
+
+std::map<std::string, Frame> renderReferences(const Scene& scene, const ValidateOptions& options) {
+    const RenderSettings settings = settingsOf(options);
+    std::map<std::string, Frame> out;
+    forEachProbe(scene, options,
+                 [&](const std::string& name, const std::string&, const Scene& s, int width,
+                     int height, const std::string& notRun) {
+                     if (notRun.empty())
+                         out[name] = raster::render(
+                             s, rasterOptions(settings, width, height, options.backend));
+                 });
+    return out;
+}
+
+ValidateResult validate(const Scene& scene, const ValidateOptions& options) {
+    if (options.reflection != Reflection::Phong && options.reflection != Reflection::BlinnPhong)
+        throw Error(ExitCode::Usage, std::string("validate: --reflection ") +
+                                         toString(options.reflection) +
+                                         ": the shader interface has phong and blinn-phong");
+    ValidateResult out;
+    out.sceneName = scene.name;
+    out.sceneFile = scene.file;
+    out.fragmentFile = options.bound ? options.bound->fragmentFile : options.shader.fragmentFile;
+    out.vertexFile = options.bound ? options.bound->vertexFile : options.shader.vertexFile;
+    out.reflection = options.reflection;
+    out.mode = modeOf(options);
+    out.reference = std::string("shadediff's own model in the rasterizer, ") + toString(out.mode) +
+                    " shading, the same mesh and pixel centres (only the shading differs)";
+    const RenderSettings settings = settingsOf(options);
+    const double steps = 1.0 + double(std::size(kProbes));
+    // A probe whose lights the program does not handle is listed, not run.
+    forEachProbe(scene, options,
+                 [&](const std::string& name, const std::string& description, const Scene& s,
+                     int width, int height, const std::string& notRun) {
+                     if (notRun.empty()) {
+                         out.probes.push_back(
+                             runProbe(name, description, s, settings, width, height, options));
+                     } else {
+                         ProbeResult p;
+                         p.name = name;
+                         p.description = description;
+                         p.mode = settings.shading;
+                         p.notRun = notRun;
+                         out.probes.push_back(std::move(p));
+                     }
+                     if (options.progress) options.progress(double(out.probes.size()) / steps);
+                 });
     for (const ProbeResult& p : out.probes) {
         out.pass = out.pass && p.pass;
         out.nonFinitePixels += p.error.nonFinite;
+    }
+    // Ties: a probe that several single mistakes reproduce alike names the
+    // one the most other probes name.
+    auto namedBy = [&](Finding f) {
+        int n = 0;
+        for (const ProbeResult& p : out.probes)
+            n += std::count(p.explanation.findings.begin(), p.explanation.findings.end(), f);
+        return n;
+    };
+    for (ProbeResult& p : out.probes) {
+        Explanation& e = p.explanation;
+        if (e.findings.size() != 1 || e.ties.empty()) continue;
+        int best = namedBy(e.findings[0]);
+        for (const Explanation::Tie& t : e.ties)
+            if (namedBy(t.finding) > best) {
+                best = namedBy(t.finding);
+                e.findings = {t.finding};
+                e.variants = {t.variant};
+            }
     }
     for (Finding f : kFindings) {
         FindingEvidence evidence;

@@ -21,39 +21,46 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "raster/bound_program.h"
 #include "raster/rasterizer.h"
-#include "src/frame.h"
-#include "src/scene.h"
+#include "src/image/frame.h"
+#include "src/scene/scene.h"
 
 namespace shadediff::pipeline {
 
 // The catalogue; the ids (toString) are stable in validate.json.
 enum class Finding {
-    UnnormalisedNormal,  // "unnormalised-normal": sd_normal used without normalize
-    UnclampedDiffuse,    // "unclamped-diffuse": N.L not clamped at 0
-    SpecularNotGated,    // "specular-not-gated": specular where N.L <= 0
-    BlinnPhongSwapped,   // "blinn-phong-swapped": the other lobe, or the 4n relation misused
-    ReflectSign,         // "reflect-sign": reflect(L, N) instead of reflect(-L, N)
-    ViewVector,          // "view-vector": V not from the point to the eye, or not unit
-    NoAttenuation,       // "no-attenuation": a = 1 for point and spot lights
-    AttenuationForm,     // "attenuation-form": kc, kl, kq used wrongly
-    SpotCutoffUnits,     // "spot-cutoff-units": an angle compared with a cosine, or inverted
-    DirectionalSign,     // "directional-sign": L = direction instead of -direction
-    AmbientMissing,      // "ambient-missing": no ka Ia
-    DoubleGamma,         // "double-gamma": sRGB encoding in the shader
-    TextureNotApplied,   // "texture-not-applied": kd not multiplied by the texel
-    NonFinite,           // "non-finite": NaN or Inf in sd_colour (named beside the catalogue)
-    Other,               // "other": no catalogued bug explains the probe
+    UnnormalisedNormal,    // "unnormalised-normal": sd_normal used without normalize
+    UnclampedDiffuse,      // "unclamped-diffuse": N.L not clamped at 0
+    SpecularNotGated,      // "specular-not-gated": specular where N.L <= 0
+    BlinnPhongSwapped,     // "blinn-phong-swapped": the other lobe, or the 4n relation misused
+    ReflectSign,           // "reflect-sign": reflect(L, N) instead of reflect(-L, N)
+    ViewVector,            // "view-vector": V not from the point to the eye, or not unit
+    NoAttenuation,         // "no-attenuation": a = 1 for point and spot lights
+    AttenuationForm,       // "attenuation-form": kc, kl, kq used wrongly
+    SpotCutoffUnits,       // "spot-cutoff-units": an angle compared with a cosine, or inverted
+    DirectionalSign,       // "directional-sign": L = direction instead of -direction
+    AmbientMissing,        // "ambient-missing": no ka Ia
+    DoubleGamma,           // "double-gamma": sRGB encoding in the shader
+    TextureNotApplied,     // "texture-not-applied": kd not multiplied by the texel
+    NormalMatrix,          // "normal-matrix": normals by the model (or model-view) 3x3
+    NormalNotTransformed,  // "normal-not-transformed": object normals lit as world (or view) ones
+    SpaceMismatch,  // "space-mismatch": point and normal in one space, light or eye in another
+    NonFinite,      // "non-finite": NaN or Inf in sd_colour (named beside the catalogue)
+    Other,          // "other": no catalogued bug explains the probe
 };
 inline constexpr Finding kFindings[] = {
     Finding::UnnormalisedNormal, Finding::UnclampedDiffuse, Finding::SpecularNotGated,
     Finding::BlinnPhongSwapped,  Finding::ReflectSign,      Finding::ViewVector,
     Finding::NoAttenuation,      Finding::AttenuationForm,  Finding::SpotCutoffUnits,
     Finding::DirectionalSign,    Finding::AmbientMissing,   Finding::DoubleGamma,
-    Finding::TextureNotApplied,  Finding::NonFinite,        Finding::Other};
+    Finding::TextureNotApplied,  Finding::NormalMatrix,     Finding::NormalNotTransformed,
+    Finding::SpaceMismatch,      Finding::NonFinite,        Finding::Other};
 const char* toString(Finding f);
 // One sentence for a student: what the bug is and where to look.
 const char* findingAdvice(Finding f);
@@ -82,7 +89,20 @@ struct ValidateOptions {
     int probeSize = 64;  // probe images are probeSize x probeSize pixels
     int sceneSize = 96;  // the user's scene: its longer side scaled down to at most this
     raster::Backend backend = raster::Backend::OSMesa;
-    bool diagnose = true;                  // false: verdicts only
+    bool diagnose = true;  // false: verdicts only
+    // A complete program with its bindings (raster/bound_program.h,
+    // pipeline/bindings.h) in place of `shader`, drawn in object space;
+    // boundShading: where it lights (phong: per fragment, gouraud: per
+    // vertex), the mode of its references.
+    std::optional<raster::BoundProgram> bound;
+    Shading boundShading = Shading::Phong;
+    // The light types the program handles: a probe with another is not run
+    // (ProbeResult::notRun). Empty: all.
+    std::vector<LightType> supports;
+    // References rendered before (renderReferences), by probe name: used in
+    // place of rendering them again (a class validates every submission
+    // against the same ones). A probe without one renders its own.
+    std::map<std::string, Frame> references;
     std::function<void(double)> progress;  // finished fraction in [0, 1]
 };
 
@@ -95,6 +115,10 @@ struct ProbeError {
     double maxAbsolute = 0;       // largest |test - ref| channel, linear units
     double badFraction = 0;       // finite covered pixels over kBadPixel x peak, as a fraction
     double peak = 0;              // the reference's largest covered channel
+    // LDR-FLIP (compare/flip.h) of test against ref at the default 67 ppd,
+    // its mean over the covered pixels; unset when no pixel is covered or a
+    // test pixel is not finite (FLIP's filters would spread it).
+    std::optional<double> flipMean;
 };
 
 // One explanation: the catalogue ids, the switches that reproduce the
@@ -103,11 +127,23 @@ struct Explanation {
     std::vector<Finding> findings;      // one, two (a pair of bugs), or {Other}
     std::vector<std::string> variants;  // e.g. "attenuation-form: kq d instead of kq d^2"
     double residual = 0;                // relative error after the explanation
+    // Single variants of other findings that reproduce the probe as closely
+    // (the same image: a coarse Gouraud probe can lose its highlight to
+    // several mistakes): validate names, among them, the finding other
+    // probes name, so that one mistake is not reported as two.
+    struct Tie {
+        Finding finding;
+        std::string variant;
+    };
+    std::vector<Tie> ties;
 };
 
 struct ProbeResult {
     std::string name;         // "ambient", "spot-hard", ..., "scene"
     std::string description;  // what it isolates, one line
+    // Why the probe was not run ("your program handles point lights only");
+    // empty: it ran. A probe not run passes and has no images.
+    std::string notRun;
     Shading mode = Shading::Phong;
     ProbeError error;  // the user's image against the reference
     bool pass = true;
@@ -141,6 +177,10 @@ struct ValidateResult {
 // The probe scenes, by name, in the order validate runs them (the user's
 // scene, "scene", comes first).
 std::vector<std::string> probeNames();
+
+// The reference of every probe validate(scene, options) runs (the program's
+// `supports`, mode and reflection decide which and how), by probe name.
+std::map<std::string, Frame> renderReferences(const Scene& scene, const ValidateOptions& options);
 
 // Validates. Throws Error(BadInput) at the user's file and line when the
 // shader does not compile or link, Error(Usage) for a reflection other than

@@ -18,7 +18,7 @@ set_target_properties(shadediff_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(shadediff_raster STATIC
     gl_context.cpp osmesa_context.cpp egl_context.cpp gl_check.cpp program.cpp rasterizer.cpp
-    model_eval.cpp user_program.cpp)
+    model_eval.cpp user_program.cpp bound_program.cpp)
 add_library(shadediff::raster ALIAS shadediff_raster)
 shadediff_export_folder(shadediff_raster raster)
 target_link_libraries(shadediff_raster

@@ -14,7 +14,7 @@
 #endif
 
 #include "raster/gl_context.h"
-#include "src/error.h"
+#include "src/util/error.h"
 
 namespace shadediff::raster {
 namespace {

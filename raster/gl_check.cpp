@@ -4,7 +4,7 @@
 
 #include <mutex>
 
-#include "src/error.h"
+#include "src/util/error.h"
 
 namespace shadediff::raster {
 namespace {

@@ -5,7 +5,7 @@
 #include <algorithm>
 
 #include "raster/gl_check.h"
-#include "src/error.h"
+#include "src/util/error.h"
 
 namespace shadediff::raster {
 

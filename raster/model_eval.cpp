@@ -7,8 +7,8 @@
 #include "raster/gl_check.h"
 #include "raster/gl_context.h"
 #include "raster/program.h"
-#include "src/error.h"
 #include "src/shading/model.h"
+#include "src/util/error.h"
 
 namespace shadediff::raster {
 namespace {

@@ -3,7 +3,7 @@
 #include <GL/osmesa.h>
 
 #include "raster/gl_context.h"
-#include "src/error.h"
+#include "src/util/error.h"
 
 namespace shadediff::raster {
 namespace {

@@ -13,8 +13,9 @@
 #include <sstream>
 
 #include "raster/gl_check.h"
-#include "src/error.h"
 #include "src/shading/model.h"
+#include "src/util/clock.h"
+#include "src/util/error.h"
 
 namespace shadediff::raster {
 
@@ -82,20 +83,45 @@ vec3 sdTexel(int t, vec2 uv) {
     return s.str();
 }
 
+}  // namespace
+
+bool lightsInBuffer(const Scene& scene, bool live) {
+    return live || scene.lights.size() > kInlineLights;
+}
+
+std::vector<float> lightRecords(const Scene& scene) {
+    std::vector<float> records;
+    records.reserve(scene.lights.size() * std::size_t(shading::packedLightFloats()));
+    for (const Light& l : scene.lights)
+        shading::packFloats(shading::toShadingLight<shading::f32::ShadingLight>(l), records);
+    return records;
+}
+
+namespace {
+
 // sdLight(i) and sdSceneLights(): the scene's lights, ambient light and
 // reflection model as compile-time constants, field by field from the same
 // conversion the ray tracer uses (toShadingLight). shadeSurface's loop over
-// them unrolls, and each light's type, cone and attenuation fold away.
-std::string lightSource(const Scene& scene, const RenderSettings& settings) {
+// them unrolls, and each light's type, cone and attenuation fold away. Past
+// kInlineLights, sdLight(i) reads light i's record from storage buffer 2.
+std::string lightSource(const Scene& scene, const RenderSettings& settings, bool live) {
     std::ostringstream s;
-    s << "ShadingLight sdLight(int i) {\n    ShadingLight l;\n";
-    for (std::size_t i = 0; i < scene.lights.size(); ++i)
-        s << "    if (i == " << i << ") {\n"
-          << shading::glslAssignments(
-                 shading::toShadingLight<shading::f32::ShadingLight>(scene.lights[i]), "    l")
-          << "    }\n";
-    s << "    return l;\n}\n"
-      << "ShadingLights sdSceneLights() {\n    ShadingLights s;\n"
+    if (lightsInBuffer(scene, live)) {
+        const std::string stride = std::to_string(shading::packedLightFloats());
+        s << "layout(std430, binding = 2) readonly buffer Lights { float sd_lightData[]; };\n"
+          << "ShadingLight sdLight(int i) {\n    int b = i * " << stride
+          << ";\n    ShadingLight l;\n"
+          << shading::glslUnpackLight("l", "sd_lightData", "b") << "    return l;\n}\n";
+    } else {
+        s << "ShadingLight sdLight(int i) {\n    ShadingLight l;\n";
+        for (std::size_t i = 0; i < scene.lights.size(); ++i)
+            s << "    if (i == " << i << ") {\n"
+              << shading::glslAssignments(
+                     shading::toShadingLight<shading::f32::ShadingLight>(scene.lights[i]), "    l")
+              << "    }\n";
+        s << "    return l;\n}\n";
+    }
+    s << "ShadingLights sdSceneLights() {\n    ShadingLights s;\n"
       << "    s.ambient = vec3(" << shading::glslFloat(scene.ambient.x) << ", "
       << shading::glslFloat(scene.ambient.y) << ", " << shading::glslFloat(scene.ambient.z)
       << ");\n    s.reflection = " << shading::reflectionMacro(settings.reflection)
@@ -106,7 +132,8 @@ std::string lightSource(const Scene& scene, const RenderSettings& settings) {
 // The part every stage shares: the model, the scene's constants, the
 // material and light data, and sdShade, the twin of the ray tracer's
 // Shader::shade (ambient first, then each light in scene order).
-std::string commonSource(const Scene& scene, const RenderSettings& settings, bool shadeHere) {
+std::string commonSource(const Scene& scene, const RenderSettings& settings, bool shadeHere,
+                         bool live) {
     std::ostringstream s;
     // Only the reflection model in use is compiled: model.glsl leaves out the
     // others' code where SD_REFLECTION_IN_USE is defined.
@@ -114,7 +141,7 @@ std::string commonSource(const Scene& scene, const RenderSettings& settings, boo
       << shading::reflectionMacro(settings.reflection) << "\n"
       << shading::modelSource() << "\n// ---- generated for scene \"" << scene.name << "\"\n"
       << "const bool SD_TWO_SIDED = " << (settings.twoSided ? "true" : "false") << ";\n"
-      << lightSource(scene, settings);
+      << lightSource(scene, settings, live);
     if (!shadeHere) return s.str();
     // Where every object has one material, it is a per-draw uniform: no
     // per-fragment lookup by gl_PrimitiveID (2 ms a frame on the bunny).
@@ -133,7 +160,7 @@ layout(std430, binding = 1) readonly buffer TriangleMaterials { uint sd_triangle
 uniform uint u_triangleBase;
 uniform uint u_objectMaterial;
 )";
-    if (const long only = sceneMaterial(scene); only >= 0) {
+    if (const long only = live ? -1 : sceneMaterial(scene); only >= 0) {
         // One material in the whole scene: its values as literals, from the
         // same conversion the records below (and the ray tracer) use.
         const Material& material = scene.materials[std::size_t(only)];
@@ -307,7 +334,7 @@ unsigned compileShader(unsigned stage, const std::string& body, const char* name
 }
 
 ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings,
-                              const ProgramOutputs& outputs) {
+                              const ProgramOutputs& outputs, bool live) {
     ProgramSource p;
     // Gouraud colours: perspective-correct by default, `noperspective` for the
     // historic screen-space variant. Texture coordinates are always
@@ -327,7 +354,7 @@ ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings
             // (both sides; the fragment picks by gl_FrontFacing). Textured: the
             // colour without kd ("rest") too, and the texel multiplies the kd
             // part per fragment (the model is linear in kd).
-            p.vertex = commonSource(scene, settings, false) + kVertexInputs + R"(
+            p.vertex = commonSource(scene, settings, false, live) + kVertexInputs + R"(
 out vec3 g_position;
 out vec2 g_texcoord;
 void main() {
@@ -336,7 +363,7 @@ void main() {
     gl_Position = u_clipFromWorld * vec4(a_position, 1.0);
 }
 )";
-            p.geometry = commonSource(scene, settings, true) + R"(
+            p.geometry = commonSource(scene, settings, true, live) + R"(
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
 in vec3 g_position[];
@@ -352,7 +379,7 @@ SD_ONE_OUT
 void main() {
     vec3 a = g_position[0], b = g_position[1], c = g_position[2];
     vec3 centre = (a + b + c) / 3.0;  // ("centroid" is a GLSL keyword)
-    vec3 n = safeNormalize(cross(b - a, c - a), vec3(0.0, 1.0, 0.0));
+    vec3 n = faceNormal(a, b, c, vec3(0.0, 1.0, 0.0));
     uint material = SD_TRIANGLE_MATERIAL(gl_PrimitiveIDIn);
     ShadingMaterial m = sdMaterial(material);
     vec3 front = sdShade(centre, facingNormal(n, false, SD_TWO_SIDED), m);
@@ -382,7 +409,8 @@ void main() {
     EndPrimitive();
 }
 )";
-            p.fragment = commonSource(scene, settings, fragmentMaterials) + kFragmentOutputs + R"(
+            p.fragment = commonSource(scene, settings, fragmentMaterials, live) + kFragmentOutputs +
+                         R"(
 in vec3 v_position;
 in vec2 v_texcoord;
 flat in vec3 v_front;
@@ -401,7 +429,7 @@ void main() {
             // The model at each vertex, front and back; colours interpolated.
             // Textured: also the colour without kd, and the texel multiplies
             // the interpolated kd part per fragment.
-            p.vertex = commonSource(scene, settings, true) + kVertexInputs +
+            p.vertex = commonSource(scene, settings, true, live) + kVertexInputs +
                        "out vec3 v_position;\nout vec3 v_normal;\nout vec2 v_texcoord;\n" + interp +
                        "out vec3 v_front;\n" + interp + "out vec3 v_back;\n" + interp +
                        "out vec3 v_frontRest;\n" + interp + "out vec3 v_backRest;\nSD_ONE_OUT\n" +
@@ -427,7 +455,7 @@ void main() {
     gl_Position = u_clipFromWorld * vec4(a_position, 1.0);
 }
 )";
-            p.fragment = commonSource(scene, settings, fragmentMaterials) + kFragmentOutputs +
+            p.fragment = commonSource(scene, settings, fragmentMaterials, live) + kFragmentOutputs +
                          "in vec3 v_position;\nin vec3 v_normal;\nin vec2 v_texcoord;\n" + interp +
                          "in vec3 v_front;\n" + interp + "in vec3 v_back;\n" + interp +
                          "in vec3 v_frontRest;\n" + interp + "in vec3 v_backRest;\nSD_ONE_IN\n" +
@@ -444,7 +472,7 @@ void main() {
         case Shading::Phong:
         case Shading::Exact:
             // The model at every fragment with the interpolated, renormalised normal.
-            p.vertex = commonSource(scene, settings, false) + kVertexInputs + R"(
+            p.vertex = commonSource(scene, settings, false, live) + kVertexInputs + R"(
 out vec3 v_position;
 out vec3 v_normal;
 out vec2 v_texcoord;
@@ -457,7 +485,7 @@ void main() {
     gl_Position = u_clipFromWorld * vec4(a_position, 1.0);
 }
 )";
-            p.fragment = commonSource(scene, settings, true) + kFragmentOutputs + R"(
+            p.fragment = commonSource(scene, settings, true, live) + kFragmentOutputs + R"(
 in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_texcoord;
@@ -529,8 +557,7 @@ LinkedProgram buildProgram(const ProgramSource& source, const std::string& cache
             glGetError();  // a stale binary is refused with an error: compile instead
             if (ok) {
                 out.fromCache = true;
-                out.seconds =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                out.seconds = secondsSince(start);
                 return out;
             }
         }
@@ -576,7 +603,7 @@ LinkedProgram buildProgram(const ProgramSource& source, const std::string& cache
             glGetError();
         }
     }
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.seconds = secondsSince(start);
     return out;
 }
 

@@ -11,17 +11,13 @@
 #include "raster/gl_check.h"
 #include "raster/gl_context.h"
 #include "raster/program.h"
-#include "src/camera.h"
-#include "src/error.h"
+#include "src/scene/camera.h"
 #include "src/shading/model.h"
+#include "src/util/clock.h"
+#include "src/util/error.h"
 
 namespace shadediff::raster {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // Colour attachments of the single-sample pass (program.h's fragment
 // outputs): kDepth only without the normal, which carries the depth in w.
@@ -116,6 +112,7 @@ struct Rasterizer::Impl {
     std::vector<std::size_t> opaque, transparent;  // object indices by kind
     glm::vec3 eye{0.0f};
     GLuint materialBuffer = 0, triangleMaterialBuffer = 0;
+    GLuint lightBuffer = 0;  // past kInlineLights lights (program.h): their records
     // Scene-wide triangle ids (the id AOV): object i's triangles are
     // idBase[i] .. idBase[i + 1] - 1; kNoHit is never one.
     std::vector<std::uint32_t> idBase;
@@ -129,7 +126,8 @@ struct Rasterizer::Impl {
     Target msaaTarget;     // msaa > 1: colour + depth, multisampled
     Target resolveTarget;  // msaa > 1: the resolved colour
     int samples = 1;
-    bool warmingUp = false;  // Rasterizer::warmUp: the passes clipped to one pixel
+    std::vector<std::string> aovTargets;  // Timings::aovTargets
+    bool warmingUp = false;               // Rasterizer::warmUp: the passes clipped to one pixel
 
     Impl(const Scene& s, const Options& o) : scene(s), options(o) {
         width = o.width > 0 ? o.width : s.image.width;
@@ -155,6 +153,7 @@ struct Rasterizer::Impl {
             glDeleteTextures(GLsizei(userTextures.size()), userTextures.data());
         glDeleteBuffers(1, &materialBuffer);
         glDeleteBuffers(1, &triangleMaterialBuffer);
+        glDeleteBuffers(1, &lightBuffer);
         aovTarget.release(context->pool);
         msaaTarget.release(context->pool);
         resolveTarget.release(context->pool);
@@ -178,6 +177,12 @@ struct Rasterizer::Impl {
         glCreateBuffers(1, &materialBuffer);
         glNamedBufferStorage(materialBuffer, GLsizeiptr(records.size() * sizeof(float)),
                              records.data(), 0);
+        if (lightsInBuffer(scene, options.liveValues) && !options.user) {  // generated only
+            const std::vector<float> lights = lightRecords(scene);
+            glCreateBuffers(1, &lightBuffer);
+            glNamedBufferStorage(lightBuffer, GLsizeiptr(lights.size() * sizeof(float)),
+                                 lights.data(), 0);
+        }
         std::vector<std::uint32_t> triangleMaterials;
         // 2^32 - 1 triangles would take more memory than any scene the loader
         // accepts (src/limits); checked all the same, as kNoHit must stay free.
@@ -307,7 +312,10 @@ struct Rasterizer::Impl {
                 glNamedFramebufferTexture(aovTarget.fbo, GL_COLOR_ATTACHMENT0 + a,
                                           aovTarget.add(pool, formats[a], 1), 0);
                 drawBuffers[a] = GL_COLOR_ATTACHMENT0 + a;
+                if (a != kColour)
+                    aovTargets.push_back(a == kId ? "id" : a == kDepth ? "depth" : "normal");
             }
+            if (options.aovs && idInAlpha) aovTargets.insert(aovTargets.begin(), "id in alpha");
             glNamedFramebufferTexture(aovTarget.fbo, GL_DEPTH_ATTACHMENT,
                                       aovTarget.add(pool, GL_DEPTH_COMPONENT32F, 1), 0);
             glNamedFramebufferDrawBuffers(aovTarget.fbo, options.aovs ? kAttachmentCount : 1,
@@ -352,9 +360,12 @@ struct Rasterizer::Impl {
         glUseProgram(program.id);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, materialBuffer);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, triangleMaterialBuffer);
+        if (lightBuffer) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, lightBuffer);
         const GLint idLoc = glGetUniformLocation(program.id, "u_idBase");
         const GLint baseLoc = glGetUniformLocation(program.id, "u_triangleBase");
         const GLint materialLoc = glGetUniformLocation(program.id, "u_objectMaterial");
+        // A user program's object-space view (validate's diagnosis shader).
+        const GLint modelLoc = glGetUniformLocation(program.id, "sdx_world_from_object");
         for (std::size_t i = 0; i < textures.size(); ++i) glBindTextureUnit(GLuint(i), textures[i]);
         auto drawObject = [&](std::size_t i) {
             if (meshes[i].indexCount == 0) return;
@@ -362,6 +373,10 @@ struct Rasterizer::Impl {
             glProgramUniform1ui(program.id, baseLoc, meshes[i].triangleBase);
             const std::vector<std::uint32_t>& mats = scene.objects[i].mesh.materials;
             glProgramUniform1ui(program.id, materialLoc, mats.empty() ? 0u : mats.front());
+            if (modelLoc >= 0) {
+                const glm::mat4 model = worldFromObject(scene.objects[i].transform);
+                glProgramUniformMatrix4fv(program.id, modelLoc, 1, GL_FALSE, &model[0][0]);
+            }
             if (!userTextures.empty())
                 glBindTextureUnit(GLuint(userTextureUnit(scene)),
                                   userTextures[userTextureOf(scene, scene.objects[i])]);
@@ -471,7 +486,7 @@ Rasterizer::Rasterizer(const Scene& scene, const Options& options)
                                       opaque && scene.triangleCount() < (std::size_t(1) << 24);
     outputs.normal = options.aovs && options.normals;
     r.source = options.user ? generateUserProgram(scene, options.render, *options.user)
-                            : generateProgram(scene, options.render, outputs);
+                            : generateProgram(scene, options.render, outputs, options.liveValues);
     r.sources = {r.source.vertex, r.source.geometry, r.source.fragment};
     if (options.user) {
         r.program = buildUserProgram(r.source, *options.user);
@@ -497,6 +512,7 @@ Rasterizer::Rasterizer(const Scene& scene, const Options& options)
     glFinish();
     glCheck("setup");
     timings_.samples = r.samples;
+    timings_.aovTargets = r.aovTargets;
     timings_.setupSeconds = secondsSince(start);
 }
 
@@ -569,6 +585,7 @@ void Rasterizer::draw(Frame& frame) {
     const GLuint colourFbo = r.resolveTarget.fbo ? r.resolveTarget.fbo : r.aovTarget.fbo;
     static_assert(sizeof(glm::vec4) == 4 * sizeof(float), "rgba is read as packed floats");
     r.readFlipped(colourFbo, kColour, GL_RGBA, GL_FLOAT, 4, &frame.rgba[0].x);
+    timings_.aovValuesRead = 0;
     if (!aovs) {
         timings_.readbackSeconds = secondsSince(start);
         return;
@@ -601,6 +618,7 @@ void Rasterizer::draw(Frame& frame) {
     }
     // The program writes alpha 1 everywhere and the background is cleared
     // with alpha 1, as in the ray tracer (coverage is in the ids).
+    timings_.aovValuesRead = frame.pixelCount() * (normals ? 3 : 2);  // ids, depth, normal
     timings_.readbackSeconds = secondsSince(start);
 }
 

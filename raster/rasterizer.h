@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "raster/user_program.h"
-#include "src/frame.h"
-#include "src/scene.h"
+#include "src/image/frame.h"
+#include "src/scene/scene.h"
 
 namespace shadediff::raster {
 
@@ -19,7 +19,7 @@ namespace shadediff::raster {
 // else surfaceless: Mesa here, a GPU driver elsewhere).
 enum class Backend { OSMesa, Egl };
 const char* toString(Backend b);  // "osmesa", "egl"
-// Every backend, for parseEnum / enumNames (src/scene.h).
+// Every backend, for parseEnum / enumNames (src/scene/scene.h).
 inline constexpr Backend kBackends[] = {Backend::OSMesa, Backend::Egl};
 
 struct Options {
@@ -39,6 +39,10 @@ struct Options {
     // N.Z). false: object and primitive ids and depth only, Frame::normal
     // empty, one render target fewer.
     bool normals = true;
+    // The generated program reads the lights and materials from storage
+    // buffers, never literals (raster/program.h, generateProgram's `live`):
+    // a scene that differs only in their values reuses the program.
+    bool liveValues = false;
     // A user's shader (raster/user_program.h) in place of the generated
     // program; render.shading is then only a label.
     std::optional<UserProgram> user;
@@ -54,6 +58,11 @@ struct Timings {
     double drawSeconds = 0.0;       // clear + draw every object + MSAA resolve, to glFinish
     double readbackSeconds = 0.0;   // glReadPixels of colour and AOVs, rows flipped
     int samples = 1;                // colour samples per pixel the GL really used
+    // The AOV render targets the draws write besides the colour and the
+    // depth buffer ("id", "id in alpha", "depth", "normal"), as attached at
+    // setup: empty with Options::aovs false (the program has no AOV output).
+    std::vector<std::string> aovTargets;
+    std::size_t aovValuesRead = 0;  // AOV planes x pixels the last draw read back
     std::string renderer;           // GL_RENDERER, GL_VERSION
 };
 

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "raster/gl_check.h"
-#include "src/error.h"
 #include "src/shading/model.h"
+#include "src/util/error.h"
 
 namespace shadediff::raster {
 namespace {
@@ -144,21 +144,6 @@ std::string oneLine(const std::string& log) {
     return s;
 }
 
-std::string infoLog(GLuint object, bool program) {
-    GLint length = 0;
-    if (program)
-        glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
-    else
-        glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
-    std::string log(std::size_t(std::max(length, 1)), '\0');
-    if (program)
-        glGetProgramInfoLog(object, length, nullptr, log.data());
-    else
-        glGetShaderInfoLog(object, length, nullptr, log.data());
-    while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
-    return log;
-}
-
 GLuint compileUserStage(GLenum stage, const std::string& body, const char* name,
                         const UserProgram& user) {
     std::string log;
@@ -184,8 +169,32 @@ GLuint compileUserStage(GLenum stage, const std::string& body, const char* name,
 
 }  // namespace
 
+std::string infoLog(unsigned object, bool program) {
+    GLint length = 0;
+    if (program)
+        glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
+    else
+        glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
+    std::string log(std::size_t(std::max(length, 1)), '\0');
+    if (program)
+        glGetProgramInfoLog(object, length, nullptr, log.data());
+    else
+        glGetShaderInfoLog(object, length, nullptr, log.data());
+    while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
+    return log;
+}
+
 ProgramSource generateUserProgram(const Scene& scene, const RenderSettings& settings,
                                   const UserProgram& user) {
+    // sd_lights is a uniform array (docs/shader-interface.md): the GL bounds
+    // its size, so the interface takes at most kMaxInterfaceLights.
+    if (scene.lights.size() > kMaxInterfaceLights)
+        throw Error(ExitCode::BadInput,
+                    (scene.file.empty() ? scene.name : scene.file) + ": " +
+                        std::to_string(scene.lights.size()) +
+                        " lights: the shader interface takes at most " +
+                        std::to_string(kMaxInterfaceLights) +
+                        " (sd_lights is a uniform array; docs/shader-interface.md)");
     ProgramSource p;
     const std::string common = interfaceSource(scene, settings, user);
     p.vertex = "#line " + std::to_string(kPrefixLine) + "\n#define SD_VERTEX_STAGE 1\n" + common +

@@ -10,12 +10,18 @@
 #include <vector>
 
 #include "raster/program.h"
-#include "src/scene.h"
+#include "src/scene/scene.h"
 
 namespace shadediff::raster {
 
 // The interface version docs/shader-interface.md describes.
 inline constexpr int kShaderInterfaceVersion = 1;
+
+// The most lights the interface's sd_lights array holds: a uniform array,
+// whose size the GL bounds (llvmpipe: 16384 uniform components a stage; a
+// light takes 24). generateUserProgram refuses a scene with more (exit 4);
+// the built-in programs have no such limit (program.h, kInlineLights).
+inline constexpr std::size_t kMaxInterfaceLights = 256;
 
 struct UserProgram {
     std::string fragment;      // GLSL: the user's fragment stage, with its main()
@@ -33,6 +39,9 @@ struct UserProgram {
 // compiler's log names its lines.
 ProgramSource generateUserProgram(const Scene& scene, const RenderSettings& settings,
                                   const UserProgram& user);
+
+// A shader's (program: false) or program's info log, trailing newlines cut.
+std::string infoLog(unsigned object, bool program);
 
 // Compiles and links. A compile or link error is Error(BadInput) at the
 // user's file and line ("frag.glsl:12: error: ..."), with the log.

@@ -16,5 +16,11 @@ target_link_libraries(shadediff_raytrace
 # reference's pixels would depend on the CPU. With contraction off every
 # clone computes the same bits (checked on every built-in scene:
 # docs/perf-raytrace.md).
+# No semantic interposition: the library is position-independent (the Python
+# module links it), and GCC would otherwise keep every exported function
+# (ExactShape::hitPiece, ...) out of line in case another definition
+# replaced it at load time, so the exact surfaces' flattened, cloned
+# intersection called the baseline x86-64 Newton instead of inlining it.
 target_compile_options(shadediff_raytrace PRIVATE
-    $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-fno-math-errno -ffp-contract=off>)
+    $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-fno-math-errno -ffp-contract=off>
+    $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)

@@ -29,8 +29,18 @@ struct ExactContext {
     ExactContext() { rtcInitIntersectContext(&embree); }
 };
 
-// A user geometry over `shape` (which must outlive it), not yet committed.
-// Null with the device's error set when Embree cannot create it.
-RTCGeometry newExactGeometry(RTCDevice device, const ExactShape& shape);
+// An exact surface as Embree sees it: in Embree's space, world space times
+// `scale` (a power of two, so that the change is exact: see
+// raytracer.cpp's embreeScale). The callbacks hand `shape` world-space rays
+// and Embree its t in Embree's space; ExactRecord::hit stays world space.
+struct ExactGeometry {
+    const ExactShape* shape = nullptr;
+    float scale = 1.0f;
+};
+
+// A user geometry over `geometry` (which, and whose shape, must outlive
+// it), not yet committed. Null with the device's error set when Embree
+// cannot create it.
+RTCGeometry newExactGeometry(RTCDevice device, const ExactGeometry& geometry);
 
 }  // namespace shadediff::raytrace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -379,11 +380,63 @@ BoundsD ExactShape::bounds(std::size_t primitive) const {
     return {};
 }
 
+bool ExactShape::intersect(std::size_t primitive, const RayD& ray, double tMin, double tMax,
+                           ExactHit& hit) const {
+    return intersect(primitive, ray, tMin, tMax, hit, false);
+}
+
+// raySlabs on every lane, branch-free so that it vectorises across them:
+// each lane computes what raySlabs computes, in its order (glm::dot is
+// (x + y) + z; std::max(a, b) is a < b ? b : a; std::min(a, b) b < a ? b :
+// a), so each answer is raySlabs' own. An axis the ray runs parallel to
+// (pd == 0) leaves the interval as it is and rejects the ray when its
+// origin lies outside the slab; an interval emptied by any axis stays empty
+// (tMin only grows, tMax only shrinks), so testing it after each axis, as
+// raySlabs does, or at the end gives the same answer.
+SHADEDIFF_CLONES void ExactShape::mayHit(std::size_t primitive, const RayLanes& rays,
+                                         bool* out) const {
+    if (surface_.kind != ExactKind::Teapot) {
+        for (int i = 0; i < rays.count; ++i) out[i] = true;
+        return;
+    }
+    // Four lanes at a time in GCC's vector types (lane-wise IEEE operations,
+    // the same in every clone); RayLanes pads its lanes to a multiple of 4.
+    using V = double __attribute__((vector_size(32)));
+    using M = std::int64_t __attribute__((vector_size(32)));
+    const Piece& s = pieces_[primitive];
+    for (int g = 0; g < rays.count; g += 4) {
+        V ox, oy, oz, dx, dy, dz, lo, hi;
+        std::memcpy(&ox, rays.ox + g, sizeof ox), std::memcpy(&oy, rays.oy + g, sizeof oy);
+        std::memcpy(&oz, rays.oz + g, sizeof oz), std::memcpy(&dx, rays.dx + g, sizeof dx);
+        std::memcpy(&dy, rays.dy + g, sizeof dy), std::memcpy(&dz, rays.dz + g, sizeof dz);
+        std::memcpy(&lo, rays.tMin + g, sizeof lo), std::memcpy(&hi, rays.tMax + g, sizeof hi);
+        M reject = {0, 0, 0, 0};
+        for (int k = 0; k < 3; ++k) {
+            const double ax = s.axes[0][k], ay = s.axes[1][k], az = s.axes[2][k];  // row k
+            const double lower = s.lower[k], upper = s.upper[k];
+            const V po = (ax * ox + ay * oy) + az * oz;
+            const V pd = (ax * dx + ay * dy) + az * dz;
+            const V inv = 1.0 / pd;
+            const V t0 = (lower - po) * inv, t1 = (upper - po) * inv;
+            const M swap = t0 > t1;
+            const V near = swap ? t1 : t0, far = swap ? t0 : t1;
+            const M parallel = pd == 0.0;
+            const V nextLo = lo < near ? near : lo, nextHi = far < hi ? far : hi;
+            lo = parallel ? lo : nextLo;
+            hi = parallel ? hi : nextHi;
+            const M outsideSlab = (po < lower) | (po > upper), empty = lo > hi;
+            reject |= parallel ? outsideSlab : empty;
+        }
+        for (int i = g; i < std::min(g + 4, rays.count); ++i) out[i] = reject[i - g] == 0;
+    }
+}
+
 // Every ray's test against an exact primitive: the Newton iteration
 // (hitPiece) and the polynomial solves inlined into the clones.
 SHADEDIFF_FLATTEN SHADEDIFF_CLONES bool ExactShape::intersect(std::size_t primitive,
                                                               const RayD& ray, double tMin,
-                                                              double tMax, ExactHit& hit) const {
+                                                              double tMax, ExactHit& hit,
+                                                              bool culled) const {
     switch (surface_.kind) {
         case ExactKind::Sphere:
             return hitSphere(ray, tMin, tMax, hit);
@@ -392,7 +445,7 @@ SHADEDIFF_FLATTEN SHADEDIFF_CLONES bool ExactShape::intersect(std::size_t primit
         case ExactKind::Torus:
             return hitTorus(ray, tMin, tMax, hit);
         case ExactKind::Teapot:
-            return hitPiece(pieces_[primitive], ray, tMin, tMax, hit);
+            return hitPiece(pieces_[primitive], ray, tMin, tMax, hit, culled);
         case ExactKind::Faces:
             break;
     }
@@ -581,10 +634,11 @@ glm::dvec3 ExactShape::patchNormal(std::uint32_t patch, double u, double v) cons
     return glm::cross(pu, pv);
 }
 
-bool ExactShape::hitPiece(const Piece& s, const RayD& ray, double tMin, double tMax,
-                          ExactHit& hit) const {
+bool ExactShape::hitPiece(const Piece& s, const RayD& ray, double tMin, double tMax, ExactHit& hit,
+                          bool culled) const {
     // Outside the control points' oriented box, the ray misses the piece.
-    if (!raySlabs(ray.origin, ray.direction, s.axes, s.lower, s.upper, tMin, tMax)) return false;
+    if (!culled && !raySlabs(ray.origin, ray.direction, s.axes, s.lower, s.upper, tMin, tMax))
+        return false;
     // From here on, coordinates relative to the piece's corner P(0, 0).
     const glm::dvec3 o = ray.origin - s.base, &d = ray.direction;
     // The ray as the intersection of two planes n1.p = e1, n2.p = e2: Newton

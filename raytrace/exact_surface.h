@@ -1,4 +1,4 @@
-// The exact surfaces of `exact` shading (src/scene.h, ExactSurface), ready to
+// The exact surfaces of `exact` shading (src/scene/scene.h, ExactSurface), ready to
 // be ray cast in double precision: the sphere and the cylinder by their
 // quadrics, the torus by its quartic (roots isolated, then polished on the
 // surface's distance function), the teapot by Newton iteration on its bicubic
@@ -18,7 +18,7 @@
 
 #include <glm/glm.hpp>
 
-#include "src/scene.h"
+#include "src/scene/scene.h"
 
 namespace shadediff::raytrace {
 
@@ -26,6 +26,17 @@ namespace shadediff::raytrace {
 struct RayD {
     glm::dvec3 origin{0.0};
     glm::dvec3 direction{0.0, 0.0, -1.0};
+};
+
+// Up to kLanes rays as a structure of arrays (the lanes of a ray packet that
+// reach one primitive), for ExactShape::mayHit.
+struct RayLanes {
+    static constexpr int kLanes = 16;
+    double ox[kLanes], oy[kLanes], oz[kLanes];  // origins
+    double dx[kLanes], dy[kLanes], dz[kLanes];  // directions
+    double tMin[kLanes], tMax[kLanes];
+    int count = 0;  // lanes in use, from 0; the lanes after them up to a multiple
+                    // of 4 hold zeros (mayHit reads four at a time)
 };
 
 // A hit on an exact surface, everything in double.
@@ -58,6 +69,14 @@ public:
     // The nearest hit of `primitive` with t in (tMin, tMax), into `hit`.
     bool intersect(std::size_t primitive, const RayD& ray, double tMin, double tMax,
                    ExactHit& hit) const;
+    // Whether each ray of `rays` may hit `primitive` (out[i] for lane i): the
+    // test intersect() begins with, on every lane at once (teapot pieces:
+    // the ray crosses the piece's oriented box; other kinds: true). Where it
+    // says false, intersect() would return false; where true, pass
+    // culled = true to skip the test that was made here.
+    void mayHit(std::size_t primitive, const RayLanes& rays, bool* out) const;
+    bool intersect(std::size_t primitive, const RayD& ray, double tMin, double tMax, ExactHit& hit,
+                   bool culled) const;
 
     // The teapot's patches are cut into pieces (exactly: the pieces' control
     // nets are the patch's blossoms) until each spans at most kPieceSize of
@@ -103,8 +122,9 @@ private:
     bool hitCylinder(std::size_t primitive, const RayD& ray, double tMin, double tMax,
                      ExactHit& hit) const;
     bool hitTorus(const RayD& ray, double tMin, double tMax, ExactHit& hit) const;
-    bool hitPiece(const Piece& piece, const RayD& ray, double tMin, double tMax,
-                  ExactHit& hit) const;
+    // `culled`: the ray is known to cross the piece's box (mayHit).
+    bool hitPiece(const Piece& piece, const RayD& ray, double tMin, double tMax, ExactHit& hit,
+                  bool culled) const;
     // The hit's position from the world ray; its normal from object space
     // through the inverse transpose (finish), or already in world space.
     void finish(const RayD& ray, double t, const glm::dvec3& objectNormal, ExactHit& hit) const;

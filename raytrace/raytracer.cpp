@@ -23,9 +23,10 @@
 
 #include "raytrace/codegen.h"
 #include "raytrace/exact_geometry.h"
-#include "src/camera.h"
-#include "src/error.h"
+#include "src/scene/camera.h"
 #include "src/shading/model.h"
+#include "src/util/clock.h"
+#include "src/util/error.h"
 
 namespace shadediff::raytrace {
 namespace {
@@ -33,15 +34,43 @@ namespace {
 using namespace shading::f32;
 using shading::toShadingMaterial;
 
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 // Embree wants denormals flushed on every thread that traverses.
 void setFlushToZero() {
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+}
+
+// Restores the calling thread's flush-to-zero and denormals-are-zero modes
+// when render() returns: render() sets them for Embree, and what the caller
+// computes afterwards on that thread (the model's float path, llvmpipe's
+// GLSL: `shadediff stability` after a render in one process) must not find
+// denormals flushed.
+class FloatModeScope {
+public:
+    ~FloatModeScope() {
+        _MM_SET_FLUSH_ZERO_MODE(ftz_);
+        _MM_SET_DENORMALS_ZERO_MODE(daz_);
+    }
+
+private:
+    unsigned ftz_ = _MM_GET_FLUSH_ZERO_MODE(), daz_ = _MM_GET_DENORMALS_ZERO_MODE();
+};
+
+// Embree intersects in float, and its triangle test forms products of three
+// coordinates (t = v0 . (e1 x e2) over a determinant): past about 7e12 world
+// units they overflow and a triangle is missed; far below 1 they lose
+// themselves in denormals. So the scene enters Embree scaled into a range
+// of its own, world space times a power of two (exact: no coordinate, ray
+// or t changes but by its exponent, and every hit is the one world space
+// would give) chosen from the largest coordinate m: 1 for m in [2^-24, 2^24]
+// (every ordinary scene, untouched), else 2^-e with 2^e <= m < 2^(e+1).
+float embreeScale(const Scene& scene) {
+    float m = 0.0f;
+    for (const Object& o : scene.objects)
+        for (const glm::vec3& p : o.mesh.positions)
+            m = std::max({m, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    if (!(m > 0.0f) || !std::isfinite(m) || (m >= 0x1p-24f && m <= 0x1p24f)) return 1.0f;
+    return std::ldexp(1.0f, -std::ilogb(m));
 }
 
 // Owns the Embree device and scene; turns Embree errors into Error.
@@ -59,13 +88,16 @@ public:
         // amortises the SAH build (low is meant for per-frame rebuilds).
         rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
         rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
+        scale_ = embreeScale(scene);
         shapes_.resize(scene.objects.size());
+        geometries_.resize(scene.objects.size());
         for (std::size_t id = 0; id < scene.objects.size(); ++id) {
             const Object& o = scene.objects[id];
             RTCGeometry g = nullptr;
             if (exact && o.exact && o.exact->kind != ExactKind::Faces) {
                 shapes_[id] = std::make_unique<ExactShape>(*o.exact);
-                g = newExactGeometry(device_, *shapes_[id]);
+                geometries_[id] = {shapes_[id].get(), scale_};
+                g = newExactGeometry(device_, geometries_[id]);
                 if (!g) check("creating an exact surface");
             } else {
                 g = meshGeometry(o.mesh);
@@ -89,6 +121,9 @@ public:
     EmbreeScene& operator=(const EmbreeScene&) = delete;
 
     RTCScene handle() const { return scene_; }
+    // Embree's space is world space times this (embreeScale): ray origins and
+    // t go in multiplied by it and t comes out divided by it.
+    float scale() const { return scale_; }
 
     // Whether geometry `geomID` is an exact surface (its hits come as ExactRecords).
     bool isExact(unsigned geomID) const {
@@ -171,7 +206,7 @@ private:
             return nullptr;
         }
         for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-            for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.positions[i][k];
+            for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.positions[i][k] * scale_;
         for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
             for (int k = 0; k < 3; ++k) t[3 * i + k] = mesh.triangles[i][k];
         return g;
@@ -179,7 +214,9 @@ private:
 
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
+    float scale_ = 1.0f;
     std::vector<std::unique_ptr<ExactShape>> shapes_;  // by object id; null: triangles
+    std::vector<ExactGeometry> geometries_;            // by object id, Embree's user data
     std::mutex mutex_;
     std::string error_;
 };
@@ -283,7 +320,7 @@ private:
                     glm::vec3 a = mesh.positions[tri.x], b = mesh.positions[tri.y],
                               c = mesh.positions[tri.z];
                     glm::vec3 centroid = (a + b + c) / 3.0f;
-                    glm::vec3 face = safeNormalize(glm::cross(b - a, c - a), glm::vec3(0, 1, 0));
+                    glm::vec3 face = faceNormal(a, b, c, glm::vec3(0, 1, 0));
                     shadeSplit(centroid, facingNormal(face, false, settings_.twoSided),
                                mesh.materials[t], out.front[t], rest(out.frontRest, t));
                     shadeSplit(centroid, facingNormal(face, true, settings_.twoSided),
@@ -339,12 +376,13 @@ public:
             else
                 rays[i] = Ray{};
             const Ray& r = rays[i];
-            rh.ray.org_x[i] = r.origin.x, rh.ray.org_y[i] = r.origin.y,
-            rh.ray.org_z[i] = r.origin.z;
+            const float scale = embree_.scale();
+            rh.ray.org_x[i] = r.origin.x * scale, rh.ray.org_y[i] = r.origin.y * scale,
+            rh.ray.org_z[i] = r.origin.z * scale;
             rh.ray.dir_x[i] = r.direction.x, rh.ray.dir_y[i] = r.direction.y,
             rh.ray.dir_z[i] = r.direction.z;
-            rh.ray.tnear[i] = r.tMin;
-            rh.ray.tfar[i] = r.tMax;
+            rh.ray.tnear[i] = r.tMin * scale;
+            rh.ray.tfar[i] = r.tMax * scale;
             rh.ray.time[i] = 0.0f;
             rh.ray.mask[i] = 0xFFFFFFFFu;
             rh.ray.id[i] = unsigned(i);
@@ -356,12 +394,14 @@ public:
         context.embree.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
         rtcIntersect16(valid, embree_.handle(), &context.embree, &rh);
         TriangleSetup triangle;
+        const float unscale = 1.0f / embree_.scale();  // exact: a power of two
         for (int i = 0; i < count; ++i) {
+            const float t = rh.ray.tfar[i] * unscale;
             out[i] = shade(rays[i],
-                           {rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
-                            rh.ray.tfar[i], exactHit(context, unsigned(i), rh.hit.geomID[i])},
+                           {rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i], t,
+                            exactHit(context, unsigned(i), rh.hit.geomID[i])},
                            triangle);
-            if (out[i].hit && out[i].alpha < 1.0f) composite(rays[i], rh.ray.tfar[i], out[i]);
+            if (out[i].hit && out[i].alpha < 1.0f) composite(rays[i], t, out[i]);
         }
     }
 
@@ -389,8 +429,8 @@ private:
         double nn = 0.0;                         // n.n
         double inverseNn = 0.0;                  // 1 / n.n (0 when n.n is 0)
         glm::vec3 ng{0.0f};       // (p1 - p0) x (p2 - p0) in float: decides the facing
-        glm::vec3 face{0.0f};     // ng / |ng|; meaningless when degenerate
-        bool degenerate = false;  // |ng| too short to have a direction
+        glm::vec3 face{0.0f};     // faceNormal: ng / |ng|; 0 when degenerate
+        bool degenerate = false;  // ng too short to have a direction
         float opacity = 1.0f;
     };
 
@@ -411,13 +451,15 @@ private:
         glm::vec3 c = s.alpha * s.colour;
         float transmitted = 1.0f - s.alpha;
         bool background = false;  // the ray left the scene: the background is in `c`
+        const float scale = embree_.scale(), unscale = 1.0f / scale;
         for (int layer = 1; layer < kMaxLayers && transmitted > 0.0f; ++layer) {
             RTCRayHit rh;
-            rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y, rh.ray.org_z = ray.origin.z;
+            rh.ray.org_x = ray.origin.x * scale, rh.ray.org_y = ray.origin.y * scale,
+            rh.ray.org_z = ray.origin.z * scale;
             rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y,
             rh.ray.dir_z = ray.direction.z;
-            rh.ray.tnear = t + 1e-5f * t + 1e-6f;
-            rh.ray.tfar = ray.tMax;
+            rh.ray.tnear = (t + 1e-5f * t + 1e-6f) * scale;
+            rh.ray.tfar = ray.tMax * scale;
             rh.ray.time = 0.0f;
             rh.ray.mask = 0xFFFFFFFFu;
             rh.ray.id = 0;
@@ -430,7 +472,7 @@ private:
             TriangleSetup triangle;
             const Sample next = shade(ray,
                                       {rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
-                                       rh.ray.tfar, exactHit(context, 0, rh.hit.geomID)},
+                                       rh.ray.tfar * unscale, exactHit(context, 0, rh.hit.geomID)},
                                       triangle);
             c += transmitted * next.alpha * next.colour;
             transmitted *= 1.0f - next.alpha;
@@ -438,7 +480,7 @@ private:
                 background = true;
                 break;
             }
-            t = rh.ray.tfar;
+            t = rh.ray.tfar * unscale;
         }
         // Out of layers (or of ray) with light still coming through: the background.
         if (!background && transmitted > 0.0f) c += transmitted * scene_.image.background;
@@ -501,9 +543,9 @@ private:
             c.nn = glm::dot(c.n, c.n);
             c.inverseNn = c.nn > 0.0 ? 1.0 / c.nn : 0.0;
             c.ng = glm::cross(c.p1 - c.p0, c.p2 - c.p0);
-            const float len = glm::length(c.ng);
-            c.degenerate = !(len > SD_MIN_LENGTH);
-            c.face = normalizeByLength(c.ng, len, c.ng);  // the model's own normalisation
+            // The model's own normalisation, at any scale (0: no direction).
+            c.face = faceNormal(c.p0, c.p1, c.p2, glm::vec3(0.0f));
+            c.degenerate = c.face == glm::vec3(0.0f);
             c.opacity = shader_.opacity(m.materials[t]);
         }
         const glm::uvec3 tri = c.tri;
@@ -602,6 +644,7 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
     std::optional<tbb::global_control> limit;
     if (options.threads > 0)
         limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(options.threads));
+    const FloatModeScope restore;
     setFlushToZero();
 
     Clock::time_point start = Clock::now();
@@ -611,7 +654,8 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
     if (timings) timings->sceneBuildSeconds = secondsSince(start);
 
     Frame frame(width, height);
-    frame.allocateAovs();
+    if (options.aovs) frame.allocateAovs();
+    std::atomic<std::size_t> aovPixels{0};
     start = Clock::now();
     const std::vector<glm::vec2> pattern = options.samplePositions.empty()
                                                ? samplePattern(std::max(1, options.render.spp))
@@ -652,6 +696,13 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
                             for (int i = 0; i < count; ++i) sum[i] += samples[i].colour;
                         }
                         // The AOVs: the one sample when it is the centre, else a ray of their own.
+                        if (!options.aovs) {
+                            for (int i = 0; i < count; ++i)
+                                frame.rgba[frame.index(pixels[i].x, pixels[i].y)] =
+                                    glm::vec4(sum[i] / float(pattern.size()), 1.0f);
+                            continue;
+                        }
+                        aovPixels += std::size_t(count);
                         if (!centreInPattern) {
                             for (int i = 0; i < count; ++i) at[i] = glm::vec2(pixels[i]) + 0.5f;
                             tracer.trace16(at, count, extra);
@@ -676,7 +727,9 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
     embree.check("tracing rays");
     if (timings) {
         timings->renderSeconds = secondsSince(start);
-        timings->rays = std::size_t(width) * height * (pattern.size() + (centreInPattern ? 0 : 1));
+        timings->rays = std::size_t(width) * height *
+                        (pattern.size() + (centreInPattern || !options.aovs ? 0 : 1));
+        timings->aovPixels = aovPixels;
         timings->exactFallbacks = tracer.fallbacks();
     }
     return frame;

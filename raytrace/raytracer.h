@@ -6,8 +6,8 @@
 #include <functional>
 #include <vector>
 
-#include "src/frame.h"
-#include "src/scene.h"
+#include "src/image/frame.h"
+#include "src/scene/scene.h"
 
 namespace shadediff::raytrace {
 
@@ -20,6 +20,10 @@ struct Options {
     // y down), overriding samplePattern(spp): e.g. the positions the GL reports
     // for its MSAA (raster::Rasterizer::samplePositions), for an exact twin.
     std::vector<glm::vec2> samplePositions;
+    // false: colour only: no AOV planes in the frame (Frame::depth, normal and
+    // the ids empty) and, off the centre, no extra ray through the pixel
+    // centre for them (what sweep times: the method's own frame).
+    bool aovs = true;
     // Called with the finished fraction in [0, 1] as tiles complete; calls are
     // serialised but may come from any worker thread.
     std::function<void(double)> progress;
@@ -29,13 +33,14 @@ struct Timings {
     double sceneBuildSeconds = 0.0;  // Embree device + BVH build + per-vertex/face colours
     double renderSeconds = 0.0;      // casting and shading every pixel
     std::size_t rays = 0;            // primary rays cast
+    std::size_t aovPixels = 0;       // pixels whose AOVs (depth, normal, ids) were written
     // exact: samples on a teapot patch where Newton's iteration did not
     // converge (grazing rays at silhouettes), shaded at its iterate nearest
     // the ray instead (within 1e-7 of the patch piece's size).
     std::size_t exactFallbacks = 0;
 };
 
-// Renders `scene` into a frame of linear RGBA with every AOV. Alpha is 1
+// Renders `scene` into a frame of linear RGBA with every AOV (Options::aovs). Alpha is 1
 // (misses show the scene's background; coverage is in the object id). AOVs (depth, normal, ids) are
 // those of the ray through the pixel centre. Throws Error(RenderFailure) when Embree fails.
 //

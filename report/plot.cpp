@@ -17,9 +17,9 @@
 #endif
 
 #include "compare/text.h"
-#include "src/error.h"
-#include "src/files.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
 
 namespace shadediff::plot {
 namespace {

@@ -1,4 +1,5 @@
 #include "report/run_report.h"
+#include "report/page.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,16 +12,10 @@
 #include <nlohmann/json.hpp>
 
 #include "compare/json.h"
-#include "src/embedded.h"
-#include "src/error.h"
-#include "src/files.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
 
 namespace shadediff {
-namespace report_template {
-extern const EmbeddedFile kFiles[];
-extern const std::size_t kFileCount;
-}  // namespace report_template
-
 namespace report {
 namespace {
 
@@ -175,7 +170,8 @@ json modeJson(const RunResult& r, const ModeRun& e) {
                      {"twin_fails", e.twinFails},
                      {"reference_interior_max", figureJson(e.referenceInteriorMax)},
                      {"reference_fails", e.referenceFails},
-                     {"error", e.gateError.empty() ? json(nullptr) : json(e.gateError)}};
+                     {"error", e.gateError.empty() ? json(nullptr) : json(e.gateError)},
+                     {"coverage_gaps", e.coverageGaps}};
     return entry;
 }
 
@@ -420,6 +416,17 @@ std::string explanationText(const std::vector<Claim>& claims) {
 // One formatted line appended to `out` (through `line`).
 #define SD_APPEND(...) (std::snprintf(line, sizeof line, __VA_ARGS__), out += line)
 
+std::string runProblems(const RunResult& r) {
+    std::string text;
+    for (const ModeRun& e : r.modes) {
+        if (!e.gateError.empty()) text += "shadediff: run: " + e.gateError + "\n";
+        for (const std::string& gap : e.coverageGaps)
+            text += "shadediff: run: " + std::string(toString(e.mode)) + ": " + gap + "\n";
+    }
+    if (r.failed) text += "shadediff: run: the gate failed (see the gate column)\n";
+    return text;
+}
+
 std::string runSummary(const RunResult& r) {
     std::string out;
     char line[512];
@@ -448,8 +455,7 @@ std::string runSummary(const RunResult& r) {
         const std::string twin = e.twinInteriorMax ? num(*e.twinInteriorMax) : none;
         SD_APPEND("%-8s %14s %14s %14s %14s %12s %8s %8s", toString(e.mode), max.c_str(),
                   pct.c_str(), formatNumber(p.rmsError).c_str(), formatNumber(p.max.value).c_str(),
-                  twin.c_str(),
-                  e.twinFails || e.referenceFails || !e.gateError.empty() ? "FAIL" : "pass",
+                  twin.c_str(), pipeline::modeFails(e) ? "FAIL" : "pass",
                   formatNumber(1e3 * e.rasterTimings.drawSeconds).c_str());
         flipCell(e.flip && e.flip->result.stats.pixels ? num(e.flip->result.stats.mean) : none);
         SD_APPEND("\n");
@@ -470,7 +476,7 @@ std::string runSummary(const RunResult& r) {
 
 void writeRunReport(const RunResult& r, const std::string& dir, const std::string& commandLine) {
     // Each file on a thread of its own: a write is mostly its two fsyncs
-    // (src/files.h; ~6.5 ms each on this project's VM, 11 files for three
+    // (src/util/files.h; ~6.5 ms each on this project's VM, 11 files for three
     // modes), which then overlap. A future of std::async waits for its
     // thread when destroyed, so a throw leaves no write running.
     std::vector<std::future<void>> writes;
@@ -493,11 +499,9 @@ void writeRunReport(const RunResult& r, const std::string& dir, const std::strin
                                 }));
 
     // The report: a mustache template (HTML-escaped), every number from the result.
-    const EmbeddedFile& tpl = report_template::kFiles[0];
-    kainjow::mustache::mustache page(std::string(tpl.data, tpl.size));
-    if (!page.is_valid())
-        throw Error(ExitCode::RenderFailure, "run: report template: " + page.error_message());
-    writeFileAtomically(dir + "/report.html", page.render(pageView(r, commandLine)));
+    writeFileAtomically(
+        dir + "/report.html",
+        renderPage("report.html.mustache", pageView(r, commandLine), "run: report template"));
     for (std::future<void>& w : writes) w.get();  // rethrows a failure (the rest then wait)
 }
 

@@ -43,6 +43,10 @@ std::string explanationText(const std::vector<Claim>& claims);
 // the all-pixel pixel error, the twin agreement and the gate, each labelled.
 std::string runSummary(const pipeline::RunResult& run);
 
+// What `shadediff run` prints on stderr after the summary: each mode's gate
+// error and coverage gaps, and a line when the gate failed; empty if none.
+std::string runProblems(const pipeline::RunResult& run);
+
 // Writes each comparison's JSON, run.json and report.html into `dir`.
 // `commandLine` is recorded in run.json and shown in the report.
 void writeRunReport(const pipeline::RunResult& run, const std::string& dir,

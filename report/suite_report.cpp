@@ -1,4 +1,5 @@
 #include "report/suite_report.h"
+#include "report/page.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,18 +9,13 @@
 
 #include <kainjow/mustache.hpp>
 
+#include "pipeline/shard.h"
 #include "report/plot.h"
-#include "src/embedded.h"
-#include "src/error.h"
-#include "src/files.h"
-#include "src/json_schema.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
+#include "src/util/json_schema.h"
 
 namespace shadediff {
-namespace suite_template {
-extern const EmbeddedFile kFiles[];
-extern const std::size_t kFileCount;
-}  // namespace suite_template
-
 namespace report {
 namespace {
 
@@ -36,8 +32,9 @@ json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 // interior_max, where it is a figure over no pixels (NaN).
 double numberOf(const nlohmann::json& j, const char* key) {
     if (j.contains(key) && j[key].is_number()) return j[key].get<double>();
-    return std::string_view(key) == "interior_max" ? std::numeric_limits<double>::quiet_NaN()
-                                                   : std::numeric_limits<double>::infinity();
+    const std::string_view k(key);
+    return k == "interior_max" || k.starts_with("flip_") ? std::numeric_limits<double>::quiet_NaN()
+                                                         : std::numeric_limits<double>::infinity();
 }
 
 std::string fmt(const char* f, double v) {
@@ -63,7 +60,10 @@ constexpr std::pair<const char*, double CaseFigures::*> kFigureDoubles[] = {
     {"all_max", &CaseFigures::allMax},
     {"all_rms", &CaseFigures::allRms},
     {"psnr", &CaseFigures::psnr},
-    {"interior_max", &CaseFigures::interiorMax}};
+    {"interior_max", &CaseFigures::interiorMax},
+    {"flip_mean", &CaseFigures::flipMean},
+    {"flip_max", &CaseFigures::flipMax},
+    {"flip_percentile", &CaseFigures::flipPercentile}};
 constexpr std::pair<const char*, std::uint64_t CaseFigures::*> kFigureCounts[] = {
     {"pixels", &CaseFigures::pixels}, {"over", &CaseFigures::over}};
 constexpr std::pair<const char*, int CaseFigures::*> kFigurePixels[] = {
@@ -74,6 +74,27 @@ constexpr std::pair<const char*, double CaseTimings::*> kTimings[] = {
     {"reference", &CaseTimings::referenceSeconds}, {"compare", &CaseTimings::compareSeconds},
     {"write", &CaseTimings::writeSeconds},         {"total", &CaseTimings::totalSeconds}};
 
+// A case's "flip" rule as the manifest writes it; null when it has none.
+json flipRuleJson(const compare::FlipRule& rule) {
+    if (!rule.any()) return nullptr;
+    json j = json::object();
+    if (rule.failMean == rule.failMean) j["mean"] = rule.failMean;
+    if (rule.percentile == rule.percentile)
+        j["percentile"] = {rule.percentile, rule.percentileThreshold};
+    return j;
+}
+
+compare::FlipRule flipRuleOf(const nlohmann::json& j) {
+    compare::FlipRule rule;
+    if (j.is_null()) return rule;
+    if (j.contains("mean")) rule.failMean = j["mean"].get<double>();
+    if (j.contains("percentile")) {
+        rule.percentile = j["percentile"][0].get<double>();
+        rule.percentileThreshold = j["percentile"][1].get<double>();
+    }
+    return rule;
+}
+
 json caseJson(const CaseResult& c) {
     const SuiteCase& s = c.spec;
     json j;
@@ -83,6 +104,7 @@ json caseJson(const CaseResult& c) {
     j["error_code"] = c.errorCode;
     j["case"] = {
         {"line", s.line},
+        {"order", s.order},
         {"scene", s.scene},
         {"scene_file", s.sceneFile},
         {"renderer", pipeline::toString(s.renderer)},
@@ -97,7 +119,8 @@ json caseJson(const CaseResult& c) {
         {"fail", s.fail},
         {"fail_percent", s.failPercent},
         {"metric", pipeline::toString(s.metric)},
-        {"mask", pipeline::toString(s.mask)}};
+        {"mask", pipeline::toString(s.mask)},
+        {"flip", flipRuleJson(s.flipRule)}};
     j["reference"] = c.referenceKind;
     json& f = j["figures"];
     for (const auto& [key, field] : kFigureCounts) f[key] = c.figures.*field;
@@ -135,6 +158,7 @@ CaseResult caseFromJson(const nlohmann::json& j) {
     c.errorCode = j.at("error_code").get<int>();
     const nlohmann::json& k = j.at("case");
     s.line = k.at("line").get<int>();
+    s.order = k.value("order", -1);
     s.scene = k.at("scene").get<std::string>();
     s.sceneFile = k.at("scene_file").get<std::string>();
     s.renderer = enumOf(k, "renderer", pipeline::kRenderers);
@@ -151,6 +175,7 @@ CaseResult caseFromJson(const nlohmann::json& j) {
     s.failPercent = k.at("fail_percent").get<double>();
     s.metric = enumOf(k, "metric", pipeline::kSuiteMetrics);
     s.mask = enumOf(k, "mask", pipeline::kSuiteMasks);
+    if (k.contains("flip")) s.flipRule = flipRuleOf(k["flip"]);
     c.referenceKind = j.at("reference").get<std::string>();
     const nlohmann::json& f = j.at("figures");
     for (const auto& [key, field] : kFigureCounts)
@@ -201,6 +226,28 @@ std::vector<const CaseResult*> summaryOrder(const SuiteResult& r) {
     return out;
 }
 
+// Which shard(s) a result holds: "shard 2/3", or a merge's "shards 1-3 of 3
+// merged".
+std::string shardText(const SuiteResult& r) {
+    if (r.shards.empty())
+        return "shard " + std::to_string(r.shardIndex) + "/" + std::to_string(r.shardCount);
+    return "shard" + std::string(r.mergedShards.size() == 1 ? " " : "s ") +
+           (r.mergedShards.empty() ? "none" : pipeline::describeShards(r.mergedShards)) + " of " +
+           std::to_string(r.shardCount) + " merged";
+}
+
+// Wall and CPU time: a merge's wall time is from its first shard's start to
+// its last one's end, its CPU time the shards' sum.
+std::string timeText(const SuiteResult& r) {
+    if (r.shards.empty())
+        return fmt("%.1f", r.wallSeconds) + " s with " + std::to_string(r.jobs) + " job(s) x " +
+               std::to_string(r.threadsPerJob) + " thread(s), " + fmt("%.1f", r.cpuSeconds) +
+               " s CPU";
+    return fmt("%.1f", r.wallSeconds) + " s wall from the first start to the last end, " +
+           fmt("%.1f", r.cpuSeconds) + " s CPU over " + std::to_string(r.mergedShards.size()) +
+           " shard(s)";
+}
+
 }  // namespace
 
 json suiteJson(const SuiteResult& r, const std::string& commandLine) {
@@ -212,16 +259,26 @@ json suiteJson(const SuiteResult& r, const std::string& commandLine) {
                      {"fingerprint", hex(r.fingerprint)},
                      {"cases", r.manifestCases}};
     j["shard"] = {{"index", r.shardIndex}, {"count", r.shardCount}};
+    j["filter"] = r.filter;
     j["filtered"] = r.filtered;
     j["jobs"] = r.jobs;
     j["threads_per_job"] = r.threadsPerJob;
+    j["finished"] = r.finished;
+    j["started_at"] = r.startedAt;
+    j["ended_at"] = r.finished ? json(r.endedAt) : json(nullptr);
     j["wall_seconds"] = r.wallSeconds;
+    j["cpu_seconds"] = r.cpuSeconds;
     j["scenes"] = {{"loaded", r.scenes}, {"seconds", r.sceneSeconds}};
     const Counts n = count(r);
     j["counts"] = {
         {"cases", r.cases.size()}, {"pass", n.pass}, {"fail", n.fail}, {"error", n.error}};
     j["exit_code"] = pipeline::suiteExitCode(r);
-    if (!r.shards.empty()) j["merged"] = r.shards;
+    if (!r.shards.empty()) {
+        j["merged"] = r.shards;
+        j["merged_shards"] = r.mergedShards;
+        j["missing_shards"] = r.missingShards;
+        j["missing"] = r.missingNotes;
+    }
     j["cases"] = json::array();
     for (const CaseResult& c : r.cases) j["cases"].push_back(caseJson(c));
     return j;
@@ -242,10 +299,15 @@ SuiteResult readSuiteJson(const std::string& path) {
         r.manifestCases = j.at("manifest").at("cases").get<std::size_t>();
         r.shardIndex = j.at("shard").at("index").get<int>();
         r.shardCount = j.at("shard").at("count").get<int>();
+        r.filter = j.value("filter", "");
         r.filtered = j.at("filtered").get<std::size_t>();
         r.jobs = j.at("jobs").get<int>();
         r.threadsPerJob = j.at("threads_per_job").get<int>();
+        r.finished = j.value("finished", true);
+        r.startedAt = j.value("started_at", 0.0);
         r.wallSeconds = j.at("wall_seconds").get<double>();
+        r.endedAt = r.finished ? j.value("ended_at", r.startedAt + r.wallSeconds) : 0.0;
+        r.cpuSeconds = j.value("cpu_seconds", 0.0);
         r.scenes = j.at("scenes").at("loaded").get<std::size_t>();
         r.sceneSeconds = j.at("scenes").at("seconds").get<double>();
         for (const nlohmann::json& c : j.at("cases")) r.cases.push_back(caseFromJson(c));
@@ -257,21 +319,23 @@ SuiteResult readSuiteJson(const std::string& path) {
 
 std::string junitXml(const SuiteResult& r) {
     const Counts n = count(r);
+    const std::size_t missing = r.missingNotes.size() + (r.finished ? 0 : 1);
+    const std::string tests = std::to_string(r.cases.size() + missing);
+    const std::string errors = std::to_string(n.error + missing);
     double total = 0;
     for (const CaseResult& c : r.cases) total += c.timings.totalSeconds;
     std::string suiteName = "shadediff";
     if (!r.manifest.empty()) suiteName += "." + std::filesystem::path(r.manifest).stem().string();
     std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    x += "<testsuites name=\"" + xmlEscape(suiteName) + "\" tests=\"" +
-         std::to_string(r.cases.size()) + "\" failures=\"" + std::to_string(n.fail) +
-         "\" errors=\"" + std::to_string(n.error) + "\" time=\"" + fmt("%.3f", total) + "\">\n";
-    x += "  <testsuite name=\"" + xmlEscape(suiteName) + "\" tests=\"" +
-         std::to_string(r.cases.size()) + "\" failures=\"" + std::to_string(n.fail) +
-         "\" errors=\"" + std::to_string(n.error) + "\" skipped=\"0\" time=\"" +
+    x += "<testsuites name=\"" + xmlEscape(suiteName) + "\" tests=\"" + tests + "\" failures=\"" +
+         std::to_string(n.fail) + "\" errors=\"" + errors + "\" time=\"" + fmt("%.3f", total) +
+         "\">\n";
+    x += "  <testsuite name=\"" + xmlEscape(suiteName) + "\" tests=\"" + tests + "\" failures=\"" +
+         std::to_string(n.fail) + "\" errors=\"" + errors + "\" skipped=\"0\" time=\"" +
          fmt("%.3f", total) + "\">\n";
     x += "    <properties>\n      <property name=\"manifest\" value=\"" + xmlEscape(r.manifest) +
-         "\"/>\n      <property name=\"shard\" value=\"" + std::to_string(r.shardIndex) + "/" +
-         std::to_string(r.shardCount) + "\"/>\n    </properties>\n";
+         "\"/>\n      <property name=\"shard\" value=\"" + shardText(r) +
+         "\"/>\n    </properties>\n";
     for (const CaseResult& c : r.cases) {
         const SuiteCase& s = c.spec;
         const std::string classname = suiteName + "." +
@@ -302,6 +366,16 @@ std::string junitXml(const SuiteResult& r) {
             x += "      <system-out>[[ATTACHMENT|" + xmlEscape(c.heatmap) + "]]</system-out>\n";
         x += "    </testcase>\n";
     }
+    // A merge missing shards, or a run that has not finished, is not green:
+    // one erring testcase per missing shard.
+    auto missingCase = [&](const std::string& name, const std::string& what) {
+        x += "    <testcase name=\"" + xmlEscape(name) + "\" classname=\"" + xmlEscape(suiteName) +
+             "\" time=\"0\">\n      <error message=\"" + xmlEscape(what) +
+             "\" type=\"missing shard\">" + xmlEscape(what) + "</error>\n    </testcase>\n";
+    };
+    for (const std::string& note : r.missingNotes)
+        missingCase(note.substr(0, note.find(':')), note);
+    if (!r.finished) missingCase("unfinished", "the run started and has not finished");
     x += "  </testsuite>\n</testsuites>\n";
     return x;
 }
@@ -316,8 +390,13 @@ std::string suiteHtml(const SuiteResult& r, const std::string& commandLine) {
     view.set("pass", std::to_string(n.pass));
     view.set("fail", std::to_string(n.fail));
     view.set("error", std::to_string(n.error));
-    view.set("shard", std::to_string(r.shardIndex) + "/" + std::to_string(r.shardCount));
-    view.set("wall", fmt("%.1f", r.wallSeconds));
+    view.set("shard", shardText(r));
+    view.set("wall", timeText(r));
+    data missing = data::type::list;
+    for (const std::string& note : r.missingNotes) missing.push_back(data(note));
+    if (!r.finished) missing.push_back(data(std::string("the run has not finished")));
+    view.set("missing", missing);
+    view.set("partial", r.missingNotes.empty() && r.finished ? data(false) : data(true));
     data rows = data::type::list;
     int order = 0;
     for (const CaseResult* c : summaryOrder(r)) {
@@ -344,11 +423,7 @@ std::string suiteHtml(const SuiteResult& r, const std::string& commandLine) {
         rows.push_back(row);
     }
     view.set("rows", rows);
-    const EmbeddedFile& tpl = suite_template::kFiles[0];
-    kainjow::mustache::mustache page(std::string(tpl.data, tpl.size));
-    if (!page.is_valid())
-        throw Error(ExitCode::RenderFailure, "suite: summary template: " + page.error_message());
-    return page.render(view);
+    return renderPage("suite.html.mustache", view, "suite: summary template");
 }
 
 void writeSuiteReport(const SuiteResult& r, const std::string& dir, const std::string& commandLine,
@@ -381,12 +456,15 @@ std::string suiteSummary(const SuiteResult& r) {
         }
         out += "\n";
     }
+    for (const std::string& note : r.missingNotes) out += "MISSING " + note + "\n";
     const Counts n = count(r);
-    out += std::to_string(r.cases.size()) + " cases (shard " + std::to_string(r.shardIndex) + "/" +
-           std::to_string(r.shardCount) + " of " + std::to_string(r.manifestCases) +
-           "): " + std::to_string(n.pass) + " pass, " + std::to_string(n.fail) + " fail, " +
-           std::to_string(n.error) + " error; " + fmt("%.1f", r.wallSeconds) + " s with " +
-           std::to_string(r.jobs) + " job(s) x " + std::to_string(r.threadsPerJob) + " thread(s)\n";
+    out += std::to_string(r.cases.size()) + " cases of " + std::to_string(r.manifestCases) +
+           " in the manifest (" + shardText(r) + "): " + std::to_string(n.pass) + " pass, " +
+           std::to_string(n.fail) + " fail, " + std::to_string(n.error) + " error";
+    if (!r.missingShards.empty())
+        out += "; PARTIAL: shard" + std::string(r.missingShards.size() > 1 ? "s " : " ") +
+               pipeline::describeShards(r.missingShards) + " missing";
+    out += "; " + timeText(r) + "\n";
     return out;
 }
 

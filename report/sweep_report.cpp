@@ -9,7 +9,7 @@
 
 #include "pipeline/run.h"
 #include "report/plot.h"
-#include "src/files.h"
+#include "src/util/files.h"
 
 namespace shadediff::report {
 namespace {
@@ -134,7 +134,12 @@ json sweepJson(const SweepResult& r, const std::string& commandLine) {
              {"error", figuresJson(m.pixel)},
              {"interior", figuresJson(m.interior)},
              {"shading_error", figuresJson(m.shading)},
-             {"pareto", m.pareto}});
+             {"pareto", m.pareto},
+             {"instrument",
+              {{"timed_aov_targets", m.instrument.timedAovTargets},
+               {"timed_aov_values", m.instrument.timedAovValues},
+               {"aov_pass_ms", m.instrument.aovPassMs},
+               {"colour_identical", m.instrument.colourIdentical}}}});
         if (m.flip) {
             json& config = out["configurations"].back();
             const compare::FlipStats& f = *m.flip;

@@ -1,4 +1,6 @@
 #include "report/validate_report.h"
+#include "pipeline/comparison.h"
+#include "report/page.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,16 +12,10 @@
 
 #include "compare/images.h"
 #include "report/run_report.h"
-#include "src/embedded.h"
-#include "src/error.h"
-#include "src/files.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
 
 namespace shadediff {
-namespace validate_template {
-extern const EmbeddedFile kFiles[];
-extern const std::size_t kFileCount;
-}  // namespace validate_template
-
 namespace report {
 namespace {
 
@@ -28,11 +24,12 @@ using pipeline::ProbeResult;
 using pipeline::ValidateResult;
 
 struct ProbeImages {
-    std::string reference, yours, heatmap, explained;
+    std::string reference, yours, heatmap, scale, explained;
 };
 
 ProbeImages imageNames(const ProbeResult& p) {
-    ProbeImages n{p.name + "-reference.png", p.name + "-yours.png", p.name + "-heatmap.png", ""};
+    ProbeImages n{p.name + "-reference.png", p.name + "-yours.png", p.name + "-heatmap.png",
+                  p.name + "-scale.png", ""};
     if (!p.explained.rgba.empty()) n.explained = p.name + "-explained.png";
     return n;
 }
@@ -44,6 +41,14 @@ std::string findingList(const std::vector<Finding>& fs) {
 }
 
 nlohmann::json probeJson(const ProbeResult& p, bool images) {
+    if (!p.notRun.empty())
+        return {{"name", p.name},
+                {"description", p.description},
+                {"mode", toString(p.mode)},
+                {"verdict", "not-run"},
+                {"not_run", p.notRun},
+                {"error", nullptr},
+                {"findings", nlohmann::json::array()}};
     nlohmann::json j = {
         {"name", p.name},
         {"description", p.description},
@@ -54,6 +59,7 @@ nlohmann::json probeJson(const ProbeResult& p, bool images) {
           {"max_absolute", p.error.maxAbsolute},
           {"bad_fraction", p.error.badFraction},
           {"peak", p.error.peak},
+          {"flip_mean", p.error.flipMean ? nlohmann::json(*p.error.flipMean) : nlohmann::json()},
           {"covered_pixels", p.error.covered},
           {"non_finite_pixels", p.error.nonFinite}}},
         {"findings", nlohmann::json::array()},
@@ -63,7 +69,10 @@ nlohmann::json probeJson(const ProbeResult& p, bool images) {
     if (!p.pass) j["residual"] = p.explanation.residual;
     if (images) {
         const ProbeImages n = imageNames(p);
-        j["images"] = {{"reference", n.reference}, {"yours", n.yours}, {"heatmap", n.heatmap}};
+        j["images"] = {{"reference", n.reference},
+                       {"yours", n.yours},
+                       {"heatmap", n.heatmap},
+                       {"scale", n.scale}};
         if (!n.explained.empty()) j["images"]["explained"] = n.explained;
     }
     return j;
@@ -81,14 +90,18 @@ void writeProbeImages(const ProbeResult& p, const std::string& dir) {
     compare::CompareOptions o;
     o.channels = 3;
     o.threads = 1;
-    const compare::CompareResult r = compare::compareFrames(p.reference, p.test, o);
-    compare::HeatmapOptions h;
-    h.signedMap = true;
-    h.threads = 1;
+    pipeline::ComparisonFiles files;
+    files.dir = dir;
+    files.heatmap = n.heatmap;
+    files.heat.signedMap = true;
     // One scale a student can read across probes: half the probe's brightest
     // reference channel saturates the map.
-    h.scale = std::max(0.5 * p.error.peak, 1e-3);
-    compare::writeImage(compare::renderHeatmap(p.reference, p.test, r, h), dir + "/" + n.heatmap);
+    files.heat.scale = std::max(0.5 * p.error.peak, 1e-3);
+    // The difference at the probe's size, shown as large as its neighbours;
+    // its scale bar apart, below it.
+    files.heatmapBar = false;
+    files.scaleBar = n.scale;
+    pipeline::compareAndWrite(p.reference, p.test, o, files);
     if (!n.explained.empty()) writeFrame(p.explained, dir + "/" + n.explained);
 }
 
@@ -105,8 +118,13 @@ kainjow::mustache::data pageView(const ValidateResult& r, const std::string& com
     view.set("command", commandLine);
     view.set("verdict", r.pass ? "pass" : "fail");
     view.set("verdictClass", r.pass ? "pass" : "fail");
-    int failed = 0;
+    int failed = 0, notRun = 0;
     for (const ProbeResult& p : r.probes) failed += p.pass ? 0 : 1;
+    for (const ProbeResult& p : r.probes) notRun += p.notRun.empty() ? 0 : 1;
+    if (notRun > 0)
+        view.set("notRunSummary", std::to_string(notRun) +
+                                      " probes not run: they need lights your program does not "
+                                      "handle (\"supports\" in the bindings).");
     view.set("summary", r.pass ? "Every probe matches the reference."
                                : std::to_string(failed) + " of " + std::to_string(r.probes.size()) +
                                      " probes differ from the reference.");
@@ -148,13 +166,21 @@ kainjow::mustache::data pageView(const ValidateResult& r, const std::string& com
         d.set("name", p.name);
         d.set("description", p.description);
         d.set("verdict", p.pass ? "pass" : "fail");
+        if (!p.notRun.empty()) {
+            d.set("verdict", "not run");
+            d.set("notRun", p.notRun);
+            probes.push_back(d);
+            continue;
+        }
         d.set("error", formatNumber(p.error.relative));
         d.set("maxAbsolute", formatNumber(p.error.maxAbsolute));
+        d.set("flipMean", p.error.flipMean ? formatNumber(*p.error.flipMean) : "-");
         d.set("findings", p.pass ? "-" : findingList(p.explanation.findings));
         d.set("residual", p.pass ? "-" : formatNumber(p.explanation.residual));
         d.set("reference", n.reference);
         d.set("yours", n.yours);
         d.set("heatmap", n.heatmap);
+        d.set("scale", n.scale);
         if (!n.explained.empty()) d.set("explained", n.explained);
         probes.push_back(d);
     }
@@ -207,14 +233,20 @@ std::string validateSummary(const ValidateResult& r) {
     char line[1024];
     SD_APPEND("validate %s against %s (%s, %s)\n", r.fragmentFile.c_str(), r.sceneName.c_str(),
               toString(r.mode), toString(r.reflection));
-    SD_APPEND("%-18s %-7s %11s %11s  %s\n", "probe", "verdict", "rel. error", "residual",
-              "explained by");
+    SD_APPEND("%-23s %-7s %11s %11s %11s  %s\n", "probe", "verdict", "rel. error", "FLIP mean",
+              "residual", "explained by");
     for (const ProbeResult& p : r.probes) {
+        if (!p.notRun.empty()) {
+            SD_APPEND("%-23s %-7s %11s %11s %11s  %s\n", p.name.c_str(), "not run", "-", "-", "",
+                      p.notRun.c_str());
+            continue;
+        }
         std::string why = p.pass ? "" : findingList(p.explanation.findings);
         if (p.error.nonFinite > 0)
             why += " (" + std::to_string(p.error.nonFinite) + " NaN/Inf pixels)";
-        SD_APPEND("%-18s %-7s %11s %11s  %s\n", p.name.c_str(), p.pass ? "pass" : "FAIL",
+        SD_APPEND("%-23s %-7s %11s %11s %11s  %s\n", p.name.c_str(), p.pass ? "pass" : "FAIL",
                   formatNumber(p.error.relative).c_str(),
+                  p.error.flipMean ? formatNumber(*p.error.flipMean).c_str() : "-",
                   p.pass ? "" : formatNumber(p.explanation.residual).c_str(), why.c_str());
     }
     for (const pipeline::FindingEvidence& f : r.findings)
@@ -233,13 +265,12 @@ void writeValidateReport(const ValidateResult& r, const std::string& dir,
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw Error(ExitCode::BadInput, "cannot create folder " + dir + ": " + ec.message());
-    for (const ProbeResult& p : r.probes) writeProbeImages(p, dir);
+    for (const ProbeResult& p : r.probes)
+        if (p.notRun.empty()) writeProbeImages(p, dir);
     writeFileAtomically(dir + "/validate.json", validateJson(r, commandLine, true));
-    const EmbeddedFile& tpl = validate_template::kFiles[0];
-    kainjow::mustache::mustache page(std::string(tpl.data, tpl.size));
-    if (!page.is_valid())
-        throw Error(ExitCode::RenderFailure, "validate: report template: " + page.error_message());
-    writeFileAtomically(dir + "/report.html", page.render(pageView(r, commandLine)));
+    writeFileAtomically(dir + "/report.html",
+                        renderPage("validate.html.mustache", pageView(r, commandLine),
+                                   "validate: report template"));
 }
 
 }  // namespace report

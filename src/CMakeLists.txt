@@ -2,8 +2,14 @@
 # (src/shading) the one shading model shared by both renderers. Includes
 # nothing of the modules above it.
 
-file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/shading/*.cpp)
+# The folders, lowest first (tests/layering/check_includes.cmake holds each to
+# the ones below it): util, image, scene, shading, mesh, load.
+set(core_folders util image scene shading mesh load)
+set(core_sources "")
+foreach(folder ${core_folders})
+    file(GLOB folder_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+    list(APPEND core_sources ${folder_sources})
+endforeach()
 file(GLOB builtin_scene_files CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/scenes/*.json
      ${PROJECT_SOURCE_DIR}/scenes/models/*)
@@ -15,8 +21,8 @@ shadediff_embed_files(OUTPUT ${embedded_scenes_cpp} NAMESPACE shadediff::builtin
                       BASE ${PROJECT_SOURCE_DIR}/scenes FILES ${builtin_scene_files})
 set(embedded_schema_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_schema.cpp)
 shadediff_embed_files(OUTPUT ${embedded_schema_cpp} NAMESPACE shadediff::schema
-                      BASE ${CMAKE_CURRENT_SOURCE_DIR}
-                      FILES ${CMAKE_CURRENT_SOURCE_DIR}/scene.schema.json)
+                      BASE ${CMAKE_CURRENT_SOURCE_DIR}/load
+                      FILES ${CMAKE_CURRENT_SOURCE_DIR}/load/scene.schema.json)
 
 set(embedded_shaders_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
 shadediff_embed_files(OUTPUT ${embedded_shaders_cpp} NAMESPACE shadediff::shaders
@@ -41,7 +47,7 @@ set_target_properties(shadediff_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # "shadediff VERSION" (src/version.h): the EXR Software attribute.
 target_compile_definitions(shadediff_core PRIVATE SHADEDIFF_VERSION="${PROJECT_VERSION}")
 
-# The image I/O module (src/imageio.h): everything that needs OpenImageIO,
+# The image I/O module (src/image/imageio.h): everything that needs OpenImageIO,
 # opened with dlopen on first use, so that a process that reads no image
 # and writes only EXR and PNG never loads OIIO's 261 libraries. It carries
 # its own copy of the core functions it calls (RTLD_LOCAL). Built where an
@@ -51,8 +57,8 @@ include(GNUInstallDirs)
 set(imageio_install_dir ${CMAKE_INSTALL_LIBDIR}/shadediff)
 file(RELATIVE_PATH imageio_relative ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_LIBDIR}/shadediff)
-add_library(shadediff_imageio MODULE imageio/backend.cpp imageio/exr_info.cpp
-            imageio/frame_read.cpp)
+add_library(shadediff_imageio MODULE image/imageio/backend.cpp image/imageio/exr_info.cpp
+            image/imageio/frame_read.cpp)
 target_link_libraries(shadediff_imageio PRIVATE shadediff::core OpenImageIO::OpenImageIO
                       nlohmann_json::nlohmann_json $<BUILD_INTERFACE:shadediff::warnings>)
 get_filename_component(imageio_build_dir ${PROJECT_BINARY_DIR}/bin/${imageio_relative} ABSOLUTE)

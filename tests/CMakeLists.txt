@@ -8,7 +8,8 @@ shadediff_uses_imageio(shadediff_tests)
 shadediff_export_folder(shadediff_tests tests)
 target_link_libraries(shadediff_tests PRIVATE shadediff::core shadediff::raytrace shadediff::raster
                       shadediff::compare shadediff::pipeline shadediff::report shadediff::warnings
-                      GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+                      GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json
+                      PkgConfig::HTTPLIB)
 target_include_directories(shadediff_tests SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
 target_compile_definitions(shadediff_tests PRIVATE
     SHADEDIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -57,9 +58,10 @@ set(layering_targets_raster shadediff_raster)
 set(layering_targets_raytrace shadediff_raytrace)
 set(layering_targets_compare shadediff_compare)
 set(layering_targets_pipeline shadediff_pipeline)
+set(layering_targets_report shadediff_report)
 foreach(probe raster_includes_raytrace raytrace_includes_raster compare_includes_raster
               compare_includes_raytrace core_includes_compare core_includes_pipeline
-              pipeline_includes_report raster_includes_core)
+              pipeline_includes_report report_includes_serve raster_includes_core)
     string(REGEX MATCH "^[a-z]+" module ${probe})
     add_library(layering_probe_${probe} OBJECT EXCLUDE_FROM_ALL layering/probe_${probe}.cpp)
     target_include_directories(layering_probe_${probe} PRIVATE
@@ -125,9 +127,39 @@ add_test(NAME bash_completion
                  $<TARGET_FILE:shadediff> ${PROJECT_SOURCE_DIR}/cli/completion.bash)
 
 # The repository stands alone (nothing refers to the folder beside it), the README stays
-# short, and the docs' relative links resolve.
-foreach(check alone readme links)
+# short, the docs' relative links resolve, and cli/ stays thin: its functions short, its
+# lines at most 1,200.
+foreach(check alone readme links cli cli_lines)
     add_test(NAME repository.${check}
              COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCHECK=${check}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/repository_check.cmake)
 endforeach()
+
+# The explore page in Debian's Chromium, driven by puppeteer-core (npm,
+# installed into tests/browser/node_modules by scripts/setup); skipped (77)
+# where it is not installed. Not under the sanitizers: it tests the page.
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE AND NOT SHADEDIFF_SANITIZE)
+    add_test(NAME Browser.Explore
+             COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/explore.mjs
+                     $<TARGET_FILE:shadediff>)
+    set_tests_properties(Browser.Explore PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+
+# The job-array recipes on a real Slurm cluster (tests/slurm, docs/scale.md):
+# label `slurm`, one at a time (one node). scripts/test runs the plain pass
+# inside scripts/slurm-cluster, which sets SLURM_CONF; without a cluster they
+# skip. Not in a sanitizer build: the cluster runs in the plain pass only.
+if(NOT SHADEDIFF_SANITIZE)
+    add_executable(shadediff_slurm_tests slurm/slurm_test.cpp)
+    target_link_libraries(shadediff_slurm_tests PRIVATE shadediff::pipeline shadediff::warnings
+                          GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+    shadediff_export_folder(shadediff_slurm_tests tests)
+    target_compile_definitions(shadediff_slurm_tests PRIVATE
+        SHADEDIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SHADEDIFF_CLI="$<TARGET_FILE:shadediff>")
+    add_dependencies(shadediff_slurm_tests shadediff)
+    gtest_discover_tests(shadediff_slurm_tests TEST_PREFIX "slurm." DISCOVERY_TIMEOUT 60
+                         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                         PROPERTIES LABELS slurm RESOURCE_LOCK slurm_cluster TIMEOUT 600
+                                    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+endif()

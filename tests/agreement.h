@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::testing_support {
 

@@ -3,6 +3,7 @@
 // within 10 s, and no output file created or overwritten.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,10 +12,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <utility>
 
 #include <nlohmann/json.hpp>
+
+#include "src/util/clock.h"
 
 namespace {
 
@@ -24,8 +28,9 @@ struct BadInput {
     const char* name;
     const char* args;  // after "shadediff"; CORPUS and OUT are replaced
     int exitCode;
-    const char* message;   // a fragment of stderr (CORPUS replaced)
-    const char* env = "";  // VAR=VALUE ... set for the command (resource limits)
+    const char* message;      // a fragment of stderr (CORPUS replaced)
+    const char* env = "";     // VAR=VALUE ... set for the command (resource limits)
+    const char* absent = "";  // a fragment stderr must not hold (a second warning)
 };
 
 const BadInput kCorpus[] = {
@@ -122,6 +127,32 @@ const BadInput kCorpus[] = {
     {"PlyTinyIsFramedWithAWarning", "check CORPUS/ply-tiny-coordinates.ply", 0,
      "warning: CORPUS/ply-tiny-coordinates.ply: a tiny model (extent 1e-08 world units, bounding "
      "radius 8.66e-09): it is framed"},
+    // Model files: counts and sizes refused before anything is allocated,
+    // numbers printed readably, one warning for one problem.
+    {"PlyFaceCountOverTheModelLimit", "render CORPUS/ply-face-count-huge.ply -o OUT/out.png", 4,
+     "CORPUS/ply-face-count-huge.ply:7: element face 4000000000: more than the 67108864 faces a "
+     "model may have"},
+    {"StlCountPastTheEndOfTheFile", "render CORPUS/stl-count-huge.stl -o OUT/out.png", 4,
+     "as binary STL its 4294967295 facets need 84 + 50 x 4294967295 = 214748364834 bytes, the "
+     "file has 134 (truncated?)"},
+    {"PlyHugeIndexPrintedWhole", "render CORPUS/ply-index-huge.ply -o OUT/out.png", 4,
+     "CORPUS/ply-index-huge.ply:13: face 0: vertex index 2147483650 out of range (3 vertices)"},
+    {"ModelOverTheFileLimit", "render CORPUS/ply-coordinates-1e13.ply -o OUT/out.png", 4,
+     "cannot read CORPUS/ply-coordinates-1e13.ply: 189 bytes, more than the limit of 100 bytes "
+     "for a model or image file; set SHADEDIFF_MAX_FILE_BYTES",
+     "SHADEDIFF_MAX_FILE_BYTES=100"},
+    {"PlyDegenerateFaceIsOneWarning", "check CORPUS/ply-degenerate-face.ply", 0,
+     "warning: CORPUS/ply-degenerate-face.ply: 1 degenerate (zero-area) triangles ignored for "
+     "normals; 1 vertices touch only degenerate triangles, their normal is (0, 1, 0)\n"},
+    {"PlyShortFaceIsOneWarning", "check CORPUS/ply-short-face.ply", 0,
+     "warning: CORPUS/ply-short-face.ply: 1 faces with fewer than 3 vertices ignored\n", "",
+     "point and line primitives"},
+    // Lights: the rasterizer takes any count (tests/many_lights_test.cpp);
+    // the shader interface's uniform array takes 256.
+    {"ValidateMoreLightsThanTheInterface",
+     "validate CORPUS/scene-257-lights.json --fragment CORPUS/../../pipeline/shaders/template.frag "
+     "--json OUT/v.json",
+     4, "CORPUS/scene-257-lights.json: 257 lights: the shader interface takes at most 256"},
     // Options: every value checked before anything is read or rendered.
     {"RunThresholdNan", "run sphere-point --threshold nan -o OUT/run", 64,
      "shadediff: --threshold: expected a number, got nan"},
@@ -295,8 +326,7 @@ TEST_P(Corpus, AnsweredClearlyWithNothingWritten) {
     std::array<char, 4096> buf;
     while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) err.append(buf.data(), n);
     const int status = pclose(p);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = shadediff::secondsSince(start);
     ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal";
     const int code = WEXITSTATUS(status);
     EXPECT_NE(code, 124) << "timed out";
@@ -304,6 +334,12 @@ TEST_P(Corpus, AnsweredClearlyWithNothingWritten) {
     EXPECT_EQ(code, c.exitCode) << err;
     EXPECT_LT(seconds, 10.0);
     EXPECT_NE(err.find(replaceAll(c.message, "CORPUS", corpus)), std::string::npos) << err;
+    if (*c.absent) EXPECT_EQ(err.find(c.absent), std::string::npos) << err;
+    // Peak memory: the largest resident set of any command run so far
+    // (RUSAGE_CHILDREN keeps the maximum over every child waited for).
+    struct rusage usage {};
+    getrusage(RUSAGE_CHILDREN, &usage);
+    EXPECT_LT(usage.ru_maxrss, 2L << 20) << "KiB: over 2 GiB peak resident memory";
     if (c.exitCode != 0) {
         // Our message is the last line (libpng prints its own "libpng error:"
         // line to stderr first when OIIO reads a truncated PNG; OIIO gives no way
@@ -373,6 +409,24 @@ TEST(BadInputs, JsonToStdoutIsTheJsonAlone) {
         EXPECT_EQ(code, 0) << args;
         const nlohmann::json j = nlohmann::json::parse(out, nullptr, /*allow_exceptions=*/false);
         EXPECT_FALSE(j.is_discarded()) << args << "\n" << out;
+    }
+}
+
+// Bounds are printed short: DBL_MAX (an option without an upper bound) as
+// ">=0", never its 309 digits, in every command's help and in the errors.
+TEST(BadInputs, HelpAndBoundsPrintNoLongNumbers) {
+    const std::regex longNumber("[0-9]{16,}");
+    for (const char* args :
+         {"render --help", "run --help", "sweep --help", "compare --help", "suite --help",
+          "stability --help", "validate --help", "run sphere-point --threshold -1 -o /nonexistent",
+          "compare a.png b.png --warn -1"}) {
+        FILE* p =
+            popen(("timeout 10 " + std::string(SHADEDIFF_CLI) + " " + args + " 2>&1").c_str(), "r");
+        std::string out;
+        std::array<char, 4096> buf;
+        while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+        pclose(p);
+        EXPECT_FALSE(std::regex_search(out, longNumber)) << args << "\n" << out;
     }
 }
 

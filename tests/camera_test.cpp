@@ -2,7 +2,7 @@
 // pixel centre through the GL matrices, and the clip planes agree.
 #include <gtest/gtest.h>
 
-#include "src/camera.h"
+#include "src/scene/camera.h"
 
 namespace shadediff {
 namespace {

@@ -17,7 +17,7 @@
 #include <random>
 #include <regex>
 
-#include "src/frame.h"
+#include "src/image/frame.h"
 #include "tests/shell.h"
 
 namespace shadediff {

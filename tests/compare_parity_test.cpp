@@ -15,7 +15,7 @@
 #include <random>
 #include <regex>
 
-#include "src/frame.h"
+#include "src/image/frame.h"
 #include "tests/shell.h"
 #include "tests/temp_dir.h"
 

@@ -18,12 +18,12 @@
 #include <random>
 #include <sstream>
 // valijson's string handling trips GCC 12's -Wrestrict false positive
-// (GCC bug 105329); src/scene_loader.cpp shows the same.
+// (GCC bug 105329); src/load/scene_loader.cpp shows the same.
 #pragma GCC diagnostic ignored "-Wrestrict"
 
 #include "compare/images.h"
 #include "compare/json.h"
-#include "src/error.h"
+#include "src/util/error.h"
 #include "tests/compare_schema.h"
 
 namespace shadediff::compare {

@@ -9,9 +9,9 @@
 #include <thread>
 
 #include "raster/rasterizer.h"
-#include "src/error.h"
-#include "src/files.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
 #include "tests/raster_or_skip.h"
 
 namespace shadediff {

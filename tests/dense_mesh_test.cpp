@@ -17,8 +17,8 @@
 #include "pipeline/run.h"
 #include "pipeline/sweep.h"
 #include "report/run_report.h"
-#include "src/error.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/util/error.h"
 
 namespace {
 

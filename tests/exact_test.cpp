@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "raytrace/raytracer.h"
-#include "src/camera.h"
-#include "src/primitives.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/scene/camera.h"
+#include "src/scene/primitives.h"
+#include "src/scene/texture.h"
 #include "src/shading/model.h"
-#include "src/texture.h"
 
 namespace shadediff {
 namespace {

@@ -21,11 +21,11 @@
 #include <nlohmann/json.hpp>
 
 #include "raytrace/raytracer.h"
-#include "src/camera.h"
-#include "src/cryptomatte.h"
-#include "src/frame.h"
-#include "src/frame_info.h"
-#include "src/scene_loader.h"
+#include "src/image/cryptomatte.h"
+#include "src/image/frame.h"
+#include "src/load/scene_loader.h"
+#include "src/scene/camera.h"
+#include "src/scene/frame_info.h"
 #include "tests/shell.h"
 
 namespace shadediff {

@@ -14,7 +14,7 @@
 #include "compare/compare.h"
 #include "raster/rasterizer.h"
 #include "raytrace/raytracer.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
 #include "tests/agreement.h"
 #include "tests/raster_or_skip.h"
 
@@ -172,10 +172,18 @@ TEST_P(SceneScale, BothRenderersGiveTheUnitScaleImage) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Extremes, SceneScale, testing::Values(1e-4, 1e4),
+INSTANTIATE_TEST_SUITE_P(Extremes, SceneScale, testing::Values(1e-4, 1e4, 1e-13, 1e13),
                          [](const testing::TestParamInfo<double>& info) {
-                             return info.param < 1 ? std::string("Tiny_1em4")
-                                                   : std::string("Huge_1ep4");
+                             char name[32];
+                             std::snprintf(name, sizeof name, "%s_%.0e",
+                                           info.param < 1 ? "Tiny" : "Huge", info.param);
+                             std::string n = name;
+                             for (char& c : n)
+                                 if (c == '-')
+                                     c = 'm';
+                                 else if (c == '+')
+                                     c = 'p';
+                             return n;
                          });
 
 // ---- near/far ratio -----------------------------------------------------------

@@ -1,9 +1,9 @@
-// Tests of writeOutput (src/files.h): what every output of shadediff goes
+// Tests of writeOutput (src/util/files.h): what every output of shadediff goes
 // through. Everything happens in a fresh temporary folder; the system's /dev
 // is never written. Links, FIFOs, a device node, descriptors, a directory in
 // the way, a read-only directory and full disks (a file size limit, and a
 // small tmpfs where the kernel lets a test mount one).
-#include "src/files.h"
+#include "src/util/files.h"
 
 #include <gtest/gtest.h>
 
@@ -26,7 +26,7 @@
 #include <sstream>
 #include <thread>
 
-#include "src/error.h"
+#include "src/util/error.h"
 #include "tests/temp_dir.h"
 
 namespace shadediff {

@@ -18,8 +18,8 @@
 #include "pipeline/sweep.h"
 #include "report/run_report.h"
 #include "report/sweep_report.h"
-#include "src/error.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/util/error.h"
 #include "tests/compare_schema.h"
 #include "tests/temp_dir.h"
 

@@ -17,8 +17,8 @@
 #include "compare/flip.h"
 #include "compare/images.h"
 #include "compare/read.h"
-#include "src/error.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
+#include "src/util/error.h"
 #include "tests/compare_schema.h"
 #include "tests/shell.h"
 #include "tests/temp_dir.h"
@@ -367,6 +367,17 @@ TEST(Flip, HdrAgreesWithTheReferenceTool) {
     EXPECT_FALSE(r.medianOfPositive);
     expectReference(r, {0.286727, 0.534803, 0.344092, 0.680138, 0.981209});
     expectMap(r, "reference-map-cornell-hdr.png");
+}
+
+// The published pair of gfx-rs/nv-flip-rs (tests/data/flip/README.md): its
+// README gives mean 0.133285 at 67 ppd from an older reference CLI; NVlabs'
+// current tool prints 0.133276. The map is the one published beside it.
+TEST(Flip, PublishedTreePairAgreesWithTheReferenceTool) {
+    const FlipResult r = flipFiles("tree-ref.png", "tree-test.png");
+    EXPECT_FALSE(r.hdr);
+    EXPECT_NEAR(r.stats.mean, 0.133276, 1e-4);
+    EXPECT_NEAR(r.stats.mean, 0.133285, 1e-4);
+    expectMap(r, "tree-map-nv-flip-rs.png");
 }
 
 TEST(Flip, HdrToneMappersAgreeWithTheReferenceTool) {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "src/error.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
+#include "src/util/error.h"
 
 namespace shadediff {
 namespace {

@@ -1,5 +1,5 @@
-// Tests of src/frame.cpp: EXR/PNG I/O, sRGB transfer, atomic writes, errors.
-#include "src/frame.h"
+// Tests of src/image/frame.cpp: EXR/PNG I/O, sRGB transfer, atomic writes, errors.
+#include "src/image/frame.h"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@
 #include <set>
 #include <sstream>
 
-#include "src/error.h"
+#include "src/util/error.h"
 #include "tests/temp_dir.h"
 
 namespace shadediff {

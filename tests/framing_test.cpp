@@ -1,8 +1,8 @@
-// Framing and the light rig (src/framing.h): the framed scene, ray traced,
+// Framing and the light rig (src/scene/framing.h): the framed scene, ray traced,
 // shows the whole model inside the stated margin (object-id AOV), covers
 // what its bounding and inscribed spheres say it must, keeps depth in
 // [near, far], and the rig's key light leaves a visible highlight.
-#include "src/framing.h"
+#include "src/scene/framing.h"
 
 #include <cmath>
 #include <ostream>
@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "raytrace/raytracer.h"
-#include "src/camera.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/scene/camera.h"
 #include "tests/model_fixtures.h"
 
 namespace shadediff {

@@ -1,4 +1,4 @@
-// The image I/O module (src/imageio.h): OpenImageIO is loaded only by what
+// The image I/O module (src/image/imageio.h): OpenImageIO is loaded only by what
 // needs it, found where it is built, and a missing module is a clear error.
 // What the shadediff processes load is read from glibc's loader trace
 // (LD_DEBUG=files), one file per process.

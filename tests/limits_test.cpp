@@ -5,8 +5,8 @@
 
 #include <cstdlib>
 
-#include "src/memory.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/util/memory.h"
 
 namespace shadediff {
 namespace {

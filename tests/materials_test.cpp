@@ -1,5 +1,5 @@
 // The MTL material model in both renderers: map_Kd textures (bilinear,
-// repeat, the texel-centre convention of src/texture.h), opacity d < 1
+// repeat, the texel-centre convention of src/scene/texture.h), opacity d < 1
 // (sorted blending against front-to-back compositing), illum 0/1/2 and the
 // warning for the others; the lecture's EarthMaterial with a BMP texture.
 #include <gtest/gtest.h>
@@ -13,9 +13,10 @@
 #include "compare/compare.h"
 #include "raster/rasterizer.h"
 #include "raytrace/raytracer.h"
-#include "src/files.h"
-#include "src/scene_loader.h"
-#include "src/texture.h"
+#include "src/load/scene_loader.h"
+#include "src/scene/texture.h"
+#include "src/shading/model.h"
+#include "src/util/files.h"
 
 namespace shadediff {
 namespace {

@@ -2,7 +2,7 @@
 // the same rules as OBJ (errors naming file and element, degenerate faces,
 // computed normals), glTF materials and nodes, model files as scenes and in
 // scene files, and the command line on a broken file of each format.
-#include "src/model_loader.h"
+#include "src/mesh/model_loader.h"
 
 #include <cctype>
 #include <cmath>
@@ -13,9 +13,9 @@
 
 #include <gtest/gtest.h>
 
-#include "src/error.h"
-#include "src/frame.h"
-#include "src/scene_loader.h"
+#include "src/image/frame.h"
+#include "src/load/scene_loader.h"
+#include "src/util/error.h"
 #include "tests/model_fixtures.h"
 #include "tests/shell.h"
 
@@ -240,7 +240,8 @@ TEST(ModelLoader, PolygonsAndLinesInPly) {
     ply += "2 0 7\n";  // a line: not rendered
     const Model model = loadModel(dir.write("line.ply", ply));
     EXPECT_EQ(model.mesh.triangles.size(), 12u);
-    ASSERT_FALSE(model.warnings.empty());
+    // One warning for one problem (the mesh builder sees the line as well).
+    ASSERT_EQ(model.warnings.size(), 1u);
     EXPECT_NE(model.warnings[0].find("1 faces with fewer than 3 vertices ignored"),
               std::string::npos);
 }
@@ -279,8 +280,12 @@ std::vector<BadFile> badFiles() {
                        ": face 5 of 6 face elements ends past the end of the file (truncated?)"});
     }
     out.push_back({"count.ply",
+                   replaced(fixtures::plyBinary(), "element face 6", "element face 60000000"),
+                   ": face 6 of 60000000 face elements ends past the end of the file"});
+    // Past kMaxModelElements: refused from the header, at its line.
+    out.push_back({"huge-count.ply",
                    replaced(fixtures::plyBinary(), "element face 6", "element face 1000000000"),
-                   ": face 6 of 1000000000 face elements ends past the end of the file"});
+                   ":7: element face 1000000000: more than the 67108864 faces a model may have"});
     out.push_back({"negative.ply", replaced(fixtures::plyAscii(), "4 0 4 6 2", "4 0 4 6 -1"),
                    ":19: face 0: vertex index -1 out of range"});
     out.push_back({"notply.ply", "solid box\n", ":1: not a PLY file"});

@@ -1,4 +1,4 @@
-#include "src/obj_loader.h"
+#include "src/mesh/obj_loader.h"
 
 #include <chrono>
 #include <cmath>
@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "src/error.h"
+#include "src/util/error.h"
 #include "tests/temp_dir.h"
 
 namespace shadediff {

@@ -30,7 +30,7 @@
 #include "pipeline/sweep.h"
 #include "report/plot.h"
 #include "report/sweep_report.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
 #include "temp_dir.h"
 
 namespace shadediff {

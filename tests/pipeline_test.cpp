@@ -9,9 +9,9 @@
 
 #include "pipeline/render.h"
 #include "pipeline/run.h"
-#include "src/error.h"
-#include "src/files.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
 
 namespace shadediff::pipeline {
 namespace {

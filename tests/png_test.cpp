@@ -1,7 +1,7 @@
-// Tests of src/png.h: the multithreaded PNG encoder. Every file is read
+// Tests of src/image/png.h: the multithreaded PNG encoder. Every file is read
 // back by OIIO (libpng), pixel for pixel; the bytes do not depend on the
 // number of threads; the chunks are what a PNG reader expects.
-#include "src/png.h"
+#include "src/image/png.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "src/error.h"
+#include "src/util/error.h"
 
 namespace shadediff::compare {
 namespace {

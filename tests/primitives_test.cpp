@@ -4,7 +4,7 @@
 
 #include <map>
 
-#include "src/primitives.h"
+#include "src/scene/primitives.h"
 
 namespace shadediff {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "raster/rasterizer.h"
-#include "src/error.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
+#include "src/util/error.h"
 
 #define RASTER_OR_SKIP(frame, scene, options)                                 \
     Frame frame;                                                              \

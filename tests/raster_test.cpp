@@ -9,9 +9,9 @@
 
 #include "raster/rasterizer.h"
 #include "raytrace/raytracer.h"
-#include "src/files.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
 #include "src/shading/model.h"
+#include "src/util/files.h"
 #include "tests/agreement.h"
 #include "tests/raster_or_skip.h"
 

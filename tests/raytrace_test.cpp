@@ -4,8 +4,8 @@
 #include <cstring>
 
 #include "raytrace/raytracer.h"
-#include "src/camera.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/scene/camera.h"
 #include "src/shading/model.h"
 
 namespace shadediff {

@@ -12,7 +12,7 @@
 #include <fstream>
 
 #include "raster/program.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
 #include "src/shading/model.h"
 
 namespace shadediff::shading {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "compare/regions.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
 
 namespace shadediff::testing_support {
 

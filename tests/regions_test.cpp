@@ -13,8 +13,8 @@
 #include "compare/compare.h"
 #include "compare/json.h"
 #include "compare/regions.h"
-#include "src/error.h"
-#include "src/frame.h"
+#include "src/image/frame.h"
+#include "src/util/error.h"
 #include "tests/regions_plain.h"
 
 namespace {

@@ -1,9 +1,15 @@
 # The repository stands alone and reads well (ctest repository.*):
-#   cmake -DSOURCE_DIR=... -DCHECK=alone|readme|links -P repository_check.cmake
+#   cmake -DSOURCE_DIR=... -DCHECK=alone|readme|links|cli|cli_lines -P repository_check.cmake
 # alone:  no tracked text refers to the shared folder beside a checkout or to a
 #         design contract outside the repository;
 # readme: README.md has at most 300 lines;
-# links:  every relative link in README.md and docs/*.md names a file that exists.
+# links:  every relative link in README.md and docs/*.md names a file that exists;
+# cli:    no function of cli/ (the command line: parse, call, print) is longer
+#         than 60 lines (a function: from a line that opens at column 0 with
+#         "{" to its closing "}" at column 0, as clang-format lays them out);
+# cli_lines: cli/*.cpp and cli/*.h have at most 1,500 lines in all (as wc -l
+#         counts them): the work lives in pipeline/, report/ and serve/; what
+#         cli/ keeps is the commands' flags (CLI11), a call and what it prints.
 cmake_minimum_required(VERSION 3.20)
 set(folders bench cli cmake compare docs fuzz models pipeline raster raytrace report scenes
             scripts src tests .ci)
@@ -60,6 +66,58 @@ elseif(CHECK STREQUAL "links")
         list(JOIN bad "\n  " text)
         message(FATAL_ERROR "links to files that do not exist:\n  ${text}")
     endif()
+elseif(CHECK STREQUAL "cli")
+    file(GLOB sources ${SOURCE_DIR}/cli/*.cpp)
+    set(bad "")
+    foreach(f ${sources})
+        file(STRINGS ${f} lines)
+        set(number 0)
+        set(start 0)
+        foreach(line IN LISTS lines)
+            math(EXPR number "${number} + 1")
+            if(line MATCHES "^[A-Za-z].*[{]$" AND NOT line MATCHES "^(namespace|struct|class|enum|extern)")
+                set(start ${number})
+                set(name "${line}")
+            elseif(line STREQUAL "}" AND start GREATER 0)
+                math(EXPR length "${number} - ${start} + 1")
+                if(length GREATER 60)
+                    file(RELATIVE_PATH rel ${SOURCE_DIR} ${f})
+                    list(APPEND bad "${rel}:${start}: ${length} lines: ${name}")
+                endif()
+                set(start 0)
+            endif()
+        endforeach()
+    endforeach()
+    if(bad)
+        list(JOIN bad "\n  " text)
+        message(FATAL_ERROR "functions of cli/ over 60 lines (split them):\n  ${text}")
+    endif()
+elseif(CHECK STREQUAL "cli_lines")
+    set(limit 1500)
+    file(GLOB sources ${SOURCE_DIR}/cli/*.cpp ${SOURCE_DIR}/cli/*.h)
+    set(total 0)
+    set(sizes "")
+    foreach(f ${sources})
+        file(READ ${f} text)
+        string(REGEX REPLACE "[^\n]" "" newlines "${text}")
+        string(LENGTH "${newlines}" n)
+        math(EXPR total "${total} + ${n}")
+        # Zero-padded, so that the list sorts by size.
+        string(LENGTH "${n}" digits)
+        string(SUBSTRING "000000${n}" ${digits} 6 padded)
+        file(RELATIVE_PATH rel ${SOURCE_DIR} ${f})
+        list(APPEND sizes "${padded} ${rel}")
+    endforeach()
+    if(total GREATER limit)
+        list(SORT sizes ORDER DESCENDING)
+        list(SUBLIST sizes 0 5 biggest)
+        list(TRANSFORM biggest REPLACE "^0*([0-9]+) (.*)$" "\\2 (\\1)")
+        list(JOIN biggest ", " text)
+        message(FATAL_ERROR "cli/ has ${total} lines (*.cpp and *.h); at most ${limit}: move the "
+                            "work into pipeline/, report/ or serve/ (cli parses the flags, calls "
+                            "the pipeline, prints). The biggest: ${text}")
+    endif()
+    message(STATUS "cli/ has ${total} lines (at most ${limit})")
 else()
-    message(FATAL_ERROR "repository_check: CHECK must be alone, readme or links")
+    message(FATAL_ERROR "repository_check: CHECK must be alone, readme, links, cli or cli_lines")
 endif()

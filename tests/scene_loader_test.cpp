@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "src/files.h"
-#include "src/primitives.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/scene/primitives.h"
+#include "src/util/files.h"
 
 namespace shadediff {
 namespace {

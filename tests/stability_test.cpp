@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "raster/model_eval.h"
-#include "src/files.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
 #include "src/shading/stability.h"
+#include "src/util/files.h"
 
 namespace shadediff::shading {
 namespace {

@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -18,8 +19,8 @@
 #include "pipeline/manifest.h"
 #include "pipeline/suite.h"
 #include "report/suite_report.h"
-#include "src/error.h"
-#include "src/files.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
 #include "tests/shell.h"
 
 namespace shadediff {
@@ -314,6 +315,48 @@ TEST_F(SuiteTest, JsonReadsBackAsWritten) {
     report::writeSuiteReport(r, o.dir, "test");
     const pipeline::SuiteResult back = report::readSuiteJson(o.dir + "/suite.json");
     EXPECT_EQ(report::suiteJson(back, "test").dump(), report::suiteJson(r, "test").dump());
+}
+
+// "flip": HDR-FLIP over the case's mask beside the pixel error; the rule
+// fails the case on its own (the pixel bound is loose), the figures are
+// FLIP's, and they read back from suite.json.
+TEST_F(SuiteTest, FlipRuleJudgesOverTheMaskAndReadsBack) {
+    const Manifest m = load(R"({"version": 1,
+  "defaults": {"scene": "sphere-point", "size": "64x48", "shading": "gouraud", "fail": 1},
+  "cases": [
+    {"name": "loose", "flip": {"mean": 1, "percentile": [50, 1]}},
+    {"name": "tight", "flip": {"mean": 1e-6}},
+    {"name": "tight-all", "mask": "all", "flip": {"percentile": [90, 1e-6]}},
+    {"name": "none"}]})");
+    ASSERT_EQ(m.cases.size(), 4u);
+    EXPECT_EQ(m.cases[0].flipRule.failMean, 1.0);
+    EXPECT_EQ(m.cases[0].flipRule.percentile, 50.0);
+    EXPECT_FALSE(m.cases[3].flipRule.any());
+    pipeline::SuiteOptions o;
+    o.dir = (dir_ / "out").string();
+    const pipeline::SuiteResult r = pipeline::runSuite(m, o);
+    if (noGl(r)) GTEST_SKIP() << "no GL context";
+    const pipeline::CaseFigures& loose = r.cases[0].figures;
+    EXPECT_EQ(r.cases[0].status, pipeline::CaseStatus::Pass) << r.cases[0].message;
+    EXPECT_GT(loose.flipMean, 0.0);  // Gouraud's highlight is visible
+    EXPECT_LE(loose.flipMean, loose.flipMax);
+    EXPECT_GT(loose.flipPercentile, 0.0);
+    EXPECT_NE(r.cases[0].message.find("FLIP mean"), std::string::npos);
+    EXPECT_EQ(r.cases[1].status, pipeline::CaseStatus::Fail) << r.cases[1].message;
+    EXPECT_EQ(r.cases[1].figures.flipMean, loose.flipMean);  // same render, same mask
+    EXPECT_TRUE(std::isnan(r.cases[1].figures.flipPercentile));
+    EXPECT_EQ(r.cases[2].status, pipeline::CaseStatus::Fail) << r.cases[2].message;
+    EXPECT_NE(r.cases[2].figures.flipMean, loose.flipMean);  // every pixel, not the interior
+    EXPECT_EQ(r.cases[3].status, pipeline::CaseStatus::Pass);
+    EXPECT_TRUE(std::isnan(r.cases[3].figures.flipMean));
+    report::writeSuiteReport(r, o.dir, "test");
+    const pipeline::SuiteResult back = report::readSuiteJson(o.dir + "/suite.json");
+    EXPECT_EQ(report::suiteJson(back, "test").dump(), report::suiteJson(r, "test").dump());
+    EXPECT_EQ(back.cases[0].spec.flipRule.percentileThreshold, 1.0);
+    EXPECT_NE(error(R"({"version": 1, "cases": [{"name": "a", "scene": "teapot",
+      "fail": 1, "flip": {"mean": 2}}]})")
+                  .find(":2:"),
+              std::string::npos);
 }
 
 // ---- the CLI end to end --------------------------------------------------

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -18,11 +19,13 @@
 
 #include "compare/figures.h"
 #include "pipeline/sweep.h"
+#include "raster/rasterizer.h"
+#include "raytrace/raytracer.h"
 #include "report/plot.h"
 #include "report/sweep_report.h"
-#include "src/error.h"
-#include "src/frame.h"
-#include "src/scene_loader.h"
+#include "src/image/frame.h"
+#include "src/load/scene_loader.h"
+#include "src/util/error.h"
 #include "tests/regions_plain.h"
 #include "tests/shell.h"
 
@@ -230,6 +233,91 @@ TEST_F(Sweep, ReusesTheCachedReferenceAndAnUnmetTargetIsExit2) {
     const json j = json::parse(slurp(dir_ / "sweep.json"));
     for (const json& r : j["references"]) EXPECT_TRUE(r["cached"].get<bool>()) << r.dump();
     EXPECT_TRUE(j["target"]["configuration"].is_null());
+}
+
+// The timed frames are the method's own: colour only, no AOV target drawn
+// into or read back, no AOV written or extra ray cast; the regions' ids and
+// depth come from an untimed second pass whose colour is the timed colour
+// bit for bit. Raster at 1 and 2 samples (MSAA draws a separate AOV pass),
+// the ray tracer at 1 and 4 (off the centre it casts an extra AOV ray).
+TEST(SweepInstrument, TheTimedPassComputesNoAovAndItsColourIsTheAovPasss) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("shadediff_sweep_instrument_" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    pipeline::SweepOptions o;
+    o.dir = dir.string();
+    o.width = o.height = 40;
+    o.repeat = 1;
+    o.referenceSpp = 1;
+    o.axes.renderer = {pipeline::Renderer::Raster, pipeline::Renderer::Raytrace};
+    o.axes.shading = {Shading::Gouraud, Shading::Phong};
+    o.axes.msaa = {1, 2};
+    o.axes.spp = {1, 4};
+    pipeline::SweepResult r;
+    try {
+        r = pipeline::sweep(loadScene("builtin:sphere-point.json"), o);
+    } catch (const Error& e) {
+        fs::remove_all(dir);
+        if (std::string(e.what()).find("cannot create") != std::string::npos)
+            GTEST_SKIP() << "no GL context: " << e.what();
+        throw;
+    }
+    ASSERT_EQ(r.configs.size(), 8u);
+    for (std::size_t i = 0; i < r.configs.size(); ++i) {
+        const pipeline::SweepMeasured::Instrument& m = r.measured[i].instrument;
+        const std::string name = pipeline::label(r.configs[i]);
+        EXPECT_TRUE(m.timedAovTargets.empty()) << name << ": " << m.timedAovTargets.front();
+        EXPECT_EQ(m.timedAovValues, 0u) << name;
+        EXPECT_TRUE(m.colourIdentical) << name;
+        EXPECT_GT(m.aovPassMs, 0.0) << name;
+        // The AOV pass's ids and depth reached the comparison: an interior.
+        EXPECT_GT(r.measured[i].interior.pixels, 200u) << name;  // 252 of 1600
+    }
+    fs::remove_all(dir);
+}
+
+// The records the test above reads are made, not constant: the passes
+// with AOVs report their targets, values and pixels.
+TEST(SweepInstrument, PassesWithAovsReportThem) {
+    const Scene scene = loadScene("builtin:sphere-point.json");
+    raytrace::Options ro;
+    ro.width = ro.height = 16;
+    ro.render.spp = 4;
+    raytrace::Timings t;
+    const Frame traced = raytrace::render(scene, ro, &t);
+    EXPECT_EQ(t.aovPixels, 256u);
+    EXPECT_EQ(t.rays, 256u * 5);
+    ro.aovs = false;
+    const Frame colour = raytrace::render(scene, ro, &t);
+    EXPECT_EQ(t.aovPixels, 0u);
+    EXPECT_EQ(t.rays, 256u * 4);
+    EXPECT_FALSE(colour.hasIds() || colour.hasDepth() || colour.hasNormal());
+    EXPECT_TRUE(traced.hasIds() && traced.hasDepth() && traced.hasNormal());
+    EXPECT_EQ(std::memcmp(colour.rgba.data(), traced.rgba.data(), 256 * sizeof(glm::vec4)), 0);
+    raster::Options go;
+    go.width = go.height = 16;
+    go.render = scene.render;
+    try {
+        raster::Rasterizer every(scene, go);
+        every.draw();
+        EXPECT_EQ(every.timings().aovTargets, (std::vector<std::string>{"id in alpha", "normal"}));
+        EXPECT_EQ(every.timings().aovValuesRead, 256u * 3);
+        go.render.msaa = 2;
+        go.normals = false;
+        raster::Rasterizer msaa(scene, go);
+        msaa.draw();
+        EXPECT_EQ(msaa.timings().aovTargets, (std::vector<std::string>{"id", "depth"}));
+        EXPECT_EQ(msaa.timings().aovValuesRead, 256u * 2);
+        go.aovs = false;
+        raster::Rasterizer bare(scene, go);
+        bare.draw();
+        EXPECT_TRUE(bare.timings().aovTargets.empty());
+        EXPECT_EQ(bare.timings().aovValuesRead, 0u);
+    } catch (const Error& e) {
+        if (std::string(e.what()).find("cannot create") != std::string::npos)
+            GTEST_SKIP() << "no GL context: " << e.what();
+        throw;
+    }
 }
 
 TEST(SweepConfigs, ExpandInKeyOrderSkipRasterExactAndNormalise) {

@@ -20,9 +20,9 @@
 
 #include "pipeline/run.h"
 #include "report/run_report.h"
-#include "src/error.h"
-#include "src/frame.h"
-#include "src/scene_loader.h"
+#include "src/image/frame.h"
+#include "src/load/scene_loader.h"
+#include "src/util/error.h"
 #include "tests/shell.h"
 
 namespace {

@@ -1,4 +1,4 @@
-// Tests of makeTeapot() / teapotTriangles() (src/teapot.cpp).
+// Tests of makeTeapot() / teapotTriangles() (src/scene/teapot.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 #include <glm/glm.hpp>
 
-#include "src/error.h"
-#include "src/primitives.h"
+#include "src/scene/primitives.h"
+#include "src/util/error.h"
 
 #ifndef SHADEDIFF_MODELS_DIR
 #define SHADEDIFF_MODELS_DIR "models"  // relative to the project root

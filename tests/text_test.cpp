@@ -15,7 +15,7 @@
 
 #include "compare/colormap_sampling.h"
 #include "compare/colormaps.h"
-#include "src/error.h"
+#include "src/util/error.h"
 
 namespace shadediff::compare {
 namespace {

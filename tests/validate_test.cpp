@@ -15,12 +15,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compare/flip.h"
 #include "pipeline/validate.h"
 #include "shell.h"
-#include "src/camera.h"
-#include "src/error.h"
-#include "src/files.h"
-#include "src/scene_loader.h"
+#include "src/load/scene_loader.h"
+#include "src/scene/camera.h"
+#include "src/util/error.h"
+#include "src/util/files.h"
 
 namespace shadediff {
 namespace {
@@ -61,6 +62,10 @@ std::set<Finding> named(const pipeline::ValidateResult& r) {
     return s;
 }
 
+// The largest FLIP mean a correct shader's probe may have (LDR-FLIP at 67
+// ppd over the covered pixels; measured at most 1.8e-5 on llvmpipe).
+constexpr double kCorrectFlipMean = 1e-4;
+
 void expectEveryProbePasses(const pipeline::ValidateResult& r) {
     EXPECT_TRUE(r.pass);
     ASSERT_EQ(r.probes.size(), pipeline::probeNames().size());
@@ -68,6 +73,9 @@ void expectEveryProbePasses(const pipeline::ValidateResult& r) {
         EXPECT_TRUE(p.pass) << p.name << ": relative error " << p.error.relative;
         EXPECT_GT(p.error.covered, 0u) << p.name;  // the probe sees its object
         EXPECT_LE(p.error.relative, pipeline::kFailRelative) << p.name;
+        // Perceptually the same image: FLIP sees (next to) nothing.
+        ASSERT_TRUE(p.error.flipMean) << p.name;
+        EXPECT_LE(*p.error.flipMean, kCorrectFlipMean) << p.name;
     }
     EXPECT_TRUE(r.findings.empty());
 }
@@ -179,7 +187,9 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, ValidateBug, testing::ValuesIn(kBugs),
                              return n;
                          });
 
-// Every catalogue id but `other` (and non-finite, its own test) has its shader above.
+// Every catalogue id but `other` (and non-finite, its own test) has its shader
+// above; the object-space ones, which the interface's world-space inputs
+// cannot produce, have lab programs in tests/bindings_test.cpp.
 TEST(Validate, EveryCatalogueEntryHasItsTestShader) {
     std::set<Finding> covered;
     for (const BugCase& c : kBugs) {
@@ -187,7 +197,8 @@ TEST(Validate, EveryCatalogueEntryHasItsTestShader) {
         EXPECT_TRUE(fs::exists(kShaders + c.file)) << c.file;
     }
     for (Finding f : pipeline::kFindings)
-        if (f != Finding::Other && f != Finding::NonFinite) {
+        if (f != Finding::Other && f != Finding::NonFinite && f != Finding::NormalMatrix &&
+            f != Finding::NormalNotTransformed && f != Finding::SpaceMismatch) {
             EXPECT_TRUE(covered.count(f)) << toString(f);
         }
 }
@@ -221,6 +232,34 @@ TEST(Validate, NanIsCaughtAndNamed) {
     EXPECT_FALSE(r.pass);
     EXPECT_GT(r.nonFinitePixels, 0u);
     EXPECT_EQ(named(r), std::set<Finding>{Finding::NonFinite});
+    // FLIP's filters would spread a NaN: no figure rather than a wrong one.
+    for (const pipeline::ProbeResult& p : r.probes)
+        if (p.error.nonFinite > 0) {
+            EXPECT_FALSE(p.error.flipMean) << p.name;
+        }
+}
+
+// Each probe's FLIP is compare's FLIP (LDR, 67 ppd) of the user's image
+// against the reference, counted over the pixels the reference covers; a
+// wrong attenuation is plainly visible where the light's distance matters.
+TEST(Validate, FlipOfEachProbeIsComparesFlipOverTheObject) {
+    VALIDATE_OR_SKIP(r, shaderOptions("attenuation_form.frag", Reflection::BlinnPhong));
+    int failing = 0;
+    for (const pipeline::ProbeResult& p : r.probes) {
+        if (!p.notRun.empty()) continue;
+        ASSERT_TRUE(p.error.flipMean) << p.name;
+        std::vector<std::uint8_t> mask(p.reference.pixelCount());
+        for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = p.reference.objectId[i] != kNoHit;
+        compare::FlipOptions f;
+        f.mask = mask;
+        const compare::FlipResult flip = compare::flipFrames(p.reference, p.test, f);
+        EXPECT_EQ(flip.stats.pixels, p.error.covered) << p.name;
+        EXPECT_DOUBLE_EQ(*p.error.flipMean, flip.stats.mean) << p.name;
+        if (p.pass) continue;
+        ++failing;
+        EXPECT_GT(*p.error.flipMean, 10 * kCorrectFlipMean) << p.name;
+    }
+    EXPECT_GE(failing, 3);
 }
 
 TEST(Validate, CompileErrorNamesTheUsersFileAndLine) {
@@ -270,6 +309,9 @@ TEST_F(ValidateCli, ExitCodesAndJson) {
     EXPECT_EQ(j["probes"].size(), pipeline::probeNames().size());
     const nlohmann::json p = nlohmann::json::parse(std::ifstream(dir_ / "p.json"));
     EXPECT_EQ(p["verdict"], "pass");
+    for (const nlohmann::json& probe : p["probes"])
+        EXPECT_TRUE(probe["error"]["flip_mean"].is_number()) << probe["name"];
+    EXPECT_NE(pass.out.find("FLIP mean"), std::string::npos) << pass.out;
     auto nan = shell(cli() + " validate sphere-point --fragment " + kShaders +
                      "nan.frag --reflection phong");
     EXPECT_EQ(nan.code, 2) << nan.out;

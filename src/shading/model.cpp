@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <string_view>
 
-#include "src/embedded.h"
-#include "src/error.h"
+#include "src/util/embedded.h"
+#include "src/util/error.h"
 
 namespace shadediff {
 namespace shaders {
@@ -17,10 +17,7 @@ namespace shading {
 namespace {
 
 std::string embedded(std::string_view path) {
-    for (std::size_t i = 0; i < shaders::kFileCount; ++i)
-        if (path == shaders::kFiles[i].path)
-            return std::string(shaders::kFiles[i].data, shaders::kFiles[i].size);
-    throw Error(ExitCode::RenderFailure, "shading: " + std::string(path) + " is not embedded");
+    return embeddedText({shaders::kFiles, shaders::kFileCount}, path, "shading");
 }
 
 // ---- One field's value as GLSL, as packed floats, and read back in GLSL.
@@ -150,3 +147,7 @@ std::string glslUnpackLight(const std::string& var, const std::string& array,
 
 }  // namespace shading
 }  // namespace shadediff
+
+glm::vec4 shadediff::sampleBilinear(const Texture& t, glm::vec2 uv) {
+    return shading::f32::sampleTexture(&t, uv);
+}

@@ -150,6 +150,25 @@ SD_INLINE Vec3 safeNormalize(Vec3 v, Vec3 fallback) {
     return normalizeByLength(v, length(v), fallback);
 }
 
+// The unit normal of triangle (a, b, c), (b - a) x (c - a) normalised, or
+// `fallback` when the triangle has no direction. The cross product's squared
+// length is a fourth power of the edges: in float it overflows past edges of
+// about 1.4e9 and vanishes below about 1e-10, so edges longer than 2^30 or
+// shorter than 2^-30 are divided by their largest component first (which
+// the normalisation cancels); other edges are used as they are.
+SD_INLINE Vec3 faceNormal(Vec3 a, Vec3 b, Vec3 c, Vec3 fallback) {
+    Vec3 e1 = b - a;
+    Vec3 e2 = c - a;
+    Real m = max(max(max(abs(e1.x), abs(e1.y)), max(abs(e1.z), abs(e2.x))),
+                 max(abs(e2.y), abs(e2.z)));
+    if (m > Real(1073741824.0) || (m > Real(0.0) && m < Real(9.313225746154785e-10))) {
+        Real s = Real(1.0) / m;
+        e1 = e1 * s;
+        e2 = e2 * s;
+    }
+    return safeNormalize(cross(e1, e2), fallback);
+}
+
 // Two-sided lighting: on a back-facing triangle (facing decided by its
 // geometric normal, as OpenGL decides it) the shading normal is negated.
 SD_INLINE Vec3 facingNormal(Vec3 n, bool backFacing, bool twoSided) {

@@ -8,8 +8,8 @@
 
 #include <glm/glm.hpp>
 
-#include "src/scene.h"
-#include "src/texture.h"
+#include "src/scene/scene.h"
+#include "src/scene/texture.h"
 
 namespace shadediff::shading {
 
@@ -185,3 +185,9 @@ std::string glslFloat(float v);
 const std::string& glslPrelude();
 
 }  // namespace shadediff::shading
+
+namespace shadediff {
+// The texel lookup both renderers use (src/scene/texture.h: bilinear, repeat
+// wrap): the text of src/shading/texture.glsl compiled in C++.
+glm::vec4 sampleBilinear(const Texture& t, glm::vec2 uv);
+}  // namespace shadediff

@@ -8,7 +8,7 @@
 
 #include <glm/glm.hpp>
 
-#include "src/scene.h"
+#include "src/scene/scene.h"
 #include "src/shading/model.h"
 
 namespace shadediff::shading {

@@ -1,6 +1,6 @@
 // Texture sampling (map_Kd) and the textured flat/gouraud colour, written
 // once for both renderers, like model.glsl: valid GLSL 4.50 and C++ with GLM.
-// The convention is stated in src/texture.h: texel centres at
+// The convention is stated in src/scene/texture.h: texel centres at
 // ((i + 1/2) / W, 1 - (j + 1/2) / H), bilinear between the four nearest
 // centres, repeat wrap, no mipmaps, float precision on both sides.
 //

@@ -1,3 +1,3 @@
 // Layering probe (tests/CMakeLists.txt): compiled with the include path of
 // shadediff::raster alone.
-#include "src/scene.h"
+#include "src/scene/scene.h"

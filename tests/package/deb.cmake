@@ -47,5 +47,17 @@ execute_process(COMMAND ${work}/root/usr/bin/shadediff compare ${work}/run/refer
 if(NOT rc EQUAL 0)
     message(FATAL_ERROR "compare of two PNGs from the unpacked package: exit ${rc}\n${out}")
 endif()
+# The Python module, where Debian's python3 reads packages for /usr.
+file(GLOB extension ${work}/root/usr/lib/python3/dist-packages/shadediff/_shadediff*.so)
+if(NOT extension)
+    message(FATAL_ERROR "the package lacks the Python module in /usr/lib/python3/dist-packages")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E env
+                        PYTHONPATH=${work}/root/usr/lib/python3/dist-packages /usr/bin/python3 -c
+                        "import shadediff; print(shadediff.render('teapot', size=(16, 12)).colour.shape)"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "12, 16, 4")
+    message(FATAL_ERROR "import shadediff from the unpacked package: exit ${rc}\n${out}")
+endif()
 message(STATUS "${deb}: Depends: ${depends}")
 file(REMOVE_RECURSE ${work}/root ${work}/run ${work}/_CPack_Packages)

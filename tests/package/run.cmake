@@ -17,7 +17,7 @@ endfunction()
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 foreach(f bin/shadediff lib/libshadediff_core.a lib/libshadediff_compare.a
           lib/shadediff/libshadediff_imageio.so
-          include/shadediff/src/frame.h include/shadediff/compare/compare.h
+          include/shadediff/src/image/frame.h include/shadediff/compare/compare.h
           lib/cmake/shadediff/shadediffConfig.cmake lib/cmake/shadediff/shadediffTargets.cmake
           share/man/man1/shadediff.1 share/bash-completion/completions/shadediff)
     if(NOT EXISTS ${prefix}/${f})
@@ -39,7 +39,7 @@ if(NOT run_output MATCHES "^shadediff ${VERSION}")
     message(FATAL_ERROR "--version printed \"${run_output}\", expected shadediff ${VERSION}")
 endif()
 
-# The installed binary finds its installed image I/O module (src/imageio.h):
+# The installed binary finds its installed image I/O module (src/image/imageio.h):
 # it writes a PNG without it, then reads it back with it.
 file(MAKE_DIRECTORY ${consumer})
 run(${prefix}/bin/shadediff render builtin:teapot.json --size 16x12 -o ${consumer}/t.png)

@@ -1,0 +1,39 @@
+// shadediff::report — the JSON of `shadediff explore`'s API (docs/explore.md)
+// both ways: the state, figures and result documents the page reads, and
+// the POST /api/render body it sends, checked field by field.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/explore.h"
+
+namespace shadediff::report {
+
+// The most bytes a POST body may have; more is a BadField naming the limit.
+inline constexpr std::size_t kMaxExploreBody = 16 * 1024;
+
+// A request's mistake: the field (JSON path, "body" for the whole) and why.
+struct BadField {
+    std::string field, message;
+};
+
+// GET /api/state: the scene, the size, the parameters `p` and their limits.
+nlohmann::ordered_json exploreStateJson(const pipeline::ExploreSession& s,
+                                        const pipeline::ExploreParams& p);
+
+// POST /api/render's answer: the figures, the images' URLs (`generation`
+// keeps a browser from showing a cached one) and the timings.
+nlohmann::ordered_json exploreResultJson(const pipeline::ExploreResult& r,
+                                         std::uint64_t generation);
+
+// The parameters a POST /api/render body asks for: `current` with the
+// fields it names changed (every field optional). Throws BadField.
+pipeline::ExploreParams parseExploreBody(const std::string& body,
+                                         const pipeline::ExploreParams& current,
+                                         const pipeline::ExploreSession& session);
+
+}  // namespace shadediff::report
