@@ -8,7 +8,10 @@
 // Options::liveValues), so neither an edit nor the next mode compiles a
 // program. Targets (issue 32): 150 ms for a shading, tessellation or
 // material change, 250 ms for a light move. The HTTP and PNG transfer to a
-// browser come on top (a few ms on the loopback).
+// browser come on top (a few ms on the loopback). Also the FLIP of a
+// render (session.flip(), which the server computes after answering, when
+// no change waits): the most a change arriving then waits for before its
+// own render starts.
 #include <cstdio>
 #include <vector>
 
@@ -28,7 +31,7 @@ int main() {
         session.render(p);
     }
     constexpr int kRounds = 9;
-    std::vector<double> shading, tessellation, material, light, afterLight;
+    std::vector<double> shading, tessellation, material, light, afterLight, flip;
     const std::string name = scene.materials.back().name;
     const float ns = p.materials[name].ns;
     const glm::vec3 position = p.lights[0].position;
@@ -36,6 +39,7 @@ int main() {
     for (int i = 0; i < kRounds; ++i) {
         p.shading = i % 2 ? Shading::Gouraud : Shading::Phong;
         shading.push_back(session.render(p).timings.total);
+        flip.push_back(session.flip().ms);
     }
     for (int i = 0; i < kRounds; ++i) {
         p.tessellation = i % 2 ? 1.0 : 2.0;
@@ -55,16 +59,18 @@ int main() {
     }
     const double s = bench::median(shading), t = bench::median(tessellation),
                  m = bench::median(material), l = bench::median(light),
-                 a = bench::median(afterLight);
+                 a = bench::median(afterLight), f = bench::median(flip);
     std::printf("explore, teapot at 320x240, %d rounds (median ms; target)\n", kRounds);
     std::printf("  shading mode   %7.1f   150\n", s);
     std::printf("  tessellation   %7.1f   150\n", t);
     std::printf("  material ns    %7.1f   150\n", m);
     std::printf("  light move     %7.1f   250\n", l);
     std::printf("  shading mode after a light move  %7.1f   150\n", a);
+    std::printf("  FLIP of a render (after the answer)  %7.1f\n", f);
     std::printf(
         "{\"bench\": \"explore\", \"shading_ms\": %.2f, \"tessellation_ms\": %.2f, "
-        "\"material_ms\": %.2f, \"light_ms\": %.2f, \"shading_after_light_ms\": %.2f}\n",
-        s, t, m, l, a);
+        "\"material_ms\": %.2f, \"light_ms\": %.2f, \"shading_after_light_ms\": %.2f, "
+        "\"flip_ms\": %.2f}\n",
+        s, t, m, l, a, f);
     return 0;
 }

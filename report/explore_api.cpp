@@ -147,6 +147,24 @@ json exploreResultJson(const pipeline::ExploreResult& r, std::uint64_t generatio
     return j;
 }
 
+json exploreFlipJson(const pipeline::ExploreSession::Flip& f, std::uint64_t generation) {
+    json j;
+    j["flip"] = {
+        {"mean", f.mean ? json(*f.mean) : json(nullptr)}, {"pixels", f.pixels}, {"ms", f.ms}};
+    j["generation"] = generation;
+    return j;
+}
+
+std::optional<std::uint64_t> parseGeneration(const std::string& text) {
+    if (text.empty() || text.size() > 19) return std::nullopt;
+    std::uint64_t g = 0;
+    for (const char c : text) {
+        if (c < '0' || c > '9') return std::nullopt;
+        g = g * 10 + std::uint64_t(c - '0');
+    }
+    return g;
+}
+
 ExploreParams parseExploreBody(const std::string& body, const ExploreParams& current,
                                const pipeline::ExploreSession& session) {
     if (body.size() > kMaxExploreBody)

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -29,6 +30,16 @@ nlohmann::ordered_json exploreStateJson(const pipeline::ExploreSession& s,
 // keeps a browser from showing a cached one) and the timings.
 nlohmann::ordered_json exploreResultJson(const pipeline::ExploreResult& r,
                                          std::uint64_t generation);
+
+// GET /api/flip's answer: the FLIP mean of generation `generation`'s render
+// (LDR-FLIP over the pixels the reference covers; null over none), the
+// pixels counted and the milliseconds it took.
+nlohmann::ordered_json exploreFlipJson(const pipeline::ExploreSession::Flip& f,
+                                       std::uint64_t generation);
+
+// A generation as the `g` query parameter gives it: decimal digits only
+// (at most 19); nullopt otherwise.
+std::optional<std::uint64_t> parseGeneration(const std::string& text);
 
 // The parameters a POST /api/render body asks for: `current` with the
 // fields it names changed (every field optional). Throws BadField.

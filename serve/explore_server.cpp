@@ -4,13 +4,16 @@
 // session (its GL context). A POST /api/render puts its parameters in the
 // one pending slot, replacing (and answering 409 to) any request still
 // waiting there: the latest wins, and the work queued is at most one
-// render running and one waiting, however many requests come. SIGINT and
-// SIGTERM are taken by a thread of their own (sigwait), which stops the
-// server; serveExplore then returns.
+// render running and one waiting, however many requests come. The render
+// thread publishes each render (Shown, in the order rendered) and, when no
+// request waits, the FLIP of the render shown (GET /api/flip waits for
+// it). SIGINT and SIGTERM are taken by a thread of their own (sigwait),
+// which stops the server; serveExplore then returns.
 #include "serve/explore_server.h"
 
 #include <pthread.h>
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdlib>
 #include <future>
@@ -43,6 +46,48 @@ using pipeline::ExploreParams;
 // httplib itself refuses a body over kPayloadCeiling with 413; one over
 // report::kMaxExploreBody is a 400 naming the limit.
 constexpr std::size_t kPayloadCeiling = 1024 * 1024;
+// How long GET /api/flip waits for the render thread (a FLIP takes tens of
+// milliseconds; a render queued first comes before it).
+constexpr int kFlipWaitSeconds = 10;
+
+std::map<std::string, std::string> imagesOf(const pipeline::ExploreResult& r) {
+    return {{"raster", r.raster},
+            {"reference", r.reference},
+            {"heatmap", r.heatmap},
+            {"attribution", r.attribution}};
+}
+
+// What the page shows now: the last render's images and parameters, and
+// the FLIP of that render once the render thread had time for it. Written
+// by the render thread only, in the order it rendered.
+struct Shown {
+    std::mutex mutex;
+    std::condition_variable flipped;  // flip or generation changed, or stopping
+    std::uint64_t generation = 0;
+    std::map<std::string, std::string> images;  // "raster" -> PNG bytes
+    ExploreParams params;
+    std::optional<pipeline::ExploreSession::Flip> flip;  // of `generation`'s render
+    bool stopping = false;
+
+    std::uint64_t publish(const pipeline::ExploreResult& r, const ExploreParams& p) {
+        std::lock_guard<std::mutex> lock(mutex);
+        images = imagesOf(r);
+        params = p;
+        flip.reset();
+        flipped.notify_all();
+        return ++generation;
+    }
+    void publishFlip(std::uint64_t g, const pipeline::ExploreSession::Flip& f) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (g == generation) flip = f;
+        flipped.notify_all();
+    }
+    void stop() {
+        std::lock_guard<std::mutex> lock(mutex);
+        stopping = true;
+        flipped.notify_all();
+    }
+};
 
 // The render thread's side: one pending request, the latest.
 class LatestWins {
@@ -51,6 +96,7 @@ public:
         std::optional<pipeline::ExploreResult> result;
         std::string error;  // a render failure
         ExploreParams params;
+        std::uint64_t generation = 0;  // Shown's, when rendered
     };
     // Waits for the render of `params`; nullopt when a later request
     // replaced it before it started, or the server stops.
@@ -66,21 +112,33 @@ public:
         outcomes_.erase(id);
         return o;
     }
-    // The render thread: takes the latest pending request, renders, answers.
-    void serve(pipeline::ExploreSession& session) {
+    // The render thread: takes the latest pending request, renders,
+    // publishes and answers; with no request waiting, the FLIP of the
+    // render shown (session.flip(): the session's last render is Shown's).
+    void serve(pipeline::ExploreSession& session, Shown& shown, std::uint64_t shownGeneration) {
+        std::uint64_t flipOwed = shownGeneration;  // 0: none (generations count from 1)
         for (;;) {
             std::pair<std::uint64_t, ExploreParams> job;
             {
                 std::unique_lock<std::mutex> lock(mutex_);
-                wake_.wait(lock, [&] { return stopping_ || pending_; });
+                wake_.wait(lock, [&] { return stopping_ || pending_ || flipOwed != 0; });
                 if (stopping_) return;
+                if (!pending_) {
+                    lock.unlock();
+                    shown.publishFlip(flipOwed, session.flip());
+                    flipOwed = 0;
+                    continue;
+                }
                 job = std::move(*pending_);
                 pending_.reset();
             }
             Outcome o;
             o.params = job.second;
+            flipOwed = 0;
             try {
                 o.result = session.render(job.second);
+                o.generation = shown.publish(*o.result, o.params);
+                flipOwed = o.generation;
             } catch (const std::exception& e) {
                 o.error = e.what();
             }
@@ -106,21 +164,6 @@ private:
     bool stopping_ = false;
 };
 
-// What the page shows now: the last render's images and parameters.
-struct Shown {
-    std::mutex mutex;
-    std::uint64_t generation = 0;
-    std::map<std::string, std::string> images;  // "raster" -> PNG bytes
-    ExploreParams params;
-};
-
-std::map<std::string, std::string> imagesOf(const pipeline::ExploreResult& r) {
-    return {{"raster", r.raster},
-            {"reference", r.reference},
-            {"heatmap", r.heatmap},
-            {"attribution", r.attribution}};
-}
-
 void sendJson(httplib::Response& res, int status, const json& j) {
     res.status = status;
     res.set_content(j.dump(), "application/json");
@@ -141,6 +184,7 @@ public:
             int got = 0;
             sigwait(&signals, &got);
             queue_.stop();
+            shown_.stop();
             server_.stop();
         });
         if (options_.listening) options_.listening(port_);
@@ -148,6 +192,7 @@ public:
         // Stopped by a signal (or the listener failed): wake the signal
         // thread if it still waits, and the render thread.
         queue_.stop();
+        shown_.stop();
         pthread_kill(signalThread.native_handle(), SIGTERM);
         signalThread.join();
         renderer_.join();
@@ -183,25 +228,23 @@ private:
     // machine without a GL context fails here (exit 5), not per request.
     void startRenderer() {
         renderer_ = std::thread([this] {
+            std::uint64_t first = 0;
             try {
                 auto s = std::make_unique<pipeline::ExploreSession>(
                     scene_, options_.width, options_.height, options_.threads, options_.backend);
-                first_ = s->render(s->params());
+                first = shown_.publish(s->render(s->params()), s->params());
                 session_ = std::move(s);
             } catch (...) {
                 failure_ = std::current_exception();
             }
             started_.set_value();
-            if (session_) queue_.serve(*session_);
+            if (session_) queue_.serve(*session_, shown_, first);
         });
         started_.get_future().wait();
         if (failure_) {
             renderer_.join();
             std::rethrow_exception(failure_);
         }
-        shown_.params = session_->params();
-        shown_.generation = 1;
-        shown_.images = imagesOf(*first_);
     }
 
     void routes() {
@@ -229,6 +272,9 @@ private:
         });
         server_.Post("/api/render", [this](const httplib::Request& req, httplib::Response& res) {
             render(req, res);
+        });
+        server_.Get("/api/flip", [this](const httplib::Request& req, httplib::Response& res) {
+            flip(req, res);
         });
         server_.Get(R"(/images/(raster|reference|heatmap|attribution)\.png)",
                     [this](const httplib::Request& req, httplib::Response& res) {
@@ -261,13 +307,43 @@ private:
             sendJson(res, 500, {{"error", o->error}});
             return;
         }
-        std::lock_guard<std::mutex> lock(shown_.mutex);
-        const std::uint64_t generation = ++shown_.generation;
-        shown_.params = o->params;
-        shown_.images = imagesOf(*o->result);
-        json j = report::exploreResultJson(*o->result, generation);
-        j["state"] = report::exploreStateJson(*session_, shown_.params);
+        json j = report::exploreResultJson(*o->result, o->generation);
+        j["state"] = report::exploreStateJson(*session_, o->params);
         sendJson(res, 200, j);
+    }
+
+    // GET /api/flip?g=N: the FLIP of generation N's render (default: the
+    // one shown), once the render thread has computed it; 409 when a later
+    // render replaced N first, 400 for a generation not rendered yet.
+    void flip(const httplib::Request& req, httplib::Response& res) {
+        std::unique_lock<std::mutex> lock(shown_.mutex);
+        std::uint64_t g = shown_.generation;
+        if (req.has_param("g")) {
+            const std::optional<std::uint64_t> asked =
+                report::parseGeneration(req.get_param_value("g"));
+            if (!asked || *asked > shown_.generation || *asked == 0) {
+                sendJson(res, 400,
+                         {{"error", "g: not a generation rendered (1 to " +
+                                        std::to_string(shown_.generation) + ")"},
+                          {"field", "g"}});
+                return;
+            }
+            g = *asked;
+        }
+        shown_.flipped.wait_for(lock, std::chrono::seconds(kFlipWaitSeconds), [&] {
+            return shown_.stopping || shown_.generation != g || shown_.flip;
+        });
+        if (shown_.generation != g) {
+            sendJson(res, 409, {{"error", "superseded by a later render"}, {"superseded", true}});
+            return;
+        }
+        if (!shown_.flip) {
+            sendJson(res, 503,
+                     {{"error", "the FLIP of generation " + std::to_string(g) +
+                                    " is not ready (the server is busy or stopping)"}});
+            return;
+        }
+        sendJson(res, 200, report::exploreFlipJson(*shown_.flip, g));
     }
 
     const ExploreServerOptions& options_;
@@ -278,8 +354,8 @@ private:
     LatestWins queue_;
     Shown shown_;
     std::unique_ptr<pipeline::ExploreSession> session_;
-    // The render thread's start: what it made or the failure, then started_.
-    std::optional<pipeline::ExploreResult> first_;
+    // The render thread's start: the session and its first render shown, or
+    // the failure, then started_.
     std::exception_ptr failure_;
     std::promise<void> started_;
     std::thread renderer_;

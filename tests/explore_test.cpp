@@ -229,10 +229,38 @@ TEST(ExploreServer, ServesThePageAndTheApiAndRefusesBadRequests) {
         EXPECT_EQ(image->status, 200) << url;
         EXPECT_EQ(image->body.substr(1, 3), "PNG") << url;
     }
+    // The FLIP of that render, once the server has computed it: a mean in
+    // (0, 1) over the pixels the reference covers, at most every pixel.
+    const std::uint64_t g = j["generation"];
+    auto flip = c.Get(("/api/flip?g=" + std::to_string(g)).c_str());
+    ASSERT_TRUE(flip);
+    ASSERT_EQ(flip->status, 200) << flip->body;
+    const json f = json::parse(flip->body);
+    EXPECT_EQ(f["generation"], g);
+    EXPECT_GT(f["flip"]["mean"].get<double>(), 0.0);
+    EXPECT_LT(f["flip"]["mean"].get<double>(), 1.0);
+    EXPECT_GT(f["flip"]["pixels"].get<int>(), 0);
+    EXPECT_LE(f["flip"]["pixels"].get<int>(), 64 * 48);
+
     // Only the shading changes: the reference is kept.
     r = c.Post("/api/render", R"({"shading": "phong"})", "application/json");
     ASSERT_TRUE(r);
     EXPECT_FALSE(json::parse(r->body)["reference_rendered"].get<bool>());
+    // The earlier render's FLIP is gone with it; no generation is ahead.
+    flip = c.Get(("/api/flip?g=" + std::to_string(g)).c_str());
+    ASSERT_TRUE(flip);
+    EXPECT_EQ(flip->status, 409);
+    for (const std::string& bad : {std::to_string(g + 5), std::string("0"), std::string("-1"),
+                                   std::string("1e3"), std::string(30, '9')}) {
+        flip = c.Get(("/api/flip?g=" + bad).c_str());
+        ASSERT_TRUE(flip);
+        EXPECT_EQ(flip->status, 400) << bad;
+        EXPECT_EQ(json::parse(flip->body)["field"], "g") << bad;
+    }
+    flip = c.Get("/api/flip");  // the render shown
+    ASSERT_TRUE(flip);
+    ASSERT_EQ(flip->status, 200) << flip->body;
+    EXPECT_EQ(json::parse(flip->body)["generation"], g + 1);
 
     EXPECT_EQ(badField(c, "{\"tessellation\": 0}"), "tessellation");
     EXPECT_EQ(badField(c, "{\"tessellation\": \"4\"}"), "tessellation");

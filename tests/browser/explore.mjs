@@ -1,6 +1,7 @@
 // The explore page in a real browser (Debian's Chromium, driven by
 // puppeteer-core): load the page, see the figures, move the tessellation
-// slider and see them change, switch A/B, zoom, take a screenshot; then
+// slider and see them change and the FLIP mean of that render, switch A/B,
+// zoom, take a screenshot; then
 // SIGTERM stops the server with exit 0. Usage: node explore.mjs SHADEDIFF
 // (ctest runs it as Browser.Explore). Exits 1 on any failure, 77 (skipped)
 // without puppeteer-core.
@@ -65,6 +66,14 @@ try {
   const tess = await page.$eval('#tessellationValue', (s) => s.textContent);
   if (tess !== '4') fail('tessellation shown as ' + tess);
 
+  // FLIP follows the render it belongs to.
+  const g1 = await generation();
+  await page.waitForFunction((g) => Number(document.body.dataset.flipGeneration) === g,
+                             { timeout: 60000 }, g1);
+  const flip = await page.$eval('#flip', (r) => r.children[1].textContent);
+  if (!/^[0-9.e-]+$/.test(flip) || !(Number(flip) > 0 && Number(flip) < 1))
+    fail('FLIP mean shown as ' + flip);
+
   // A/B: the first panel shows the reference, then the raster again.
   const src = () => page.$eval('#abImage', (i) => i.getAttribute('src'));
   if (!(await src()).includes('raster')) fail('A/B does not start on the raster image');
@@ -83,7 +92,7 @@ try {
   if (statSync(shot).size < 10000) fail('the screenshot is nearly empty');
   if (errors.length) fail('page errors: ' + errors.join('; '));
   console.log('browser: explore page: figures ' + before + ' -> ' + after +
-              ' (tessellation 4), A/B, zoom, screenshot: ok');
+              ' (tessellation 4), FLIP ' + flip + ', A/B, zoom, screenshot: ok');
   ok = true;
 } finally {
   await browser.close();
