@@ -13,8 +13,15 @@
 // uniform in [0, 1), independently in both files, so nothing compresses
 // (EXR, PNG) and every pixel differs: the worst case for the heatmap's PNG.
 //
+// Each pair is timed idle; the render-like pair also statistics only
+// (`compare A B`, idiff's work) idle, pinned to one core (`taskset -c 0`,
+// CPU seconds) and with a busy loop on the other core (wall).
+//
 // Usage: compare_bench [ROUNDS]   (default 5; the median of each is reported)
 // Prints a table and, as its last line, one JSON object for bench/run.
+#include <sched.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,6 +30,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,36 +77,98 @@ using shadediff::bench::median;
 using shadediff::bench::ProcessRun;
 using shadediff::bench::runQuiet;  // wall time, CPU and peak memory of a child
 
+// How both commands run: on an idle machine; both pinned to CPU 0 with
+// `taskset -c 0` (idiff 2.4 has no thread option: the single-core figure,
+// read as CPU seconds); or unpinned while a busy loop holds CPU 1 (a
+// neighbour's job).
+enum class Mode { Idle, OneCore, BusyCore };
+const char* modeName(Mode m) {
+    return m == Mode::Idle ? "idle" : m == Mode::OneCore ? "taskset -c 0" : "CPU 1 busy";
+}
+
+// A busy loop pinned to CPU 1 while it lives (a child process: the bench's
+// own threads stay unpinned).
+class BusyCore {
+public:
+    BusyCore() {
+        pid_ = fork();
+        if (pid_ == 0) {
+            cpu_set_t one;
+            CPU_ZERO(&one);
+            CPU_SET(1, &one);
+            sched_setaffinity(0, sizeof one, &one);
+            volatile std::uint64_t spin = 0;
+            for (;;) spin = spin + 1;
+        }
+    }
+    ~BusyCore() {
+        if (pid_ > 0) {
+            kill(pid_, SIGKILL);
+            waitpid(pid_, nullptr, 0);
+        }
+    }
+    BusyCore(const BusyCore&) = delete;
+    BusyCore& operator=(const BusyCore&) = delete;
+
+private:
+    pid_t pid_ = -1;
+};
+
+struct Figures {
+    double median = 0, min = 0, max = 0;
+};
+Figures figuresOf(std::vector<double> v) {
+    return {median(v), *std::min_element(v.begin(), v.end()),
+            *std::max_element(v.begin(), v.end())};
+}
+
 struct PairResult {
-    double ours = 0, peer = 0, oursMin = 0, oursMax = 0, peerMin = 0, peerMax = 0;
+    Figures ours, peer;          // wall seconds (Mode::OneCore: CPU seconds)
+    std::vector<double> ratios;  // ours / peer, round by round
     double oursRss = 0, peerRss = 0;
     double sizeA = 0, sizeB = 0;  // MB
     bool ran = false;
 };
 
-// Both commands on files a and b, one warm-up each, then `rounds` alternating.
-PairResult measure(const fs::path& dir, const std::string& a, const std::string& b, int rounds) {
+// Both commands on files a and b, one warm-up each, then `rounds`
+// alternating. `statisticsOnly`: `compare A B` (idiff's work: the figures);
+// otherwise with --json and --heatmap as the product's users run it.
+PairResult measure(const fs::path& dir, const std::string& a, const std::string& b, int rounds,
+                   bool statisticsOnly, Mode mode) {
     const std::string json = (dir / "compare.json").string(), heat = (dir / "heatmap.png").string();
-    const std::vector<std::string> ours = {SHADEDIFF_CLI, "compare", a,           b,
-                                           "--json",      json,      "--heatmap", heat};
-    const std::vector<std::string> peer = {"idiff", a, b};
+    std::vector<std::string> ours = {SHADEDIFF_CLI, "compare", a, b};
+    if (!statisticsOnly) ours.insert(ours.end(), {"--json", json, "--heatmap", heat});
+    std::vector<std::string> peer = {"idiff", a, b};
+    if (mode == Mode::OneCore)
+        for (auto* args : {&ours, &peer}) args->insert(args->begin(), {"taskset", "-c", "0"});
+    std::optional<BusyCore> busy;
+    if (mode == Mode::BusyCore) busy.emplace();
+    fs::remove(json);
+    fs::remove(heat);
     const ProcessRun warmOurs = runQuiet(ours), warmPeer = runQuiet(peer);
-    const bool wrote = fs::exists(json) && fs::exists(heat);
+    const bool wrote = statisticsOnly || (fs::exists(json) && fs::exists(heat));
     std::vector<double> oursTimes, peerTimes, oursRss, peerRss;
+    PairResult r;
     for (int i = 0; i < rounds; ++i) {
-        const ProcessRun o = runQuiet(ours), p = runQuiet(peer);
-        oursTimes.push_back(o.wall);
-        peerTimes.push_back(p.wall);
+        // Alternated: which runs first changes each round.
+        ProcessRun o, p;
+        if (i % 2) {
+            p = runQuiet(peer);
+            o = runQuiet(ours);
+        } else {
+            o = runQuiet(ours);
+            p = runQuiet(peer);
+        }
+        const double ot = mode == Mode::OneCore ? o.cpu : o.wall;
+        const double pt = mode == Mode::OneCore ? p.cpu : p.wall;
+        oursTimes.push_back(ot);
+        peerTimes.push_back(pt);
+        r.ratios.push_back(ot / pt);
         oursRss.push_back(o.maxRssMiB);
         peerRss.push_back(p.maxRssMiB);
     }
-    PairResult r;
-    r.ours = median(oursTimes);
-    r.peer = median(peerTimes);
-    r.oursMin = *std::min_element(oursTimes.begin(), oursTimes.end());
-    r.oursMax = *std::max_element(oursTimes.begin(), oursTimes.end());
-    r.peerMin = *std::min_element(peerTimes.begin(), peerTimes.end());
-    r.peerMax = *std::max_element(peerTimes.begin(), peerTimes.end());
+    r.ours = figuresOf(oursTimes);
+    r.peer = figuresOf(peerTimes);
     r.oursRss = median(oursRss);
     r.peerRss = median(peerRss);
     r.sizeA = fs::file_size(a) / 1e6;
@@ -109,19 +179,19 @@ PairResult measure(const fs::path& dir, const std::string& a, const std::string&
     return r;
 }
 
-void print(const char* what, const PairResult& r, int rounds) {
-    std::printf("compare, %s: two %dx%d RGBA float EXR (zip, %.0f + %.0f MB), %d rounds, median\n",
-                what, kSize, kSize, r.sizeA, r.sizeB, rounds);
+void print(const char* pair, bool statisticsOnly, Mode mode, const PairResult& r, int rounds) {
+    const Figures q = figuresOf(r.ratios);
+    const char* unit = mode == Mode::OneCore ? "CPU s" : "s";
+    std::printf("compare, %s (%.0f + %.0f MB), %s, %d alternated rounds, median (min-max)\n", pair,
+                r.sizeA, r.sizeB, modeName(mode), rounds);
+    std::printf("  shadediff compare A B%-26s %.3f %s (%.3f-%.3f), peak %.0f MiB\n",
+                statisticsOnly ? ":" : " --json J --heatmap H.png:", r.ours.median, unit,
+                r.ours.min, r.ours.max, r.oursRss);
+    std::printf("  idiff A B:%37s %.3f %s (%.3f-%.3f), peak %.0f MiB\n", "", r.peer.median, unit,
+                r.peer.min, r.peer.max, r.peerRss);
     std::printf(
-        "  shadediff compare A B --json J --heatmap H.png: %.3f s (min %.3f, max %.3f), "
-        "peak %.0f MiB\n",
-        r.ours, r.oursMin, r.oursMax, r.oursRss);
-    std::printf(
-        "  idiff A B:                                       %.3f s (min %.3f, max %.3f), "
-        "peak %.0f MiB\n",
-        r.peer, r.peerMin, r.peerMax, r.peerRss);
-    std::printf(
-        "  ratio shadediff / idiff: %.3f (goal <= 1.0)%s\n", r.ours / r.peer,
+        "  ratio shadediff / idiff: %.3f (rounds %.3f-%.3f; goal <= 1.0)%s\n", q.median, q.min,
+        q.max,
         r.ran ? "" : "  [a command did not exit 2 or wrote nothing: check the installation]");
 }
 
@@ -161,18 +231,39 @@ int main(int argc, char** argv) {
         fs::remove_all(dir);
         return 4;
     }
-    const PairResult render = measure(dir, a, b, rounds);
-    const PairResult noise = measure(dir, na, nb, rounds);
+    // The render-like pair in every mode, statistics only (idiff's work)
+    // and with the files users ask for; the noise pair idle.
+    struct Case {
+        const char* name;
+        std::string a, b;
+        bool statisticsOnly;
+        Mode mode;
+        PairResult r;
+    };
+    std::vector<Case> cases = {
+        {"render-like pair", a, b, true, Mode::Idle, {}},
+        {"render-like pair", a, b, true, Mode::OneCore, {}},
+        {"render-like pair", a, b, true, Mode::BusyCore, {}},
+        {"render-like pair", a, b, false, Mode::Idle, {}},
+        {"noise pair", na, nb, false, Mode::Idle, {}},
+    };
+    bool ok = true;
+    for (Case& c : cases) {
+        c.r = measure(dir, c.a, c.b, rounds, c.statisticsOnly, c.mode);
+        ok = ok && c.r.ran;
+    }
     fs::remove_all(dir);
-    print("render-like pair", render, rounds);
-    print("noise pair", noise, rounds);
+    for (const Case& c : cases) print(c.name, c.statisticsOnly, c.mode, c.r, rounds);
+    const auto ratio = [](const Case& c) { return figuresOf(c.r.ratios).median; };
     std::printf(
-        "{\"benchmark\": \"compare_exr_4096\", \"shadediff_s\": %.3f, \"idiff_s\": %.3f, "
-        "\"ratio_vs_idiff\": %.3f, \"shadediff_peak_mib\": %.0f, \"idiff_peak_mib\": %.0f, "
-        "\"noise_shadediff_s\": %.3f, \"noise_idiff_s\": %.3f, \"noise_ratio_vs_idiff\": %.3f, "
-        "\"rounds\": %d, \"ok\": %s}\n",
-        render.ours, render.peer, render.ours / render.peer, render.oursRss, render.peerRss,
-        noise.ours, noise.peer, noise.ours / noise.peer, rounds,
-        render.ran && noise.ran ? "true" : "false");
-    return render.ran && noise.ran ? 0 : 1;
+        "{\"benchmark\": \"compare_exr_4096\", \"stats_ratio_vs_idiff\": %.3f, "
+        "\"stats_cpu_ratio_one_core\": %.3f, \"stats_ratio_busy_core\": %.3f, "
+        "\"shadediff_s\": %.3f, \"idiff_s\": %.3f, \"ratio_vs_idiff\": %.3f, "
+        "\"shadediff_peak_mib\": %.0f, \"idiff_peak_mib\": %.0f, \"noise_shadediff_s\": %.3f, "
+        "\"noise_idiff_s\": %.3f, \"noise_ratio_vs_idiff\": %.3f, \"rounds\": %d, \"ok\": %s}\n",
+        ratio(cases[0]), ratio(cases[1]), ratio(cases[2]), cases[3].r.ours.median,
+        cases[3].r.peer.median, ratio(cases[3]), cases[3].r.oursRss, cases[3].r.peerRss,
+        cases[4].r.ours.median, cases[4].r.peer.median, ratio(cases[4]), rounds,
+        ok ? "true" : "false");
+    return ok ? 0 : 1;
 }
