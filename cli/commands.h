@@ -1,11 +1,9 @@
-// The subcommands and what every one shares (common.cpp). Each register
+// The subcommands and what every one shares (main.cpp). Each register
 // function adds its commands' options to the CLI11 app and returns what runs
-// each (its file: cli/NAME_command.cpp); main() runs the one the user chose
-// and returns its exit code.
+// each; main() runs the one the user chose and returns its exit code.
 #pragma once
 
 #include <functional>
-#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "pipeline/scene_argument.h"
+#include "raster/rasterizer.h"
 #include "src/load/scene_loader.h"
 #include "src/scene/scene.h"
 
@@ -25,20 +24,19 @@ using Command = std::pair<CLI::App*, std::function<int()>>;
 inline constexpr const char* kSceneArgumentHelp =
     "Scene file (.json), model file (OBJ, PLY, STL, glTF, GLB) or built-in scene name";
 
-// Loads a scene argument (a scene file, a model file loadScene builds a scene
-// for, or the name of a built-in scene), printing its warnings to stderr,
-// with `options` and the resource limits the environment sets
-// (withEnvironmentLimits). Throws Error(BadInput) when it is neither.
+// Loads a scene argument (pipeline::sceneArgumentPath) with `options` and
+// the environment's resource limits, printing its warnings to stderr.
+// Throws Error(BadInput) when it is neither a scene, a model nor a name.
 Scene loadSceneArgument(const std::string& arg, const LoadOptions& options = {});
 
-// The command line as typed (report::commandLineText): what run.json and
+// The command line as typed (report::commandLineText), which run.json and
 // sweep.json record. main() sets it.
 void setCommandLine(int argc, char** argv);
 const std::string& commandLine();
 
-// The transform of an option that takes one of `names` (in that order) and
-// stores its value: anything else, the values' numbers included, is a usage
-// error listing the names; --help shows "{flat,gouraud,...}".
+// The transform of an option that takes one of `names` (in that order):
+// anything else, the values' numbers included, is a usage error listing
+// the names; --help shows "{flat,gouraud,...}".
 CLI::Validator namedValues(const std::vector<std::pair<std::string, long long>>& names);
 
 // namedValues for `values` by toString's names.
@@ -50,60 +48,61 @@ CLI::Validator enumValues(const E (&values)[N]) {
 }
 
 // An option whose value is one of `values`, by toString's names, parsed
-// straight into the enum (an unknown name is a usage error listing them).
+// straight into the enum.
 template <typename E, std::size_t N>
 CLI::Option* addEnumOption(CLI::App* cmd, const std::string& name, E& target, const E (&values)[N],
                            const std::string& help) {
     return cmd->add_option(name, target, help)->transform(enumValues(values));
 }
 
-// A number option's check, where CLI11's Range, PositiveNumber and
-// NonNegativeNumber let nan through (every comparison with it is false):
-// the value must be a number, not nan, finite unless `allowInfinity`, and
-// lo <= x <= hi (lo < x when `openLow`). Refused: a usage error at parse
-// time, before anything is read or rendered.
+// A number option's check (CLI11's Range and PositiveNumber let nan
+// through): a number, not nan, finite unless `allowInfinity`, and
+// lo <= x <= hi (lo < x when `openLow`); refused at parse time.
 CLI::Validator numberIn(double lo, double hi, bool openLow = false, bool allowInfinity = false);
-// x > 0, finite.
-CLI::Validator positiveNumber();
-// x >= 0, finite unless `allowInfinity` ("no limit").
-CLI::Validator nonNegativeNumber(bool allowInfinity = false);
-// Any finite number.
+CLI::Validator positiveNumber();                               // x > 0, finite
+CLI::Validator nonNegativeNumber(bool allowInfinity = false);  // x >= 0 (inf: "no limit")
 CLI::Validator finiteNumber();
+
+// The options several commands share, each with one help text.
+void addGlBackendOption(CLI::App* cmd, raster::Backend& backend);  // --gl-backend
+void addThreadsOption(CLI::App* cmd, int& threads);                // --threads
+void addSilhouetteDepthOption(CLI::App* cmd, double& depth);       // --silhouette-depth
+void addModesOption(CLI::App* cmd, std::vector<Shading>& modes);   // --modes (raster)
+void addShardOption(CLI::App* cmd, std::string& shard, const std::string& by);  // --shard I/N
 
 // --size WxH (pipeline/scene_argument.h).
 using pipeline::parseSize;
 
+// The commands, in the order --help lists them:
 // scenes, check, scene from|show (scene_commands.cpp).
 std::vector<Command> registerSceneCommands(CLI::App& app);
-// render: one renderer into an image.
+// render: one renderer into an image (render_commands.cpp).
 std::vector<Command> registerRenderCommands(CLI::App& app);
 // compare REF TEST...: idiff's figures and shadediff's files.
 std::vector<Command> registerCompareCommands(CLI::App& app);
 // argv[1..] with idiff's single-dash spellings (-fail, -failpercent,
 // -hardfail, -warn, -warnpercent, -hardwarn, -abs, -scale, -od) after a
-// leading "compare" replaced by compare's long options, with idiff's
-// meanings; every other argument as it is (-o, -p, -q and -v are compare's
-// own short options).
+// leading "compare" replaced by compare's long options; every other
+// argument as it is (-o, -p, -q and -v are compare's own short options).
 std::vector<std::string> translateIdiffFlags(int argc, char** argv);
-// run: the main job, every raster mode against the reference.
+// run: every raster mode against the reference; sweep: speed versus
+// accuracy (study_commands.cpp).
 std::vector<Command> registerRunCommands(CLI::App& app);
-// sweep: speed versus accuracy over configurations.
 std::vector<Command> registerSweepCommands(CLI::App& app);
-// stability: the shading model at its extremes.
+// stability: the shading model at its extremes (render_commands.cpp).
 std::vector<Command> registerStabilityCommands(CLI::App& app);
 // texture: the procedural textures as image files (scene_commands.cpp).
 std::vector<Command> registerTextureCommands(CLI::App& app);
-// validate (and validate merge): a user's shader against the model (validate.cpp).
+// validate (and validate merge); shader-template (validate.cpp).
 std::vector<Command> registerValidateCommands(CLI::App& app);
-// shader-template: a correct starting point in the shader interface (validate.cpp).
 std::vector<Command> registerShaderTemplateCommands(CLI::App& app);
 // camera: the view as matrices and conventions (scene_commands.cpp).
 std::vector<Command> registerCameraCommands(CLI::App& app);
-// suite (and suite merge): a regression suite.
+// suite (and suite merge), animate (and animate encode): sharded batches
+// and their assembly (batch_commands.cpp).
 std::vector<Command> registerSuiteCommands(CLI::App& app);
-// animate (and animate encode): a sequence, its figures and a video.
 std::vector<Command> registerAnimateCommands(CLI::App& app);
-// explore: a live page on a local web server.
+// explore: a live page on a local web server (render_commands.cpp).
 std::vector<Command> registerExploreCommands(CLI::App& app);
 
 }  // namespace shadediff::cli

@@ -65,10 +65,7 @@ void addSelectionOptions(CLI::App* cmd, CompareArgs* a) {
     cmd->add_option("--mask", a->o.mask,
                     "Compare only the pixels where this image (REF's size) is non-zero in R, G "
                     "or B");
-    cmd->add_option("--silhouette-depth", a->o.regions.silhouetteDepth,
-                    "Two neighbouring pixels lie on one surface when their depths differ by at "
-                    "most this fraction of the larger (default 0.02)")
-        ->check(numberIn(0.0, 0.999999));
+    addSilhouetteDepthOption(cmd, a->o.regions.silhouetteDepth);
     cmd->add_flag("--twin", a->o.regions.twin,
                   "The images render the same mesh: a pixel whose centre hits different "
                   "primitives is a tie-break (primitive-edge), not interior");
@@ -171,8 +168,7 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
     addSelectionOptions(cmd, a.get());
     addOutputOptions(cmd, a.get());
     addFlipOptions(cmd, a.get());
-    cmd->add_option("--threads", a->o.threads, "Worker threads (default: all cores)")
-        ->check(CLI::Range(1, 1024));
+    addThreadsOption(cmd, a->o.threads);
     return {{cmd, [a] { return run(a->o, a->quiet); }}};
 }
 

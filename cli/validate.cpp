@@ -94,8 +94,7 @@ CLI::App* addClassOptions(CLI::App* cmd, ValidateArgs& a) {
     cmd->add_option("--jobs", a.class_.jobs, "With --submissions: submissions run at once")
         ->check(CLI::Range(1, 256))
         ->default_str("1");
-    cmd->add_option("--shard", a.class_.shard,
-                    "With --submissions: run shard I of N (by a hash of each submission's name)");
+    addShardOption(cmd, a.class_.shard, "with --submissions; by a hash of each one's name");
     cmd->add_option("--timeout", a.class_.timeoutSeconds,
                     "With --submissions: seconds one submission may take")
         ->check(CLI::Range(0.1, 86400.0))
@@ -145,9 +144,7 @@ std::vector<Command> registerValidateCommands(CLI::App& app) {
     cmd->add_option("--probe-size", a->request.probeSize, "Probe image side in pixels")
         ->check(CLI::Range(16, 512))
         ->default_str("64");
-    addEnumOption(cmd, "--gl-backend", a->request.backend, raster::kBackends,
-                  "Headless GL for the rasterizer")
-        ->default_str("osmesa");
+    addGlBackendOption(cmd, a->request.backend);
     CLI::App* merge = addClassOptions(cmd, *a);
     cmd->require_subcommand(0, 1);
     return {{cmd, [a, merge] {
