@@ -4,7 +4,9 @@
 // per-frame draw + readback with every AOV and with colour only, against a
 // bare reference loop measured in the same run, in turns with them — the same
 // mesh, one hand-written minimal Blinn-Phong program, draw + glFinish + float
-// readback of the colour, nothing else.
+// readback of the colour, nothing else; and that loop writing a second
+// target, and reading gl_PrimitiveID too (what the AOV pass's layout costs
+// by itself on this GL).
 //
 // Usage: raster_bench [MODELS_DIR]. Prints a table, then one JSON object.
 #include <glad/gl.h>
@@ -39,39 +41,61 @@ const char* kBareVertex = R"(#version 450 core
 layout(location = 0) in vec3 p; layout(location = 1) in vec3 n;
 uniform mat4 clipFromWorld; out vec3 wp; out vec3 wn;
 void main() { wp = p; wn = n; gl_Position = clipFromWorld * vec4(p, 1.0); })";
-const char* kBareFragment = R"(#version 450 core
-in vec3 wp; in vec3 wn; out vec4 colour;
+// SECOND: 1 where the program also writes a second target (the normal
+// and the fragment's distance, as the rasterizer's AOV pass does); PRIMITIVE_ID:
+// 1 where it also writes gl_PrimitiveID into the colour's alpha (as the AOV
+// pass writes the triangle id).
+const char* kBareFragment = R"(
+in vec3 wp; in vec3 wn; layout(location = 0) out vec4 colour;
+#if SECOND
+layout(location = 1) out vec4 second;
+#endif
 uniform vec3 eye; uniform vec3 lightPos;
 void main() {
     vec3 N = normalize(wn); vec3 d = lightPos - wp; float r2 = dot(d, d); vec3 L = d / sqrt(r2);
     vec3 V = normalize(eye - wp); vec3 H = normalize(L + V); float nl = max(dot(N, L), 0.0);
     float s = nl > 0.0 ? pow(max(dot(N, H), 0.0), 40.0) : 0.0;
     colour = vec4(vec3(0.04) + 0.15 / r2 * (0.7 * nl + 0.4 * s), 1.0);
+#if SECOND
+    second = vec4(N, length(eye - wp));
+#endif
+#if PRIMITIVE_ID
+    colour.a = float(uint(gl_PrimitiveID));
+#endif
 })";
 
-GLuint compile(GLenum type, const char* src) {
+GLuint compile(GLenum type, const char* src, const char* prelude = "") {
     GLuint s = glCreateShader(type);
-    glShaderSource(s, 1, &src, nullptr);
+    const char* parts[] = {prelude, src};
+    glShaderSource(s, 2, parts, nullptr);
     glCompileShader(s);
     return s;
 }
 
 // The bare loop: nothing but what any GL program would do, on a context of
-// its own (made current before each frame).
+// its own (made current before each frame). With `second`, the program
+// also writes an RGBA32F target, cleared, drawn and read back as the
+// colour: what any layout of two targets pays on this GL; with
+// `primitiveId`, it also reads gl_PrimitiveID.
 struct BareLoop {
     std::unique_ptr<shadediff::raster::GlContext> context;
     GLuint program = 0, vao = 0, fbo = 0;
     GLsizei indexCount = 0;
     double setupSeconds = 0;
-    std::vector<float> pixels;
+    bool second = false;
+    std::vector<float> pixels, secondPixels;
 
-    explicit BareLoop(const shadediff::Scene& scene) {
+    BareLoop(const shadediff::Scene& scene, bool secondTarget, bool primitiveId)
+        : second(secondTarget) {
         const Clock::time_point start = Clock::now();
         context = shadediff::raster::createContext(shadediff::raster::Backend::OSMesa);
         const shadediff::Mesh& mesh = scene.objects[0].mesh;
         program = glCreateProgram();
         glAttachShader(program, compile(GL_VERTEX_SHADER, kBareVertex));
-        glAttachShader(program, compile(GL_FRAGMENT_SHADER, kBareFragment));
+        const std::string prelude = std::string("#version 450 core\n#define SECOND ") +
+                                    (second ? "1" : "0") + "\n#define PRIMITIVE_ID " +
+                                    (primitiveId ? "1" : "0") + "\n";
+        glAttachShader(program, compile(GL_FRAGMENT_SHADER, kBareFragment, prelude.c_str()));
         glLinkProgram(program);
         std::vector<float> vertices;
         for (std::size_t i = 0; i < mesh.positions.size(); ++i)
@@ -98,6 +122,15 @@ struct BareLoop {
         glCreateFramebuffers(1, &fbo);
         glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, colour, 0);
         glNamedFramebufferTexture(fbo, GL_DEPTH_ATTACHMENT, depth, 0);
+        if (second) {
+            GLuint extra;
+            glCreateTextures(GL_TEXTURE_2D, 1, &extra);
+            glTextureStorage2D(extra, 1, GL_RGBA32F, kSize, kSize);
+            glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT1, extra, 0);
+            const GLenum both[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+            glNamedFramebufferDrawBuffers(fbo, 2, both);
+            secondPixels.resize(std::size_t(kSize) * kSize * 4);
+        }
         const shadediff::CameraModel cam = shadediff::makeCameraModel(scene.camera, kSize, kSize);
         glProgramUniformMatrix4fv(program, glGetUniformLocation(program, "clipFromWorld"), 1,
                                   GL_FALSE, glm::value_ptr(cam.clipFromWorld));
@@ -122,7 +155,12 @@ struct BareLoop {
         glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
         glFinish();
         glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+        glNamedFramebufferReadBuffer(fbo, GL_COLOR_ATTACHMENT0);
         glReadPixels(0, 0, kSize, kSize, GL_RGBA, GL_FLOAT, pixels.data());
+        if (second) {
+            glNamedFramebufferReadBuffer(fbo, GL_COLOR_ATTACHMENT1);
+            glReadPixels(0, 0, kSize, kSize, GL_RGBA, GL_FLOAT, secondPixels.data());
+        }
         return secondsSince(t);
     }
 };
@@ -161,15 +199,19 @@ int main(int argc, char** argv) {
         shadediff::raster::Options noNormalOptions = options;
         noNormalOptions.normals = false;
         shadediff::raster::Rasterizer noNormal(scene, noNormalOptions);
-        BareLoop bare(scene);
+        BareLoop bare(scene, false, false), bareTwo(scene, true, false),
+            bareTwoId(scene, true, true);
         shadediff::Frame allFrame, colourFrame, noNormalFrame;
-        std::vector<double> allMs, drawMs, readbackMs, colourMs, noNormalMs, bareMs;
+        std::vector<double> allMs, drawMs, readbackMs, colourMs, noNormalMs, bareMs, bareTwoMs,
+            bareTwoIdMs;
         for (int i = 0; i < kWarmup + kFrames; ++i) {
             all.draw(allFrame);
             colourOnly.draw(colourFrame);
             noNormal.draw(noNormalFrame);
-            const double b = bare.frame();
+            const double b = bare.frame(), b2 = bareTwo.frame(), b3 = bareTwoId.frame();
             if (i < kWarmup) continue;
+            bareTwoMs.push_back(1e3 * b2);
+            bareTwoIdMs.push_back(1e3 * b3);
             const shadediff::raster::Timings& t = all.timings();
             allMs.push_back(1e3 * (t.drawSeconds + t.readbackSeconds));
             drawMs.push_back(1e3 * t.drawSeconds);
@@ -183,7 +225,8 @@ int main(int argc, char** argv) {
         fs::remove_all(cache);
         using shadediff::bench::median;
         const double bareFrame = median(bareMs), allFrameMs = median(allMs),
-                     colourFrameMs = median(colourMs), noNormalFrameMs = median(noNormalMs);
+                     colourFrameMs = median(colourMs), noNormalFrameMs = median(noNormalMs),
+                     bareTwoFrame = median(bareTwoMs), bareTwoIdFrame = median(bareTwoIdMs);
         const double setupCold = 1e3 * cold.setupSeconds, setupWarm = 1e3 * warm.setupSeconds;
         const char* lp = std::getenv("LP_NUM_THREADS");
         std::printf("raster: stanford-bunny %zu triangles, %dx%d, phong shading, one point light\n",
@@ -193,7 +236,7 @@ int main(int argc, char** argv) {
                     load[1], load[2]);
         std::printf(
             "  frames: median of %d rounds after %d warm-up; each round one frame of each loop,\n"
-            "  in turns (all AOVs, colour only, no normal, bare)\n",
+            "  in turns (all AOVs, colour only, no normal, the three bare loops)\n",
             kFrames, kWarmup);
         std::printf("  bare loop (draw + glFinish + float readback of colour): %.1f ms\n",
                     bareFrame);
@@ -207,6 +250,13 @@ int main(int argc, char** argv) {
         std::printf("  colour only (Options::aovs = false): %.1f ms -> %.2fx bare (goal <= 1.05)\n",
                     colourFrameMs, colourFrameMs / bareFrame);
         std::printf(
+            "  bare loop writing a second RGBA32F target too (normal, distance): %.1f ms -> "
+            "%.2fx bare\n",
+            bareTwoFrame, bareTwoFrame / bareFrame);
+        std::printf(
+            "  the same reading gl_PrimitiveID into the colour's alpha: %.1f ms -> %.2fx bare\n",
+            bareTwoIdFrame, bareTwoIdFrame / bareFrame);
+        std::printf(
             "  setup warm (second Rasterizer on the thread): %.1f ms (program %.1f%s) (goal <= "
             "50)\n",
             setupWarm, 1e3 * warm.compileSeconds, warm.programFromCache ? ", cache" : "");
@@ -219,12 +269,15 @@ int main(int argc, char** argv) {
             "\"draw_ms\": %.2f, \"readback_ms\": %.2f, \"ratio_vs_bare\": %.3f, "
             "\"ratio_goal\": 1.10, \"colour_only_ms\": %.2f, \"colour_only_ratio_vs_bare\": %.3f, "
             "\"colour_only_ratio_goal\": 1.05, \"no_normal_ms\": %.2f, "
-            "\"no_normal_ratio_vs_bare\": %.3f, "
-            "\"setup_warm_ms\": %.1f, \"setup_warm_goal_ms\": 50, "
+            "\"no_normal_ratio_vs_bare\": %.3f, \"bare_two_targets_ms\": %.2f, "
+            "\"bare_two_targets_ratio_vs_bare\": %.3f, \"bare_two_targets_primitive_id_ms\": %.2f, "
+            "\"bare_two_targets_primitive_id_ratio_vs_bare\": %.3f, \"setup_warm_ms\": %.1f, "
+            "\"setup_warm_goal_ms\": 50, "
             "\"setup_cold_ms\": %.1f, \"setup_cold_goal_ms\": 300, \"load_average\": %.2f, "
             "\"lp_num_threads\": \"%s\"}\n",
             bareFrame, allFrameMs, median(drawMs), median(readbackMs), allFrameMs / bareFrame,
             colourFrameMs, colourFrameMs / bareFrame, noNormalFrameMs, noNormalFrameMs / bareFrame,
+            bareTwoFrame, bareTwoFrame / bareFrame, bareTwoIdFrame, bareTwoIdFrame / bareFrame,
             setupWarm, setupCold, load[0], lp ? lp : "default");
     } catch (const shadediff::Error& e) {
         std::fprintf(stderr, "raster_bench: %s\n", e.what());

@@ -144,7 +144,7 @@ std::string commonSource(const Scene& scene, const RenderSettings& settings, boo
       << lightSource(scene, settings, live);
     if (!shadeHere) return s.str();
     // Where every object has one material, it is a per-draw uniform: no
-    // per-fragment lookup by gl_PrimitiveID (2 ms a frame on the bunny).
+    // per-fragment lookup by the triangle (2 ms a frame on the bunny).
     s << (singleMaterialObjects(scene)
               ? "#define SD_TRIANGLE_MATERIAL(primitive) u_objectMaterial\n"
               : "#define SD_TRIANGLE_MATERIAL(primitive) "
@@ -193,16 +193,26 @@ vec3 sdShade(vec3 P, vec3 N, ShadingMaterial m) {
     return s.str();
 }
 
+// a_triangle: the triangle the vertex is the provoking (last) vertex of
+// (rasterizer.cpp gives every triangle one of its own), which reaches the
+// fragment stage as the flat v_triangle: gl_PrimitiveID there costs
+// llvmpipe more than a flat input (bench/raster_bench).
 const char* kVertexInputs = R"(layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in uint a_material;
 layout(location = 3) in vec2 a_texcoord;
+layout(location = 4) in uint a_triangle;
 uniform mat4 u_clipFromWorld;
 )";
 
 // SD_AOV_IDS, SD_AOV_ID_IN_ALPHA, SD_AOV_DEPTH, SD_AOV_NORMAL: defined 0 or 1
-// ahead (ProgramOutputs). sdWriteAovs comes after o_colour is written.
+// ahead (ProgramOutputs); SD_PRIMITIVE: the fragment's triangle in its
+// object (v_triangle, or gl_PrimitiveID where a geometry stage sets it).
+// sdWriteAovs comes after o_colour is written.
 const char* kFragmentOutputs = R"(layout(location = 0) out vec4 o_colour;
+#if SD_TRIANGLE_INPUT
+flat in uint v_triangle;
+#endif
 #if SD_AOV_IDS && !SD_AOV_ID_IN_ALPHA
 layout(location = 1) out uint o_id;
 #endif
@@ -220,9 +230,9 @@ layout(location = 3) out vec4 o_normal;
 #endif
 void sdWriteAovs(vec3 P, vec3 N) {
 #if SD_AOV_IDS && SD_AOV_ID_IN_ALPHA
-    o_colour.a = float(u_idBase + uint(gl_PrimitiveID));  // exact below 2^24
+    o_colour.a = float(u_idBase + SD_PRIMITIVE);  // exact below 2^24
 #elif SD_AOV_IDS
-    o_id = u_idBase + uint(gl_PrimitiveID);
+    o_id = u_idBase + SD_PRIMITIVE;
 #endif
 #if SD_AOV_DEPTH
     float depth = -(u_viewFromWorld * vec4(P, 1.0)).z;
@@ -242,7 +252,7 @@ void sdWriteAovs(vec3 P, vec3 N) {
 const char* kSplitColour =
     R"(    vec3 colour = gl_FrontFacing ? SD_COLOUR(v_front) : SD_COLOUR(v_back);
 #if SD_TEXTURED
-    int t = sdMaterialTexture(SD_TRIANGLE_MATERIAL(gl_PrimitiveID));
+    int t = sdMaterialTexture(SD_TRIANGLE_MATERIAL(SD_PRIMITIVE));
     if (t >= 0) {
         vec3 rest = gl_FrontFacing ? SD_COLOUR(v_frontRest) : SD_COLOUR(v_backRest);
         colour = texturedColour(rest, colour, sdTexel(t, SD_AT_SAMPLE(v_texcoord)));
@@ -347,7 +357,7 @@ ProgramSource generateProgram(const Scene& scene, const RenderSettings& settings
     // Alpha = d where a scene has transparency (drawn blended, rasterizer.cpp);
     // else 1 and no lookup.
     const std::string alpha =
-        anyTransparent(scene) ? "sdMaterialOpacity(SD_TRIANGLE_MATERIAL(gl_PrimitiveID))" : "1.0";
+        anyTransparent(scene) ? "sdMaterialOpacity(SD_TRIANGLE_MATERIAL(SD_PRIMITIVE))" : "1.0";
     switch (settings.shading) {
         case Shading::Flat:
             // The model once per triangle, at its centroid, with the face normal
@@ -432,9 +442,11 @@ void main() {
             p.vertex = commonSource(scene, settings, true, live) + kVertexInputs +
                        "out vec3 v_position;\nout vec3 v_normal;\nout vec2 v_texcoord;\n" + interp +
                        "out vec3 v_front;\n" + interp + "out vec3 v_back;\n" + interp +
-                       "out vec3 v_frontRest;\n" + interp + "out vec3 v_backRest;\nSD_ONE_OUT\n" +
+                       "out vec3 v_frontRest;\n" + interp +
+                       "out vec3 v_backRest;\nflat out uint v_triangle;\nSD_ONE_OUT\n" +
                        R"(
 void main() {
+    v_triangle = a_triangle;
     ShadingMaterial m = sdMaterial(a_material);
     v_front = sdShade(a_position, facingNormal(a_normal, false, SD_TWO_SIDED), m);
     v_back = sdShade(a_position, facingNormal(a_normal, true, SD_TWO_SIDED), m);
@@ -476,8 +488,10 @@ void main() {
 out vec3 v_position;
 out vec3 v_normal;
 out vec2 v_texcoord;
+flat out uint v_triangle;
 SD_ONE_OUT
 void main() {
+    v_triangle = a_triangle;
     v_position = a_position;
     v_normal = a_normal;
     v_texcoord = a_texcoord;
@@ -495,7 +509,7 @@ void main() {
     vec3 face = safeNormalize(cross(dFdx(position), dFdy(position)), vec3(0.0, 1.0, 0.0));
     vec3 N = facingNormal(safeNormalize(SD_AT_SAMPLE(v_normal), face), !gl_FrontFacing,
                           SD_TWO_SIDED);
-    uint material = SD_TRIANGLE_MATERIAL(gl_PrimitiveID);
+    uint material = SD_TRIANGLE_MATERIAL(SD_PRIMITIVE);
     ShadingMaterial m = sdMaterial(material);
 #if SD_TEXTURED
     m.kd *= sdTexel(sdMaterialTexture(material), SD_AT_SAMPLE(v_texcoord));
@@ -507,12 +521,22 @@ void main() {
             break;
     }
     // Compile-time switches, defined ahead of every stage's body.
-    const std::string defines = std::string("#define SD_TEXTURED ") + (textured ? "1" : "0") +
-                                "\n#define SD_ALPHA " + alpha + "\n#define SD_AOV_IDS " +
-                                (outputs.ids ? "1" : "0") + "\n#define SD_AOV_ID_IN_ALPHA " +
-                                (outputs.ids && outputs.idInAlpha ? "1" : "0") +
-                                "\n#define SD_AOV_DEPTH " + (outputs.depth ? "1" : "0") +
-                                "\n#define SD_AOV_NORMAL " + (outputs.normal ? "1" : "0") + "\n";
+    const std::string defines =
+        std::string("#define SD_TEXTURED ") + (textured ? "1" : "0") + "\n#define SD_ALPHA " +
+        alpha + "\n#define SD_AOV_IDS " + (outputs.ids ? "1" : "0") +
+        "\n#define SD_AOV_ID_IN_ALPHA " + (outputs.ids && outputs.idInAlpha ? "1" : "0") +
+        "\n#define SD_AOV_DEPTH " + (outputs.depth ? "1" : "0") + "\n#define SD_AOV_NORMAL " +
+        (outputs.normal ? "1" : "0") +
+        (settings.shading == Shading::Flat ? "\n#define SD_TRIANGLE_INPUT 0\n#define SD_PRIMITIVE "
+                                             "uint(gl_PrimitiveID)\n"
+                                           : "\n#define SD_TRIANGLE_INPUT 1\n#define SD_PRIMITIVE "
+                                             "v_triangle\n");
+    // Where the fragment stage reads its triangle: the ids, a per-triangle
+    // material (phong's model, a texture) or the opacity.
+    p.triangleInput =
+        settings.shading != Shading::Flat &&
+        (outputs.ids || anyTransparent(scene) ||
+         (!singleMaterialObjects(scene) && (settings.shading != Shading::Gouraud || textured)));
     const SampleFix fix = sampleFix(settings);
     const bool gouraudColours =
         settings.shading == Shading::Gouraud && settings.interpolation != Interpolation::Screen;

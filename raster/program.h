@@ -34,12 +34,15 @@ std::vector<float> lightRecords(const Scene& scene);
 struct ProgramSource {
     std::string vertex, geometry, fragment;  // geometry empty unless flat
     std::string key;                         // hash of everything that affects the binary
+    // The fragment stage reads the triangle from a_triangle (v_triangle): the
+    // mesh needs a provoking vertex of its own per triangle (rasterizer.cpp).
+    bool triangleInput = false;
 };
 
 // Which AOVs the fragment stage writes (the colour always): a program
 // without one computes nothing for it.
 struct ProgramOutputs {
-    bool ids = true;  // location 1: u_idBase + gl_PrimitiveID (R32UI)
+    bool ids = true;  // location 1: u_idBase + the triangle (R32UI)
     // With ids: the id in the colour's alpha instead, as an exact float (the
     // scene under 2^24 triangles, opaque: alpha is 1 everywhere otherwise),
     // and no location 1.

@@ -201,8 +201,9 @@ struct Rasterizer::Impl {
             triangleMaterials.insert(triangleMaterials.end(), mesh.materials.begin(),
                                      mesh.materials.end());
             // Interleaved: position (3 floats), normal (3 floats), material
-            // (uint), texture coordinates (2 floats; 0 where the mesh has none).
-            constexpr std::size_t kWords = 9;
+            // (uint), texture coordinates (2 floats; 0 where the mesh has none),
+            // and the triangle the vertex provokes (program.cpp, a_triangle).
+            constexpr std::size_t kWords = 10;
             const std::vector<std::uint32_t> vertexMaterial = vertexMaterials(mesh);
             std::vector<std::uint32_t> vertices(mesh.positions.size() * kWords, 0u);
             const bool uv = mesh.texcoords.size() == mesh.positions.size();
@@ -211,6 +212,30 @@ struct Rasterizer::Impl {
                 std::memcpy(&vertices[kWords * i + 3], &mesh.normals[i], 12);
                 vertices[kWords * i + 6] = vertexMaterial[i];
                 if (uv) std::memcpy(&vertices[kWords * i + 7], &mesh.texcoords[i], 8);
+                vertices[kWords * i + 9] = kNoHit;
+            }
+            // Where the program reads it (ProgramSource::triangleInput), every
+            // triangle gets a last (provoking) vertex of its own, which carries
+            // its index: a copy of its last vertex where an earlier triangle
+            // has that one. The triangle's vertices keep their values
+            // and their order, so what is drawn is the same to the bit.
+            std::vector<std::uint32_t> indices(mesh.triangles.size() * 3);
+            static_assert(sizeof(glm::uvec3) == 12, "triangles are read as packed indices");
+            if (!indices.empty())
+                std::memcpy(indices.data(), mesh.triangles.data(), indices.size() * 4);
+            for (std::size_t t = 0; t < mesh.triangles.size() && source.triangleInput; ++t) {
+                const glm::uvec3& tri = mesh.triangles[t];
+                std::uint32_t last = tri.z;
+                if (vertices[kWords * last + 9] != kNoHit) {
+                    std::uint32_t copy[kWords];
+                    std::memcpy(copy, &vertices[kWords * last], sizeof copy);
+                    last = std::uint32_t(vertices.size() / kWords);
+                    vertices.insert(vertices.end(), copy, copy + kWords);
+                }
+                vertices[kWords * last + 9] = std::uint32_t(t);
+                indices[3 * t] = tri.x;
+                indices[3 * t + 1] = tri.y;
+                indices[3 * t + 2] = last;
             }
             g.indexCount = GLsizei(mesh.triangles.size() * 3);
             glCreateBuffers(1, &g.vertexBuffer);
@@ -220,11 +245,11 @@ struct Rasterizer::Impl {
             glCreateBuffers(1, &g.indexBuffer);
             glNamedBufferStorage(g.indexBuffer,
                                  GLsizeiptr(std::max<std::size_t>(g.indexCount, 1) * 4),
-                                 mesh.triangles.empty() ? nullptr : mesh.triangles.data(), 0);
+                                 indices.empty() ? nullptr : indices.data(), 0);
             glCreateVertexArrays(1, &g.vao);
             glVertexArrayVertexBuffer(g.vao, 0, g.vertexBuffer, 0, kWords * 4);
             glVertexArrayElementBuffer(g.vao, g.indexBuffer);
-            for (GLuint a = 0; a < 4; ++a) {
+            for (GLuint a = 0; a < 5; ++a) {
                 glEnableVertexArrayAttrib(g.vao, a);
                 glVertexArrayAttribBinding(g.vao, a, 0);
             }
@@ -232,6 +257,7 @@ struct Rasterizer::Impl {
             glVertexArrayAttribFormat(g.vao, 1, 3, GL_FLOAT, GL_FALSE, 12);
             glVertexArrayAttribIFormat(g.vao, 2, 1, GL_UNSIGNED_INT, 24);
             glVertexArrayAttribFormat(g.vao, 3, 2, GL_FLOAT, GL_FALSE, 28);
+            glVertexArrayAttribIFormat(g.vao, 4, 1, GL_UNSIGNED_INT, 36);
             meshes.push_back(g);
         }
         // Textures: RGBA32F, the image's top row first (texture row 0), read
@@ -509,6 +535,7 @@ Rasterizer::Rasterizer(const Scene& scene, const Options& options)
     glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE);
     glFrontFace(GL_CCW);
+    glProvokingVertex(GL_LAST_VERTEX_CONVENTION);  // a_triangle's vertex (upload)
     glFinish();
     glCheck("setup");
     timings_.samples = r.samples;
