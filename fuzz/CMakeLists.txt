@@ -1,5 +1,6 @@
-# Fuzz targets (README "Sanitizers and fuzzing"). Each fuzz_NAME.cpp defines
-# LLVMFuzzerTestOneInput for one input format; fuzz/corpus/NAME holds its
+# Fuzz targets (docs/testing.md). Each fuzz_NAME.cpp defines
+# LLVMFuzzerTestOneInput for one input format (scene JSON, OBJ + MTL,
+# models, images, bindings files, explore's request bodies); fuzz/corpus/NAME holds its
 # seeds and tests/fuzz-regressions/NAME the inputs that once found a bug.
 #
 # - SHADEDIFF_FUZZ (clang, build-fuzz): fuzz_NAME, linked with libFuzzer;
@@ -7,11 +8,13 @@
 # - Every other build with tests: fuzz_NAME_replay, the same code with
 #   replay_main.cpp, and a ctest test fuzz.NAME that feeds it the seeds and
 #   the regressions (with gcc, and under ASan + UBSan in build-asan).
-set(fuzz_targets scene obj model image)
+set(fuzz_targets scene obj model image bindings explore)
 set(fuzz_scene_libraries shadediff::core)
 set(fuzz_obj_libraries shadediff::core)
 set(fuzz_model_libraries shadediff::core)
 set(fuzz_image_libraries shadediff::compare)
+set(fuzz_bindings_libraries shadediff::pipeline)
+set(fuzz_explore_libraries shadediff::report)
 
 foreach(name ${fuzz_targets})
     if(SHADEDIFF_FUZZ)

@@ -55,9 +55,11 @@ ExploreSession::ExploreSession(const Scene& scene, int width, int height, int th
 
 ExploreSession::~ExploreSession() = default;
 
-Bounds ExploreSession::lightBounds() const {
-    const Bounds b = bounds(base_);
-    const glm::vec3 c = centreOf(base_);
+Bounds ExploreSession::lightBounds() const { return exploreLightBounds(base_); }
+
+Bounds exploreLightBounds(const Scene& scene) {
+    const Bounds b = bounds(scene);
+    const glm::vec3 c = centreOf(scene);
     const float reach =
         kMaxExploreLightReach * std::max(1.0f, b.empty() ? 1.0f : glm::length(b.max - b.min));
     Bounds out;

@@ -117,4 +117,8 @@ private:
 // The parameters of `scene` as loaded.
 ExploreParams initialParams(const Scene& scene);
 
+// Where a light of `scene` may be moved: kMaxExploreLightReach diagonals of
+// its bounds (at least 1 world unit) about their centre, as a box.
+Bounds exploreLightBounds(const Scene& scene);
+
 }  // namespace shadediff::pipeline

@@ -5,6 +5,8 @@
 #include <set>
 
 #include "src/scene/scene.h"
+#include "src/util/error.h"
+#include "src/util/json_schema.h"
 
 namespace shadediff::report {
 namespace {
@@ -72,7 +74,7 @@ void parseMaterial(const json& m, ExploreParams& p) {
         it->second.roughness = float(number(m["roughness"], "material.roughness", 0, 1, false));
 }
 
-void parseLight(const json& l, ExploreParams& p, const pipeline::ExploreSession& session) {
+void parseLight(const json& l, ExploreParams& p, const Bounds& reach) {
     if (!l.is_object()) throw BadField{"light", "expected an object"};
     onlyFields(l, "light", {"index", "position", "type"});
     const double count = double(p.lights.size());
@@ -94,7 +96,6 @@ void parseLight(const json& l, ExploreParams& p, const pipeline::ExploreSession&
         const json& pos = l["position"];
         if (!pos.is_array() || pos.size() != 3)
             throw BadField{"light.position", "expected [x, y, z]"};
-        const Bounds reach = session.lightBounds();
         for (int c = 0; c < 3; ++c)
             edit.position[c] =
                 float(number(pos[std::size_t(c)], "light.position[" + std::to_string(c) + "]",
@@ -166,14 +167,17 @@ std::optional<std::uint64_t> parseGeneration(const std::string& text) {
 }
 
 ExploreParams parseExploreBody(const std::string& body, const ExploreParams& current,
-                               const pipeline::ExploreSession& session) {
+                               const Bounds& lightReach) {
     if (body.size() > kMaxExploreBody)
         throw BadField{"body", std::to_string(body.size()) + " bytes, more than the limit of " +
                                    std::to_string(kMaxExploreBody)};
     json j;
     try {
+        checkJsonDepth("body", body);  // the limit every user JSON has (docs/limits.md)
         j = json::parse(body);
-    } catch (const json::parse_error& e) {
+    } catch (const Error& e) {
+        throw BadField{"body", e.what()};
+    } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
         throw BadField{"body", std::string("invalid JSON: ") + e.what()};
     }
     if (!j.is_object()) throw BadField{"body", "expected a JSON object"};
@@ -188,7 +192,7 @@ ExploreParams parseExploreBody(const std::string& body, const ExploreParams& cur
         p.tessellation =
             number(j["tessellation"], "tessellation", 0, pipeline::kMaxExploreTessellation, true);
     if (j.contains("material")) parseMaterial(j["material"], p);
-    if (j.contains("light")) parseLight(j["light"], p, session);
+    if (j.contains("light")) parseLight(j["light"], p, lightReach);
     return p;
 }
 

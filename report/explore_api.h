@@ -42,9 +42,11 @@ nlohmann::ordered_json exploreFlipJson(const pipeline::ExploreSession::Flip& f,
 std::optional<std::uint64_t> parseGeneration(const std::string& text);
 
 // The parameters a POST /api/render body asks for: `current` with the
-// fields it names changed (every field optional). Throws BadField.
+// fields it names changed (every field optional), a light's position
+// within `lightReach` (pipeline::exploreLightBounds). Throws BadField,
+// nothing else (fuzz/fuzz_explore.cpp).
 pipeline::ExploreParams parseExploreBody(const std::string& body,
                                          const pipeline::ExploreParams& current,
-                                         const pipeline::ExploreSession& session);
+                                         const Bounds& lightReach);
 
 }  // namespace shadediff::report

@@ -293,7 +293,7 @@ private:
         ExploreParams p;
         try {
             std::lock_guard<std::mutex> lock(shown_.mutex);
-            p = report::parseExploreBody(req.body, shown_.params, *session_);
+            p = report::parseExploreBody(req.body, shown_.params, session_->lightBounds());
         } catch (const report::BadField& b) {
             sendJson(res, 400, {{"error", b.field + ": " + b.message}, {"field", b.field}});
             return;

@@ -275,6 +275,9 @@ TEST(ExploreServer, ServesThePageAndTheApiAndRefusesBadRequests) {
     EXPECT_EQ(badField(c, "{not json"), "body");
     EXPECT_EQ(badField(c, "[1, 2]"), "body");
     EXPECT_EQ(badField(c, "{\"shading\": \"" + std::string(20000, 'x') + "\"}"), "body");
+    EXPECT_EQ(badField(c, "{\"tessellation\": 1e999}"), "body");  // past a double
+    EXPECT_EQ(badField(c, "{\"shading\": " + std::string(300, '[') + std::string(300, ']') + "}"),
+              "body");  // nested past the limit of every user JSON
     auto huge = c.Post("/api/render", std::string(2 << 20, ' '), "application/json");
     ASSERT_TRUE(huge);
     EXPECT_EQ(huge->status, 413);
