@@ -141,6 +141,18 @@ const BadInput kCorpus[] = {
      "cannot read CORPUS/ply-coordinates-1e13.ply: 189 bytes, more than the limit of 100 bytes "
      "for a model or image file; set SHADEDIFF_MAX_FILE_BYTES",
      "SHADEDIFF_MAX_FILE_BYTES=100"},
+    // An ASCII PLY element is one line: a row with a value too many or too
+    // few, or rows past the declared counts, reached assimp (which leaks on
+    // them: fuzz_model) and shifted every value after.
+    {"PlyRowWithAValueTooMany", "check CORPUS/ply-row-too-long.ply", 4,
+     "CORPUS/ply-row-too-long.ply:11: vertex 2 starts on the line where the vertex before ends: "
+     "a value too many there (an ASCII PLY element is a line of its own)"},
+    {"PlyRowWithAValueTooFew", "check CORPUS/ply-row-too-short.ply", 4,
+     "CORPUS/ply-row-too-short.ply:11: vertex 1 runs on to line 12: a value too few (an ASCII PLY "
+     "element is a line of its own)"},
+    {"PlyDataAfterTheLastElement", "check CORPUS/ply-data-after-the-last-element.ply", 4,
+     "CORPUS/ply-data-after-the-last-element.ply:14: data after the last element the header "
+     "declares"},
     {"PlyDegenerateFaceIsOneWarning", "check CORPUS/ply-degenerate-face.ply", 0,
      "warning: CORPUS/ply-degenerate-face.ply: 1 degenerate (zero-area) triangles ignored for "
      "normals; 1 vertices touch only degenerate triangles, their normal is (0, 1, 0)\n"},
@@ -334,7 +346,9 @@ TEST_P(Corpus, AnsweredClearlyWithNothingWritten) {
     EXPECT_EQ(code, c.exitCode) << err;
     EXPECT_LT(seconds, 10.0);
     EXPECT_NE(err.find(replaceAll(c.message, "CORPUS", corpus)), std::string::npos) << err;
-    if (*c.absent) EXPECT_EQ(err.find(c.absent), std::string::npos) << err;
+    if (*c.absent) {
+        EXPECT_EQ(err.find(c.absent), std::string::npos) << err;
+    }
     // Peak memory: the largest resident set of any command run so far
     // (RUSAGE_CHILDREN keeps the maximum over every child waited for).
     struct rusage usage {};

@@ -232,6 +232,7 @@ public:
         return true;
     }
     int line() const { return 0; }
+    static constexpr bool kLines = false;  // elements follow each other, byte after byte
 
 private:
     template <typename T>
@@ -276,6 +277,16 @@ public:
         return true;
     }
     int line() const { return tokenLine_; }
+    static constexpr bool kLines = true;  // one element a line
+    // Only blanks are left; else line() is the line of what is.
+    bool atEnd() {
+        while (pos_ < bytes_.size() && isBlank(bytes_[pos_])) {
+            if (bytes_[pos_] == '\n') ++line_;
+            ++pos_;
+        }
+        tokenLine_ = line_;
+        return pos_ >= bytes_.size();
+    }
 
 private:
     static bool isBlank(char c) {
@@ -300,6 +311,7 @@ void walkBody(const std::string& path, const Header& h, Reader& r, ModelScan& ou
     for (const Element& e : h.elements)
         if (e.name == "vertex") vertexCount = e.count;
     std::size_t shortFaces = 0;
+    int previousLine = 0;  // ASCII: the line of the last element read
     for (const Element& e : h.elements) {
         if (e.count > 0 && e.properties.empty())
             throwBadInput(SourceLocation{path, e.line, 0},
@@ -319,14 +331,38 @@ void walkBody(const std::string& path, const Header& h, Reader& r, ModelScan& ou
                               which + " of " + std::to_string(e.count) + " " + plural +
                                   " ends past the end of the file (truncated?)");
             };
+            // ASCII: an element is a line of its own (assimp reads them so, and
+            // a row with a value too many or too few would shift every one after).
+            int elementLine = 0;
+            auto onItsLine = [&] {
+                if constexpr (Reader::kLines) {
+                    if (elementLine == 0) {
+                        elementLine = r.line();
+                        if (elementLine <= previousLine)
+                            throwBadInput(
+                                SourceLocation{path, r.line(), 0},
+                                which + " starts on the line where the " +
+                                    (i ? e.name + " before" : std::string("element before")) +
+                                    " ends: a value too many there (an ASCII PLY element "
+                                    "is a line of its own)");
+                    } else if (r.line() != elementLine) {
+                        throwBadInput(SourceLocation{path, elementLine, 0},
+                                      which + " runs on to line " + std::to_string(r.line()) +
+                                          ": a value too few (an ASCII PLY element is a line of "
+                                          "its own)");
+                    }
+                }
+            };
             for (std::size_t k = 0; k < e.properties.size(); ++k) {
                 const Property& p = e.properties[k];
                 if (!p.list) {
                     if (!r.read(p.value, scalars[k])) truncated();
+                    onItsLine();
                     continue;
                 }
                 double length = 0.0;
                 if (!r.read(p.count, length)) truncated();
+                onItsLine();
                 // ASCII reads any number: the length must also fit its type
                 // (binary lengths do by construction).
                 if (!(length >= 0.0) || length != std::floor(length) || length > maxOf(p.count))
@@ -340,6 +376,7 @@ void walkBody(const std::string& path, const Header& h, Reader& r, ModelScan& ou
                 for (std::uint64_t j = 0; j < n; ++j) {
                     double v = 0.0;
                     if (!r.read(p.value, v)) truncated();
+                    onItsLine();
                     if (indices && !(v >= 0.0 && v < double(vertexCount) && v == std::floor(v)))
                         throwBadInput(SourceLocation{path, r.line(), 0},
                                       which + ": vertex index " + scan::formatNumber(v) +
@@ -353,6 +390,7 @@ void walkBody(const std::string& path, const Header& h, Reader& r, ModelScan& ou
                         ++shortFaces;
                 }
             }
+            if (elementLine) previousLine = elementLine;
             if (isVertex) {
                 const double x = scalars[position[0]], y = scalars[position[1]],
                              z = scalars[position[2]];
@@ -377,6 +415,12 @@ void walkBody(const std::string& path, const Header& h, Reader& r, ModelScan& ou
         if (e.name == "tristrips" && e.count > 0)
             throwBadInput(SourceLocation{path, e.line, 0},
                           "PLY tristrips elements are not supported (use faces)");
+    }
+    if constexpr (Reader::kLines) {
+        if (!r.atEnd())
+            throwBadInput(SourceLocation{path, r.line(), 0},
+                          "data after the last element the header declares (an ASCII PLY "
+                          "element is a line of its own: a count or a row wrong above?)");
     }
     out.vertices = vertexCount;
     out.shortFaces = shortFaces;
