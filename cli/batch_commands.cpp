@@ -9,6 +9,7 @@
 
 #include "cli/commands.h"
 #include "pipeline/animate.h"
+#include "pipeline/run.h"
 #include "pipeline/shard.h"
 #include "pipeline/suite.h"
 #include "report/animate_report.h"
@@ -120,55 +121,35 @@ int animate(AnimateArgs& a) {
     return encode({o.dir}, o.dir, a.video, o.fps);
 }
 
-// What moves and what is shown: SCENE, the frames, orbit, modes, ramps.
-void addSequenceOptions(CLI::App* cmd, AnimateArgs& a) {
+// What moves and what is shown, where and how: the animate command's options.
+void addAnimateOptions(CLI::App* cmd, AnimateArgs& a) {
+    namespace opt = pipeline::options;
     pipeline::AnimateOptions& o = a.options;
     cmd->add_option("SCENE", a.scene, kSceneArgumentHelp)->default_str("teapot");
-    cmd->add_option("-o,--output", o.dir, "Output folder")->default_str("out/animate");
-    cmd->add_option("--frames", o.frames, "Frames in the sequence")
-        ->check(CLI::Range(1, 10000))
-        ->default_str("72");
-    addEnumOption(cmd, "--orbit", o.orbit, pipeline::kOrbits,
-                  "What turns 360 degrees about the scene's up axis over the frames")
-        ->default_str("light");
-    cmd->add_option("--light", o.light, "The light --orbit light turns (index, from 0)")
-        ->check(CLI::Range(0, 1000000))
-        ->default_str("0");
-    addModesOption(cmd, o.modes);
-    cmd->add_option("--ramp", a.ramps,
-                    "PARAM=FROM:TO (repeatable), linear over the frames; PARAM: tessellation, "
-                    "material.NAME.ns, material.NAME.roughness, light.I.intensity (a factor)");
-}
-
-// Where and how: the video, shards, size, files, the renderers.
-void addAnimateOutputOptions(CLI::App* cmd, AnimateArgs& a) {
-    pipeline::AnimateOptions& o = a.options;
-    cmd->add_option("--fps", o.fps, "Video frames per second")
-        ->check(CLI::Range(1, 120))
-        ->default_str("24");
-    addEnumOption(cmd, "--video", a.video, report::kVideoFormats,
-                  "Video: mp4 (H.264), webm (VP9) or gif")
-        ->default_str("mp4");
+    add(cmd, opt::kOutputFolder, o.dir)->default_str("out/animate");
+    add(cmd, opt::kFrames, o.frames);
+    add(cmd, opt::kOrbit, o.orbit, pipeline::kOrbits);
+    add(cmd, opt::kLight, o.light);
+    add(cmd, opt::kModes, o.modes, pipeline::kRasterModes);
+    add(cmd, opt::kRamp, a.ramps);
+    add(cmd, opt::kFps, o.fps);
+    add(cmd, opt::kVideo, a.video, report::kVideoFormats);
     addShardOption(cmd, a.shard,
                    "the frames k with k mod N = I-1; with N > 1 no video: `animate encode DIR...` "
                    "once every shard is done");
-    cmd->add_option("--size", a.size, "Size of each render WxH (default: the scene's)");
-    cmd->add_flag("--exr", o.exr, "Also each render as EXR (frames/frame-K-reference.exr, ...)");
-    cmd->add_flag("--flip", o.flip,
-                  "Also HDR-FLIP of each mode against the reference: figures.csv's flip_mean "
-                  "(empty without)");
-    cmd->add_option("--heatmap-scale", o.heatmapScale,
-                    "The error at the top of every frame's heatmaps (linear units)")
-        ->check(positiveNumber())
-        ->default_str("0.25");
-    addSilhouetteDepthOption(cmd, o.silhouetteDepth);
-    addGlBackendOption(cmd, o.backend);
-    addThreadsOption(cmd, o.threads);
+    add(cmd, opt::kAnimateSize, a.size);
+    add(cmd, opt::kExr, o.exr);
+    add(cmd, opt::kAnimateFlip, o.flip);
+    add(cmd, opt::kHeatmapScale, o.heatmapScale);
+    add(cmd, opt::kSilhouetteDepth, o.silhouetteDepth);
+    add(cmd, opt::kGlBackend, o.backend, raster::kBackends);
+    add(cmd, opt::kThreads, o.threads);
 }
 
 }  // namespace
 
 std::vector<Command> registerSuiteCommands(CLI::App& app) {
+    namespace opt = pipeline::options;
     auto a = std::make_shared<SuiteArgs>();
     pipeline::SuiteOptions& o = a->options;
     CLI::App* cmd = app.add_subcommand(
@@ -176,31 +157,24 @@ std::vector<Command> registerSuiteCommands(CLI::App& app) {
         "A regression suite: every case of MANIFEST rendered, compared and judged; suite.json, "
         "junit.xml and index.html in DIR (docs/suite.md)");
     cmd->add_option("MANIFEST", a->manifest, "Suite manifest (JSON, docs/suite.md)");
-    cmd->add_option("-o,--output", o.dir, "Output folder")->default_str("out/suite");
+    add(cmd, opt::kOutputFolder, o.dir)->default_str("out/suite");
     addShardOption(cmd, a->shard, "by a hash of each case's name");
-    cmd->add_option("--jobs", o.jobs, "Cases run at once; the thread budget is split over them")
-        ->check(CLI::Range(1, 256))
-        ->default_str("1");
-    addThreadsOption(cmd, o.threads);
-    cmd->add_option("--junit", a->junit, "Also write the JUnit XML here (- = stdout)");
-    cmd->add_option("--json", a->json, "Also write suite.json here (- = stdout)");
-    cmd->add_flag("--update", o.update,
-                  "Write the goldens of \"against\": \"golden\" cases, listing what changed");
-    cmd->add_option("--filter", o.filter, "Only cases whose name matches this regex");
-    cmd->add_flag("--failing-images-only", a->failingImagesOnly,
-                  "Write images and compare JSON for failing cases only (default: every case)");
-    cmd->add_flag("--list", a->list, "Print the cases (after expansion) and exit");
-    cmd->add_option("--spp", o.referenceSpp,
-                    "Samples per pixel of the supersampled reference (metric pixel)")
-        ->check(CLI::Range(1, 1024))
-        ->default_str("16");
-    addGlBackendOption(cmd, o.backend);
+    add(cmd, opt::kJobs, o.jobs);
+    add(cmd, opt::kThreads, o.threads);
+    add(cmd, opt::kJunit, a->junit);
+    add(cmd, opt::kSuiteJson, a->json);
+    add(cmd, opt::kUpdate, o.update);
+    add(cmd, opt::kFilter, o.filter);
+    add(cmd, opt::kFailingImagesOnly, a->failingImagesOnly);
+    add(cmd, opt::kList, a->list);
+    add(cmd, opt::kSuiteSpp, o.referenceSpp);
+    add(cmd, opt::kGlBackend, o.backend, raster::kBackends);
     CLI::App* merge = cmd->add_subcommand(
         "merge", "Merge shards' folders into one suite.json, junit.xml and index.html");
     merge->add_option("DIR", a->dirs, "Shard output folders")->required();
-    merge->add_option("-o,--output", a->mergeDir, "Output folder")->default_str("out/suite-merged");
-    merge->add_option("--junit", a->mergeJunit, "Also write the JUnit XML here (- = stdout)");
-    merge->add_option("--json", a->mergeJson, "Also write suite.json here (- = stdout)");
+    add(merge, opt::kOutputFolder, a->mergeDir)->default_str("out/suite-merged");
+    add(merge, opt::kJunit, a->mergeJunit);
+    add(merge, opt::kSuiteJson, a->mergeJson);
     cmd->require_subcommand(0, 1);
     return {{cmd, [a, merge] {
                  if (merge->parsed()) return suiteMerge(*a);
@@ -212,23 +186,21 @@ std::vector<Command> registerSuiteCommands(CLI::App& app) {
 }
 
 std::vector<Command> registerAnimateCommands(CLI::App& app) {
+    namespace opt = pipeline::options;
     auto a = std::make_shared<AnimateArgs>();
     CLI::App* cmd = app.add_subcommand(
         "animate",
         "A sequence: the camera or a light turned, parameters ramped; per frame the reference, "
         "each raster mode and its heatmap; figures.csv, a plot, a video (docs/animate.md)");
-    addSequenceOptions(cmd, *a);
-    addAnimateOutputOptions(cmd, *a);
+    addAnimateOptions(cmd, *a);
     CLI::App* enc = cmd->add_subcommand(
         "encode",
         "Assemble the video, figures.csv, the plot and index.html once every frame of the "
         "shards' folders is there (names any missing frame)");
     enc->add_option("DIR", a->dirs, "Folders the shards wrote (-o of each)")->required();
     enc->add_option("-o,--output", a->encodeDir, "Output folder (default: the first DIR)");
-    enc->add_option("--video", a->encodeVideo, "mp4, webm or gif (default: as animate was told)")
-        ->transform(enumValues(report::kVideoFormats));
-    enc->add_option("--fps", a->encodeFps, "Frames per second (default: as animate was told)")
-        ->check(CLI::Range(1, 120));
+    add(enc, opt::kEncodeVideo, a->encodeVideo, report::kVideoFormats);
+    add(enc, opt::kEncodeFps, a->encodeFps);
     cmd->require_subcommand(0, 1);
     return {{cmd, [a, enc] {
                  if (enc->parsed())

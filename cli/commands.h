@@ -4,12 +4,15 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "pipeline/command_options.h"
 #include "pipeline/scene_argument.h"
 #include "raster/rasterizer.h"
 #include "src/load/scene_loader.h"
@@ -47,28 +50,45 @@ CLI::Validator enumValues(const E (&values)[N]) {
     return namedValues(names);
 }
 
-// An option whose value is one of `values`, by toString's names, parsed
-// straight into the enum.
-template <typename E, std::size_t N>
-CLI::Option* addEnumOption(CLI::App* cmd, const std::string& name, E& target, const E (&values)[N],
-                           const std::string& help) {
-    return cmd->add_option(name, target, help)->transform(enumValues(values));
+// A number option's check against its table entry (CLI11's Range lets nan
+// through): a number, not nan, in the entry's range (pipeline::rangeProblem).
+CLI::Validator numberIn(const pipeline::OptionSpec& spec);
+
+// The command line's spelling of a table entry (pipeline/command_options.h):
+// "--name", "-o,--name" or "-o".
+std::string optionName(const pipeline::OptionSpec& spec);
+
+template <typename T>
+struct IsNumber : std::is_arithmetic<T> {};
+template <typename T>
+struct IsNumber<std::optional<T>> : std::is_arithmetic<T> {};
+
+// The option of a table entry into `target`: a flag for a bool; for a
+// number its range checked at parse time; the default --help shows.
+template <typename T>
+CLI::Option* add(CLI::App* cmd, const pipeline::OptionSpec& spec, T& target) {
+    if constexpr (std::is_same_v<T, bool>) {
+        return cmd->add_flag(optionName(spec), target, spec.help);
+    } else {
+        CLI::Option* o = cmd->add_option(optionName(spec), target, spec.help);
+        if constexpr (IsNumber<T>::value) o->check(numberIn(spec));
+        if (spec.shown) o->default_str(spec.shown);
+        return o;
+    }
 }
 
-// A number option's check (CLI11's Range and PositiveNumber let nan
-// through): a number, not nan, finite unless `allowInfinity`, and
-// lo <= x <= hi (lo < x when `openLow`); refused at parse time.
-CLI::Validator numberIn(double lo, double hi, bool openLow = false, bool allowInfinity = false);
-CLI::Validator positiveNumber();                               // x > 0, finite
-CLI::Validator nonNegativeNumber(bool allowInfinity = false);  // x >= 0 (inf: "no limit")
-CLI::Validator finiteNumber();
+// A table entry whose value is one of `values`, by toString's names,
+// parsed straight into the enum (or a list of them, comma-separated).
+template <typename T, typename E, std::size_t N>
+CLI::Option* add(CLI::App* cmd, const pipeline::OptionSpec& spec, T& target, const E (&values)[N]) {
+    CLI::Option* o = cmd->add_option(optionName(spec), target, spec.help);
+    if (spec.shown) o->default_str(spec.shown);
+    if constexpr (std::is_same_v<T, std::vector<E>>) o->delimiter(',');
+    return o->transform(enumValues(values));
+}
 
-// The options several commands share, each with one help text.
-void addGlBackendOption(CLI::App* cmd, raster::Backend& backend);  // --gl-backend
-void addThreadsOption(CLI::App* cmd, int& threads);                // --threads
-void addSilhouetteDepthOption(CLI::App* cmd, double& depth);       // --silhouette-depth
-void addModesOption(CLI::App* cmd, std::vector<Shading>& modes);   // --modes (raster)
-void addShardOption(CLI::App* cmd, std::string& shard, const std::string& by);  // --shard I/N
+// --shard I/N, whose help says what a shard holds (`by`).
+void addShardOption(CLI::App* cmd, std::string& shard, const std::string& by);
 
 // --size WxH (pipeline/scene_argument.h).
 using pipeline::parseSize;

@@ -30,124 +30,52 @@ struct CompareArgs {
     bool quiet = false, verbose = false;
 };
 
-// idiff's thresholds.
+// idiff's thresholds; which pixels and channels, and how regions are drawn.
 void addThresholdOptions(CLI::App* cmd, CompareArgs* a) {
-    cmd->add_option("--warn", a->o.warn,
-                    "Warn threshold on a pixel's max channel error (linear; idiff -warn)")
-        ->check(nonNegativeNumber())
-        ->default_str("1e-06");
-    cmd->add_option("--fail", a->o.fail,
-                    "Fail threshold on a pixel's max channel error (linear; idiff -fail)")
-        ->check(nonNegativeNumber())
-        ->default_str("1e-06");
-    cmd->add_option("--warn-percent", a->o.warnPercent,
-                    "Percentage of pixels allowed over --warn (idiff -warnpercent)")
-        ->check(numberIn(0.0, 100.0))
-        ->default_str("0");
-    cmd->add_option("--fail-percent", a->o.failPercent,
-                    "Percentage of pixels allowed over --fail, and failing the perceptual test "
-                    "(idiff -failpercent)")
-        ->check(numberIn(0.0, 100.0))
-        ->default_str("0");
-    cmd->add_option("--hard-warn", a->o.hardWarn,
-                    "Warn if any channel error exceeds this (idiff -hardwarn)")
-        ->check(nonNegativeNumber(/*allowInfinity=*/true));
-    cmd->add_option("--hard-fail", a->o.hardFail,
-                    "Fail if any channel error exceeds this (idiff -hardfail)")
-        ->check(nonNegativeNumber(/*allowInfinity=*/true));
+    namespace opt = pipeline::options;
+    add(cmd, opt::kWarn, a->o.warn);
+    add(cmd, opt::kFail, a->o.fail);
+    add(cmd, opt::kWarnPercent, a->o.warnPercent);
+    add(cmd, opt::kFailPercent, a->o.failPercent);
+    add(cmd, opt::kHardWarn, a->o.hardWarn);
+    add(cmd, opt::kHardFail, a->o.hardFail);
+    add(cmd, opt::kChannels, a->o.channels);
+    add(cmd, opt::kMask, a->o.mask);
+    add(cmd, opt::kSilhouetteDepth, a->o.regions.silhouetteDepth);
+    add(cmd, opt::kTwin, a->o.regions.twin);
+    add(cmd, opt::kPerceptual, a->o.perceptual);
 }
 
-// Which pixels and channels, and how regions are drawn.
-void addSelectionOptions(CLI::App* cmd, CompareArgs* a) {
-    cmd->add_option("--channels", a->o.channels,
-                    "Compare only these channels, e.g. RGB, A, R,G (default: RGBA when either "
-                    "file has alpha, else RGB)");
-    cmd->add_option("--mask", a->o.mask,
-                    "Compare only the pixels where this image (REF's size) is non-zero in R, G "
-                    "or B");
-    addSilhouetteDepthOption(cmd, a->o.regions.silhouetteDepth);
-    cmd->add_flag("--twin", a->o.regions.twin,
-                  "The images render the same mesh: a pixel whose centre hits different "
-                  "primitives is a tie-break (primitive-edge), not interior");
-    cmd->add_flag("-p,--perceptual", a->o.perceptual,
-                  "Also count the pixels Yee's perceptual metric finds visible (OIIO "
-                  "compare_Yee, as idiff -p); more than --fail-percent of them fail");
-}
-
-// What is printed and written.
+// What is printed and written, FLIP (compare/flip.h) included.
 void addOutputOptions(CLI::App* cmd, CompareArgs* a) {
-    cmd->add_flag("-q,--quiet", a->quiet, "Print nothing; the exit code is the verdict");
-    cmd->add_flag("-v,--verbose", a->verbose,
-                  "Accepted for idiff's sake: every figure is always printed");
-    cmd->add_option("--heatmap", a->o.files.heatmap,
-                    "Write the error heatmap at the images' size (.png)");
-    cmd->add_flag("--heatmap-bar", a->o.files.heatmapBar,
-                  "Put the scale bar and caption under the heatmap (the image gets taller)");
-    cmd->add_option("--scale-bar", a->o.files.scaleBar,
-                    "Write the heatmap's scale bar and caption as their own image (.png)");
-    cmd->add_flag("--signed", a->o.files.heat.signedMap,
-                  "Heatmap of the signed luminance error (blue: test darker, red: brighter)");
-    cmd->add_option("--colormap", a->o.colormap, "Colour map of the unsigned heatmap")
-        ->check(CLI::IsMember({"magma", "viridis", "turbo"}))
-        ->default_str("magma");
-    cmd->add_option("--heatmap-max", a->o.files.heat.scale,
-                    "Error at the top of the heatmap scale (default: p99.9, rounded up)")
-        ->check(positiveNumber());
-    cmd->add_option("--diff", a->o.files.difference,
-                    "Write |TEST - REF| per compared channel plus Y, the luminance difference, "
-                    "as float at the images' size (.exr)");
-    cmd->add_option("-o", a->o.files.refMinusTest,
-                    "idiff's difference image: REF - TEST per compared channel (-abs: "
-                    "absolute, -scale: times a factor), float (.exr, .tif)");
-    cmd->add_flag("--abs", a->o.files.absolute, "-o writes |REF - TEST| (idiff -abs)");
-    cmd->add_option("--scale", a->o.files.scale,
-                    "-o multiplies the difference by this (idiff -scale)")
-        ->check(finiteNumber())
-        ->default_str("1");
-    cmd->add_flag("--diff-nonzero-only", a->o.files.nonzeroOnly,
-                  "-o writes nothing when the images are equal (idiff -od)");
-    cmd->add_option("--side-by-side", a->o.files.sideBySide,
-                    "Write reference | test | heatmap with captions (.png)");
-    cmd->add_option("--attribution", a->o.files.attribution,
-                    "Write the attribution map: the cause of each pixel's difference (.png)");
-    cmd->add_option("--json", a->o.json,
-                    "Write every figure as JSON (schema shadediff-compare/2; - is stdout, the text "
-                    "summary then on stderr)");
-    cmd->add_option("--aovs", a->o.aovs,
-                    "A shadediff EXR of the same view whose ids, depth and normals both images "
-                    "use (masks and attribution for a test image from elsewhere)");
-}
-
-// FLIP (compare/flip.h).
-void addFlipOptions(CLI::App* cmd, CompareArgs* a) {
-    cmd->add_flag("--flip", a->o.flip,
-                  "Also report FLIP (NVIDIA's perceptual difference, HPG 2020): LDR-FLIP for "
-                  "8-bit images, HDR-FLIP when either holds float colour");
-    cmd->add_option("--flip-map", a->o.files.flipMap,
-                    "Write the FLIP error map in magma, as NVIDIA's flip tool (.png; implies "
-                    "--flip)");
-    cmd->add_option("--ppd", a->o.ppd,
-                    "FLIP's pixels per degree of visual angle (default 67.02: 0.7 m from a "
-                    "0.7 m wide 3840-pixel monitor)")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--flip-tonemapper", a->o.toneMapper, "HDR-FLIP's tone mapper")
-        ->check(CLI::IsMember({"aces", "hable", "reinhard"}, CLI::ignore_case))
-        ->default_str("aces");
-    cmd->add_option("--flip-start-exposure", a->o.startExposure,
-                    "HDR-FLIP's first exposure, stops (default: from the reference's maximum "
-                    "luminance)");
-    cmd->add_option("--flip-stop-exposure", a->o.stopExposure,
-                    "HDR-FLIP's last exposure, stops (default: from the reference's median "
-                    "luminance)");
-    cmd->add_option("--flip-exposures", a->o.exposures,
-                    "HDR-FLIP's number of exposures (default: max(2, ceil(stop - start)))")
-        ->check(CLI::Range(2, 1000));
-    cmd->add_option("--fail-flip-mean", a->o.flipRule.failMean,
-                    "Fail when the mean FLIP exceeds this (implies --flip)")
-        ->check(CLI::Range(0.0, 1.0));
-    cmd->add_option("--fail-flip-percentile", a->o.flipPercentile,
-                    "P:T: fail when FLIP's weighted percentile P (0-100, as the flip tool's "
-                    "weighted median and quartiles) exceeds T (implies --flip)");
+    namespace opt = pipeline::options;
+    add(cmd, opt::kQuiet, a->quiet);
+    add(cmd, opt::kVerbose, a->verbose);
+    add(cmd, opt::kHeatmap, a->o.files.heatmap);
+    add(cmd, opt::kHeatmapBar, a->o.files.heatmapBar);
+    add(cmd, opt::kScaleBar, a->o.files.scaleBar);
+    add(cmd, opt::kSigned, a->o.files.heat.signedMap);
+    add(cmd, opt::kColormap, a->o.colormap)->check(CLI::IsMember({"magma", "viridis", "turbo"}));
+    add(cmd, opt::kHeatmapMax, a->o.files.heat.scale);
+    add(cmd, opt::kDiff, a->o.files.difference);
+    add(cmd, opt::kRefMinusTest, a->o.files.refMinusTest);
+    add(cmd, opt::kAbs, a->o.files.absolute);
+    add(cmd, opt::kScale, a->o.files.scale);
+    add(cmd, opt::kDiffNonzeroOnly, a->o.files.nonzeroOnly);
+    add(cmd, opt::kSideBySide, a->o.files.sideBySide);
+    add(cmd, opt::kAttribution, a->o.files.attribution);
+    add(cmd, opt::kCompareJson, a->o.json);
+    add(cmd, opt::kAovs, a->o.aovs);
+    add(cmd, opt::kCompareFlip, a->o.flip);
+    add(cmd, opt::kFlipMap, a->o.files.flipMap);
+    add(cmd, opt::kPpd, a->o.ppd);
+    add(cmd, opt::kFlipToneMapper, a->o.toneMapper)
+        ->check(CLI::IsMember({"aces", "hable", "reinhard"}, CLI::ignore_case));
+    add(cmd, opt::kFlipStartExposure, a->o.startExposure);
+    add(cmd, opt::kFlipStopExposure, a->o.stopExposure);
+    add(cmd, opt::kFlipExposures, a->o.exposures);
+    add(cmd, opt::kFailFlipMean, a->o.flipRule.failMean);
+    add(cmd, opt::kFailFlipPercentile, a->o.flipPercentile);
 }
 
 }  // namespace
@@ -165,10 +93,8 @@ std::vector<Command> registerCompareCommands(CLI::App& app) {
                     "Test image(s); several are each compared against REF (JSON: an array)")
         ->required();
     addThresholdOptions(cmd, a.get());
-    addSelectionOptions(cmd, a.get());
     addOutputOptions(cmd, a.get());
-    addFlipOptions(cmd, a.get());
-    addThreadsOption(cmd, a->o.threads);
+    add(cmd, pipeline::options::kThreads, a->o.threads);
     return {{cmd, [a] { return run(a->o, a->quiet); }}};
 }
 

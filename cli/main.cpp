@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
-#include <limits>
 #include <map>
 
 #include "cli/commands.h"
@@ -25,17 +24,14 @@ Scene loadSceneArgument(const std::string& arg, const LoadOptions& options) {
 }
 
 namespace {
-std::string& storedCommandLine() {
-    static std::string line;
-    return line;
-}
+std::string storedCommandLine;  // set once, before any command runs
 }  // namespace
 
 void setCommandLine(int argc, char** argv) {
-    storedCommandLine() = report::commandLineText(argc, argv);
+    storedCommandLine = report::commandLineText(argc, argv);
 }
 
-const std::string& commandLine() { return storedCommandLine(); }
+const std::string& commandLine() { return storedCommandLine; }
 
 CLI::Validator namedValues(const std::vector<std::pair<std::string, long long>>& names) {
     std::string list, description;
@@ -56,18 +52,9 @@ CLI::Validator namedValues(const std::vector<std::pair<std::string, long long>>&
         description);
 }
 
-CLI::Validator numberIn(double lo, double hi, bool openLow, bool allowInfinity) {
-    char range[96];
-    const double big = std::numeric_limits<double>::max();
-    if (hi == big)
-        std::snprintf(range, sizeof range, "%s%g", openLow ? ">" : ">=", lo);
-    else if (lo == -big)
-        std::snprintf(range, sizeof range, "<=%g", hi);
-    else
-        std::snprintf(range, sizeof range, "%s%g..%g]", openLow ? "(" : "[", lo, hi);
-    const std::string description = lo == -big && hi == big ? "NUMBER" : std::string(range);
+CLI::Validator numberIn(const pipeline::OptionSpec& spec) {
     return CLI::Validator(
-        [=](std::string& s) -> std::string {
+        [spec](std::string& s) -> std::string {
             const char* begin = s.c_str();
             char* end = nullptr;
             const double x = std::strtod(begin, &end);
@@ -75,52 +62,15 @@ CLI::Validator numberIn(double lo, double hi, bool openLow, bool allowInfinity) 
                 std::isspace(static_cast<unsigned char>(s[0])))
                 return "expected a number, got \"" + s + "\"";
             if (std::isnan(x)) return "expected a number, got " + s;
-            if (std::isinf(x)) {
-                if (!allowInfinity) return "must be finite, got " + s;
-                if (x > 0 ? hi < big : lo > -big) return "must be " + description + ", got " + s;
-                return {};
-            }
-            if (x < lo || (openLow && x == lo) || x > hi)
-                return "must be " + description + ", got " + s;
-            return {};
+            return pipeline::rangeProblem(spec, x, s);
         },
-        description);
+        pipeline::rangeText(spec));
 }
 
-CLI::Validator positiveNumber() {
-    return numberIn(0.0, std::numeric_limits<double>::max(), /*openLow=*/true);
-}
-
-CLI::Validator nonNegativeNumber(bool allowInfinity) {
-    return numberIn(0.0, std::numeric_limits<double>::max(), false, allowInfinity);
-}
-
-CLI::Validator finiteNumber() {
-    return numberIn(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
-}
-
-void addGlBackendOption(CLI::App* cmd, raster::Backend& backend) {
-    addEnumOption(cmd, "--gl-backend", backend, raster::kBackends, "Headless GL for the rasterizer")
-        ->default_str("osmesa");
-}
-
-void addThreadsOption(CLI::App* cmd, int& threads) {
-    cmd->add_option("--threads", threads, "Worker threads (default: all cores)")
-        ->check(CLI::Range(1, 1024));
-}
-
-void addSilhouetteDepthOption(CLI::App* cmd, double& depth) {
-    cmd->add_option("--silhouette-depth", depth,
-                    "Neighbouring pixels lie on one surface when their depths differ by at most "
-                    "this fraction of the larger (default 0.02)")
-        ->check(numberIn(0.0, 0.999999));
-}
-
-void addModesOption(CLI::App* cmd, std::vector<Shading>& modes) {
-    static constexpr Shading kRasterModes[] = {Shading::Flat, Shading::Gouraud, Shading::Phong};
-    cmd->add_option("--modes", modes, "Raster modes (default: flat,gouraud,phong)")
-        ->delimiter(',')
-        ->transform(enumValues(kRasterModes));
+std::string optionName(const pipeline::OptionSpec& spec) {
+    const std::string letter = spec.letter ? std::string("-") + spec.letter : "";
+    if (!*spec.name) return letter;
+    return (letter.empty() ? "" : letter + ",") + "--" + spec.name;
 }
 
 void addShardOption(CLI::App* cmd, std::string& shard, const std::string& by) {

@@ -98,35 +98,23 @@ int explore(const ExploreArgs& a) {
 }  // namespace
 
 std::vector<Command> registerRenderCommands(CLI::App& app) {
+    namespace opt = pipeline::options;
     auto a = std::make_shared<RenderArgs>();
     pipeline::RenderJob& j = a->job;
     CLI::App* cmd =
         app.add_subcommand("render", "Render a scene into an image (EXR with AOVs, or PNG)");
     cmd->add_option("SCENE", a->scene, kSceneArgumentHelp)->required();
-    cmd->add_option("-o,--output", a->output,
-                    "Output image by extension: .exr (float, AOVs, metadata), .png/.bmp (8-bit "
-                    "sRGB RGBA), .jpg/.jpeg (8-bit sRGB RGB), .tif/.tiff (float RGBA), .hdr "
-                    "(RGBE RGB); anything else is a usage error")
-        ->required();
-    addEnumOption(cmd, "--renderer", j.renderer, pipeline::kRenderers, "Renderer")
-        ->default_str("raytrace");
-    a->shading = addEnumOption(cmd, "--shading", j.render.shading, kShadings,
-                               "Shading mode (default: the scene's)");
-    a->reflection = addEnumOption(cmd, "--reflection", j.render.reflection, kReflections,
-                                  "Reflection model (default: the scene's)");
-    a->interpolation =
-        addEnumOption(cmd, "--interpolation", j.render.interpolation, kInterpolations,
-                      "Gouraud colour interpolation (default: the scene's)");
-    a->spp = cmd->add_option("--spp", j.render.spp, "Ray-traced samples per pixel")
-                 ->check(CLI::Range(1, 4096));
-    a->msaa =
-        cmd->add_option("--msaa", j.render.msaa, "Raster samples per pixel (default: the scene's)")
-            ->check(CLI::IsMember({1, 2, 4, 8, 16}));
-    addGlBackendOption(cmd, j.backend);
-    cmd->add_option("--size", a->size, "Image size WxH (default: the scene's)");
-    addThreadsOption(cmd, j.threads);
-    cmd->add_flag("--time", a->time,
-                  "Print timings: raytrace scene build / render; raster setup / draw / readback");
+    add(cmd, opt::kRenderOutput, a->output)->required();
+    add(cmd, opt::kRenderer, j.renderer, pipeline::kRenderers);
+    a->shading = add(cmd, opt::kShading, j.render.shading, kShadings);
+    a->reflection = add(cmd, opt::kReflection, j.render.reflection, kReflections);
+    a->interpolation = add(cmd, opt::kInterpolation, j.render.interpolation, kInterpolations);
+    a->spp = add(cmd, opt::kRenderSpp, j.render.spp);
+    a->msaa = add(cmd, opt::kMsaa, j.render.msaa)->check(CLI::IsMember({1, 2, 4, 8, 16}));
+    add(cmd, opt::kGlBackend, j.backend, raster::kBackends);
+    add(cmd, opt::kSize, a->size);
+    add(cmd, opt::kThreads, j.threads);
+    add(cmd, opt::kTime, a->time);
     return {{cmd, [a] { return render(*a); }}};
 }
 
@@ -135,13 +123,13 @@ std::vector<Command> registerStabilityCommands(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand(
         "stability", "The shading model at its extremes in float, double and GLSL, as a table");
     cmd->add_option("SCENE", a->scene, "Also the scene's materials and lights at their extremes");
-    cmd->add_option("--json", a->json,
-                    "Write the table as JSON (- is stdout, the table on stderr)");
-    addGlBackendOption(cmd, a->backend);
+    add(cmd, pipeline::options::kStabilityJson, a->json);
+    add(cmd, pipeline::options::kGlBackend, a->backend, raster::kBackends);
     return {{cmd, [a] { return stability(*a); }}};
 }
 
 std::vector<Command> registerExploreCommands(CLI::App& app) {
+    namespace opt = pipeline::options;
     auto a = std::make_shared<ExploreArgs>();
     serve::ExploreServerOptions& o = a->options;
     CLI::App* cmd = app.add_subcommand(
@@ -149,14 +137,11 @@ std::vector<Command> registerExploreCommands(CLI::App& app) {
         "A local web page: change the shading mode, tessellation, a material or a light and "
         "see the raster image, the reference, the heatmap and the figures (docs/explore.md)");
     cmd->add_option("SCENE", a->scene, kSceneArgumentHelp)->default_str("teapot");
-    cmd->add_option("--port", o.port, "TCP port (0: any free port)")
-        ->check(CLI::Range(0, 65535))
-        ->default_str("8765");
-    cmd->add_option("--host", o.host, "Address to listen on (another lets other machines in)")
-        ->default_str("127.0.0.1");
+    add(cmd, opt::kPort, o.port);
+    add(cmd, opt::kHost, o.host);
     cmd->add_option("--size", a->size, "Image size WxH")->default_str("320x240");
-    addThreadsOption(cmd, o.threads);
-    addGlBackendOption(cmd, o.backend);
+    add(cmd, opt::kThreads, o.threads);
+    add(cmd, opt::kGlBackend, o.backend, raster::kBackends);
     return {{cmd, [a] { return explore(*a); }}};
 }
 

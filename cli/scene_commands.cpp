@@ -75,8 +75,7 @@ std::vector<Command> registerSceneCommands(CLI::App& app) {
     auto scene = std::make_shared<std::string>();
     check->add_option("SCENE", *scene, kSceneArgumentHelp)->required();
     auto checkAsJson = std::make_shared<bool>(false);
-    check->add_flag("--json", *checkAsJson,
-                    "As JSON (schema shadediff-check/1); loader warnings still go to stderr");
+    add(check, pipeline::options::kCheckJson, *checkAsJson);
     out.emplace_back(check, [scene, checkAsJson] { return checkScene(*scene, *checkAsJson); });
 
     CLI::App* sceneCmd = app.add_subcommand("scene", "Scene files from other things");
@@ -86,9 +85,7 @@ std::vector<Command> registerSceneCommands(CLI::App& app) {
     auto model = std::make_shared<std::string>();
     auto recipe = std::make_shared<bool>(false);
     from->add_option("MODEL", *model, "Model file")->required();
-    from->add_flag("--recipe", *recipe,
-                   "Write \"camera\": {\"frame\": \"all\"} and \"lights\": \"rig\" instead of "
-                   "the computed camera and lights");
+    add(from, pipeline::options::kRecipe, *recipe);
     CLI::App* show = sceneCmd->add_subcommand(
         "show", "Print a built-in scene's JSON, a template to start a scene file from");
     auto shown = std::make_shared<std::string>();
@@ -137,8 +134,7 @@ std::vector<Command> registerTextureCommands(CLI::App& app) {
     cmd->add_option("NAME", a->name, "earth, checker or uv-grid")
         ->required()
         ->check(CLI::IsMember(proceduralTextureNames()));
-    cmd->add_option("-o,--output", a->output, "Image file; the format by extension (.bmp, .png...)")
-        ->required();
+    add(cmd, pipeline::options::kTextureOutput, a->output)->required();
     cmd->add_option("--size", a->size, "WxH")->default_str("512x256");
     return {{cmd, [a] {
                  int w = 0, h = 0;

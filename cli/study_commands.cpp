@@ -77,6 +77,7 @@ int sweep(SweepArgs a) {
 }  // namespace
 
 std::vector<Command> registerRunCommands(CLI::App& app) {
+    namespace opt = pipeline::options;
     auto a = std::make_shared<RunArgs>();
     pipeline::RunOptions& o = a->options;
     CLI::App* cmd = app.add_subcommand(
@@ -84,37 +85,23 @@ std::vector<Command> registerRunCommands(CLI::App& app) {
         "The main job: reference + every raster mode and its ray-traced twin, compared, "
         "with DIR/report.html");
     cmd->add_option("SCENE", a->scene, kSceneArgumentHelp)->default_str("teapot");
-    cmd->add_option("-o,--output", o.dir, "Output folder")->default_str("out/run");
-    cmd->add_option("--size", a->size, "Image size WxH (default: the scene's)");
-    addSilhouetteDepthOption(cmd, o.silhouetteDepth);
-    cmd->add_option("--threshold", o.threshold,
-                    "Pixel error counted as differing in the summary (linear units)")
-        ->check(positiveNumber())
-        ->default_str("0.01");
-    addGlBackendOption(cmd, o.backend);
-    addThreadsOption(cmd, o.threads);
-    addModesOption(cmd, o.modes);
-    cmd->add_option("--msaa", o.msaa, "Rasterizer samples per pixel (default: the scene's)")
-        ->check(CLI::IsMember({1, 2, 4, 8, 16}));
-    cmd->add_option("--spp", o.referenceSpp,
-                    "Samples per pixel of the supersampled reference (pixel error)")
-        ->check(CLI::Range(1, 1024))
-        ->default_str("16");
-    cmd->add_option("--fail-twin", o.failTwin,
-                    "Exit 2 when a mode's interior max error against its ray-traced twin exceeds "
-                    "T (default 1e-3: 7x the largest measured on llvmpipe)")
-        ->check(nonNegativeNumber())
-        ->default_str("0.001");
-    cmd->add_option("--fail-reference", a->failReference,
-                    "T or MODE=T (repeatable): exit 2 when a mode's interior max shading error "
-                    "against the exact reference exceeds T");
-    cmd->add_flag("--flip", o.flip,
-                  "Also HDR-FLIP of each mode against the exact reference: a FLIP mean column, "
-                  "run.json's vs_reference.flip, MODE-vs-reference-flip.png");
+    add(cmd, opt::kOutputFolder, o.dir)->default_str("out/run");
+    add(cmd, opt::kSize, a->size);
+    add(cmd, opt::kSilhouetteDepth, o.silhouetteDepth);
+    add(cmd, opt::kRunThreshold, o.threshold);
+    add(cmd, opt::kGlBackend, o.backend, raster::kBackends);
+    add(cmd, opt::kThreads, o.threads);
+    add(cmd, opt::kModes, o.modes, pipeline::kRasterModes);
+    add(cmd, opt::kMsaa, o.msaa)->check(CLI::IsMember({1, 2, 4, 8, 16}));
+    add(cmd, opt::kRunSpp, o.referenceSpp);
+    add(cmd, opt::kFailTwin, o.failTwin);
+    add(cmd, opt::kFailReference, a->failReference);
+    add(cmd, opt::kRunFlip, o.flip);
     return {{cmd, [a] { return run(*a); }}};
 }
 
 std::vector<Command> registerSweepCommands(CLI::App& app) {
+    namespace opt = pipeline::options;
     auto a = std::make_shared<SweepArgs>();
     pipeline::SweepOptions& o = a->options;
     CLI::App* cmd = app.add_subcommand(
@@ -122,42 +109,19 @@ std::vector<Command> registerSweepCommands(CLI::App& app) {
         "Speed versus accuracy: render configurations, time them, compare each with exact "
         "references (shading and pixel error); DIR/sweep.csv, sweep.json, sweep.svg/png");
     cmd->add_option("SCENE", a->scene, kSceneArgumentHelp)->required();
-    cmd->add_option("-o,--output", o.dir, "Output folder (the reference cache is DIR/cache)")
-        ->default_str("out/sweep");
-    cmd->add_option("--vary", a->vary,
-                    "KEY=V1,V2,... (repeatable); keys: renderer (raster, raytrace), shading, "
-                    "reflection, tessellation (factor on every primitive's segments), msaa, spp, "
-                    "size (WxH). Default: shading=flat,gouraud,phong "
-                    "tessellation=1,2,4,8,16 on the rasterizer");
-    cmd->add_option("--target-error", a->targetError,
-                    "Print the cheapest configuration whose error is at most E (exit 2 if none)")
-        ->check(nonNegativeNumber());
-    addEnumOption(cmd, "--target-metric", o.targetMetric, pipeline::kSweepMetrics,
-                  "The error --target-error reads (rmse...percent-over: pixel error, all "
-                  "pixels; interior-*: shading error, interior; flip-mean: HDR-FLIP against the "
-                  "supersampled reference, computed only then or with --flip)")
-        ->default_str("rmse");
-    cmd->add_flag("--flip", o.flip,
-                  "Also HDR-FLIP of each configuration against the supersampled reference: a "
-                  "flip_mean column in sweep.csv, \"flip\" in sweep.json");
-    cmd->add_option("--repeat", o.repeat, "Timed frames per configuration, after one warm-up")
-        ->check(CLI::Range(1, 1000))
-        ->default_str("5");
-    cmd->add_option("--reference-spp", o.referenceSpp,
-                    "Samples per pixel of the pixel-error reference")
-        ->check(CLI::Range(1, 256))
-        ->default_str("16");
-    cmd->add_option("--reference-tessellation", o.referenceTessellation,
-                    "Tessellation factor of the references' scene (default 1; exact surfaces "
-                    "do not depend on it)")
-        ->check(positiveNumber());
-    addSilhouetteDepthOption(cmd, o.silhouetteDepth);
-    cmd->add_option("--threshold", o.threshold, "Pixel error counted in % over (linear units)")
-        ->check(positiveNumber())
-        ->default_str("0.01");
-    cmd->add_option("--size", a->size, "Image size WxH unless --vary size (default: the scene's)");
-    addGlBackendOption(cmd, o.backend);
-    addThreadsOption(cmd, o.threads);
+    add(cmd, opt::kSweepOutput, o.dir)->default_str("out/sweep");
+    add(cmd, opt::kVary, a->vary);
+    add(cmd, opt::kTargetError, a->targetError);
+    add(cmd, opt::kTargetMetric, o.targetMetric, pipeline::kSweepMetrics);
+    add(cmd, opt::kSweepFlip, o.flip);
+    add(cmd, opt::kRepeat, o.repeat);
+    add(cmd, opt::kReferenceSpp, o.referenceSpp);
+    add(cmd, opt::kReferenceTessellation, o.referenceTessellation);
+    add(cmd, opt::kSilhouetteDepth, o.silhouetteDepth);
+    add(cmd, opt::kSweepThreshold, o.threshold);
+    add(cmd, opt::kSweepSize, a->size);
+    add(cmd, opt::kGlBackend, o.backend, raster::kBackends);
+    add(cmd, opt::kThreads, o.threads);
     return {{cmd, [a] { return sweep(*a); }}};
 }
 

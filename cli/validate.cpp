@@ -88,19 +88,12 @@ int runValidateMerge(const ValidateArgs& a) {
 
 // --submissions and its options, the child's hidden ones, and `merge`.
 CLI::App* addClassOptions(CLI::App* cmd, ValidateArgs& a) {
-    cmd->add_option("--submissions", a.class_.submissions,
-                    "A class: a glob of folders ('DIR/*', quoted), each with the files the "
-                    "bindings name; each validated in its own process");
-    cmd->add_option("--jobs", a.class_.jobs, "With --submissions: submissions run at once")
-        ->check(CLI::Range(1, 256))
-        ->default_str("1");
+    namespace opt = pipeline::options;
+    add(cmd, opt::kSubmissions, a.class_.submissions);
+    add(cmd, opt::kClassJobs, a.class_.jobs);
     addShardOption(cmd, a.class_.shard, "with --submissions; by a hash of each one's name");
-    cmd->add_option("--timeout", a.class_.timeoutSeconds,
-                    "With --submissions: seconds one submission may take")
-        ->check(CLI::Range(0.1, 86400.0))
-        ->default_str("60");
-    cmd->add_option("--junit", a.junit,
-                    "With --submissions: also write the JUnit XML here (- = stdout)");
+    add(cmd, opt::kTimeout, a.class_.timeoutSeconds);
+    add(cmd, opt::kClassJunit, a.junit);
     // A class's child process (validate_class.cpp); not for people.
     cmd->add_option("--references", a.request.references)->group("");
     cmd->add_option("--row", a.files.row)->group("");
@@ -110,9 +103,8 @@ CLI::App* addClassOptions(CLI::App* cmd, ValidateArgs& a) {
                             "Join the shards of a class (validate --submissions --shard) into one "
                             "class.csv, junit.xml and index.html");
     merge->add_option("DIR", a.mergeDirs, "The shards' output folders")->required();
-    merge->add_option("-o,--output", a.mergeOut, "Output folder")
-        ->default_str("out/validate-merged");
-    merge->add_option("--junit", a.mergeJunit, "Also write the JUnit XML here (- = stdout)");
+    add(merge, opt::kOutputFolder, a.mergeOut)->default_str("out/validate-merged");
+    add(merge, opt::kJunit, a.mergeJunit);
     return merge;
 }
 
@@ -125,26 +117,16 @@ std::vector<Command> registerValidateCommands(CLI::App& app) {
         "Check a user's GLSL shader (the sd_* interface, docs/shader-interface.md) against "
         "shadediff's model on the scene and probe scenes, naming each mistake");
     cmd->add_option("SCENE", a->scene, "Scene file or built-in scene name");
-    cmd->add_option("--fragment", a->request.fragment,
-                    "The fragment stage (GLSL, you write main()); with --bindings: the "
-                    "program's, in place of the bindings' \"fragment\"");
-    cmd->add_option("--vertex", a->request.vertex,
-                    "A vertex stage (Gouraud-style: validated in gouraud mode); with "
-                    "--bindings: the program's, in place of the bindings' \"vertex\"");
-    cmd->add_option("--bindings", a->request.bindings,
-                    "A bindings file (shadediff-bindings/1): validate a complete program as "
-                    "written, its names mapped to shadediff's quantities");
-    cmd->add_option("--json", a->files.json, "Write validate.json's content here ('-': stdout)");
-    cmd->add_option("-o,--output", a->files.dir,
-                    "Folder for report.html, validate.json and images");
-    cmd->add_option("--reflection", a->request.reflection,
-                    "The model the shader implements: phong or blinn-phong (default: the "
-                    "scene's)")
+    namespace opt = pipeline::options;
+    add(cmd, opt::kFragment, a->request.fragment);
+    add(cmd, opt::kVertex, a->request.vertex);
+    add(cmd, opt::kBindings, a->request.bindings);
+    add(cmd, opt::kValidateJson, a->files.json);
+    add(cmd, opt::kValidateOutput, a->files.dir);
+    add(cmd, opt::kValidateReflection, a->request.reflection)
         ->check(CLI::IsMember({"phong", "blinn-phong"}));
-    cmd->add_option("--probe-size", a->request.probeSize, "Probe image side in pixels")
-        ->check(CLI::Range(16, 512))
-        ->default_str("64");
-    addGlBackendOption(cmd, a->request.backend);
+    add(cmd, opt::kProbeSize, a->request.probeSize);
+    add(cmd, opt::kGlBackend, a->request.backend, raster::kBackends);
     CLI::App* merge = addClassOptions(cmd, *a);
     cmd->require_subcommand(0, 1);
     return {{cmd, [a, merge] {

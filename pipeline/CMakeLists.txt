@@ -19,7 +19,8 @@ shadediff_embed_files(OUTPUT ${embedded_bindings_schema_cpp}
                       NAMESPACE shadediff::pipeline::bindings_schema
                       BASE ${CMAKE_CURRENT_SOURCE_DIR}
                       FILES ${CMAKE_CURRENT_SOURCE_DIR}/bindings.schema.json)
-add_library(shadediff_pipeline STATIC animate.cpp bindings.cpp comparison.cpp compare_images.cpp
+add_library(shadediff_pipeline STATIC animate.cpp bindings.cpp command_options.cpp comparison.cpp
+            compare_images.cpp
             explore.cpp render.cpp run.cpp scene_argument.cpp shard.cpp stability.cpp sweep.cpp
             sweep_axes.cpp validate.cpp validate_class.cpp validate_request.cpp manifest.cpp
             suite.cpp ${validate_files_cpp} ${embedded_manifest_schema_cpp}

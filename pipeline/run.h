@@ -30,6 +30,9 @@ namespace shadediff::pipeline {
 // GL's per-sample shading).
 inline constexpr double kDefaultFailTwin = 1e-3;
 
+// The modes the rasterizer has (run's, sweep's and animate's --modes).
+inline constexpr Shading kRasterModes[] = {Shading::Flat, Shading::Gouraud, Shading::Phong};
+
 struct RunOptions {
     std::string dir = "out/run";  // output folder, created if missing
     int width = 0, height = 0;    // pixels; 0 = the scene's image size

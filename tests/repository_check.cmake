@@ -7,7 +7,7 @@
 # cli:    no function of cli/ (the command line: parse, call, print) is longer
 #         than 60 lines (a function: from a line that opens at column 0 with
 #         "{" to its closing "}" at column 0, as clang-format lays them out);
-# cli_lines: cli/*.cpp and cli/*.h have at most 1,410 lines in all (as wc -l
+# cli_lines: cli/*.cpp and cli/*.h have at most 1,200 lines in all (as wc -l
 #         counts them): the work lives in pipeline/, report/ and serve/; what
 #         cli/ keeps is the commands' flags (CLI11), a call and what it prints.
 cmake_minimum_required(VERSION 3.20)
@@ -93,7 +93,7 @@ elseif(CHECK STREQUAL "cli")
         message(FATAL_ERROR "functions of cli/ over 60 lines (split them):\n  ${text}")
     endif()
 elseif(CHECK STREQUAL "cli_lines")
-    set(limit 1410)
+    set(limit 1200)
     file(GLOB sources ${SOURCE_DIR}/cli/*.cpp ${SOURCE_DIR}/cli/*.h)
     set(total 0)
     set(sizes "")

@@ -62,7 +62,7 @@ py::array_t<std::uint8_t> rgbArray(compare::RgbImage image) {
 }
 
 std::vector<std::uint8_t> maskArgument(Options& o, int width, int height) {
-    const py::object mask = o.object("mask");
+    const py::object mask = o.object(opt::kMask);
     if (mask.is_none()) return {};
     if (py::isinstance<py::str>(mask))
         return compare::readMaskFile(mask.cast<std::string>(), width, height);
@@ -78,36 +78,35 @@ std::vector<std::uint8_t> maskArgument(Options& o, int width, int height) {
 compare::FlipOptions flipOptions(Options& o, const PyComparison& c, compare::FlipRule& rule) {
     compare::FlipOptions f;
     f.hdr = c.refOwner->floatColour || c.testOwner->floatColour;
-    f.ppd = float(o.number("ppd", 0, 0, kBig, /*openLow=*/true));
-    const std::string toneMapper = o.text("flip_tonemapper", "aces");
+    f.ppd = float(o.number(opt::kPpd, 0));
+    const std::string toneMapper = o.text(opt::kFlipToneMapper, "aces");
     const std::optional<compare::ToneMapper> mapper = compare::parseToneMapper(toneMapper);
     if (!mapper)
         o.fail("flip_tonemapper", "expected aces, hable or reinhard, got \"" + toneMapper + "\"");
     f.toneMapper = *mapper;
-    if (o.has("flip_start_exposure"))
-        f.startExposure = float(o.number("flip_start_exposure", 0, -kBig, kBig));
-    if (o.has("flip_stop_exposure"))
-        f.stopExposure = float(o.number("flip_stop_exposure", 0, -kBig, kBig));
-    f.exposures = o.has("flip_exposures") ? o.integer("flip_exposures", 0, 2, 1000) : 0;
-    rule.failMean = o.number("fail_flip_mean", rule.failMean, 0, 1);
-    if (o.has("fail_flip_percentile"))
-        compare::parseFlipPercentileRule(o.text("fail_flip_percentile", ""), rule);
+    if (o.has(opt::kFlipStartExposure))
+        f.startExposure = float(o.number(opt::kFlipStartExposure, 0));
+    if (o.has(opt::kFlipStopExposure)) f.stopExposure = float(o.number(opt::kFlipStopExposure, 0));
+    f.exposures = o.integer(opt::kFlipExposures, 0);
+    rule.failMean = o.number(opt::kFailFlipMean, rule.failMean);
+    if (o.has(opt::kFailFlipPercentile))
+        compare::parseFlipPercentileRule(o.text(opt::kFailFlipPercentile, ""), rule);
     f.threads = c.options.threads;
     f.mask = c.mask;
     return f;
 }
 
 void readRule(Options& o, compare::CompareOptions& options) {
-    options.warnThreshold = o.number("warn", 1e-6, 0, kBig);
-    options.failThreshold = o.number("fail", 1e-6, 0, kBig);
-    options.warnPercent = o.number("warn_percent", 0, 0, 100);
-    options.failPercent = o.number("fail_percent", 0, 0, 100);
-    options.hardWarn = o.number("hard_warn", kInfinity, 0, kBig, false, /*allowInfinity=*/true);
-    options.hardFail = o.number("hard_fail", kInfinity, 0, kBig, false, /*allowInfinity=*/true);
+    options.warnThreshold = o.number(opt::kWarn, 1e-6);
+    options.failThreshold = o.number(opt::kFail, 1e-6);
+    options.warnPercent = o.number(opt::kWarnPercent, 0);
+    options.failPercent = o.number(opt::kFailPercent, 0);
+    options.hardWarn = o.number(opt::kHardWarn, kInfinity);
+    options.hardFail = o.number(opt::kHardFail, kInfinity);
     options.regions.silhouetteDepth =
-        o.number("silhouette_depth", compare::kDefaultSilhouetteDepth, 0, 0.999999);
-    options.regions.twin = o.flag("twin");
-    options.threads = o.integer("threads", 0, 0, 1024);
+        o.number(opt::kSilhouetteDepth, compare::kDefaultSilhouetteDepth);
+    options.regions.twin = o.flag(opt::kTwin);
+    options.threads = o.integer(opt::kThreads, 0);
 }
 
 std::shared_ptr<PyComparison> comparePair(std::shared_ptr<const PyFrame> ref,
@@ -117,19 +116,19 @@ std::shared_ptr<PyComparison> comparePair(std::shared_ptr<const PyFrame> ref,
     c->refOwner = ref;
     c->testOwner = test;
     readRule(o, c->options);
-    const std::string channels = o.text("channels", "");
+    const std::string channels = o.text(opt::kChannels, "");
     const unsigned channelMask = channels.empty() ? 0u : compare::parseChannelList(channels);
     c->mask = maskArgument(o, ref->frame.width, ref->frame.height);
-    const std::string colormap = o.text("colormap", "magma");
+    const std::string colormap = o.text(opt::kColormap, "magma");
     if (colormap != "magma" && colormap != "viridis" && colormap != "turbo")
         o.fail("colormap", "expected magma, viridis or turbo, got \"" + colormap + "\"");
     c->heat.colormap = colormap == "viridis" ? compare::Colormap::Viridis
                        : colormap == "turbo" ? compare::Colormap::Turbo
                                              : compare::Colormap::Magma;
-    c->heat.signedMap = o.flag("signed");
-    c->heat.scale = o.has("heatmap_max") ? o.number("heatmap_max", 0, 0, kBig, true) : 0;
+    c->heat.signedMap = o.flag(opt::kSigned);
+    c->heat.scale = o.number(opt::kHeatmapMax, 0);
     compare::FlipRule rule;
-    const bool flip = o.flag("flip");
+    const bool flip = o.flag(opt::kCompareFlip);
     const compare::FlipOptions flipOpts = flipOptions(o, *c, rule);
     o.finish();
 

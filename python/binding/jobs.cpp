@@ -5,6 +5,7 @@
 #include "pipeline/run.h"
 #include "pipeline/stability.h"
 #include "pipeline/sweep.h"
+#include "pipeline/sweep_axes.h"
 #include "pipeline/validate.h"
 #include "python/binding/binding.h"
 #include "python/binding/options.h"
@@ -60,18 +61,19 @@ nlohmann::ordered_json timingsJson(const pipeline::RenderJob& job,
 // given replacing its value.
 pipeline::RenderJob renderJob(const PyScene& s, Options& o) {
     pipeline::RenderJob job;
-    job.renderer = o.choice("renderer", pipeline::Renderer::Raytrace, pipeline::kRenderers);
+    job.renderer = o.choice(opt::kRenderer, pipeline::Renderer::Raytrace, pipeline::kRenderers);
     job.render = s.scene.render;
-    job.render.shading = o.choice("shading", job.render.shading, kShadings);
-    job.render.reflection = o.choice("reflection", job.render.reflection, kReflections);
-    job.render.interpolation = o.choice("interpolation", job.render.interpolation, kInterpolations);
-    job.render.spp = o.integer("spp", job.render.spp, 1, 4096);
-    job.render.msaa = o.integer("msaa", job.render.msaa, 1, 16);
+    job.render.shading = o.choice(opt::kShading, job.render.shading, kShadings);
+    job.render.reflection = o.choice(opt::kReflection, job.render.reflection, kReflections);
+    job.render.interpolation =
+        o.choice(opt::kInterpolation, job.render.interpolation, kInterpolations);
+    job.render.spp = o.integer(opt::kRenderSpp, job.render.spp);
+    job.render.msaa = o.integer(opt::kMsaa, job.render.msaa);
     if (o.has("msaa") && (job.render.msaa & (job.render.msaa - 1)))
         o.fail("msaa", "expected 1, 2, 4, 8 or 16, got " + std::to_string(job.render.msaa));
     if (o.has("size")) sizeArgument(o.object("size"), job.width, job.height);
-    job.threads = o.integer("threads", 0, 0, 1024);
-    job.backend = o.choice("backend", raster::Backend::OSMesa, raster::kBackends);
+    job.threads = o.integer(opt::kThreads, 0);
+    job.backend = o.choice(opt::kGlBackend, raster::Backend::OSMesa, raster::kBackends);
     job.aovs = o.flag("aovs", true);
     return job;
 }
@@ -117,16 +119,15 @@ void runJob(std::shared_ptr<const PyScene> scene, const std::string& dir,
     pipeline::RunOptions options;
     options.dir = dir;
     if (o.has("size")) sizeArgument(o.object("size"), options.width, options.height);
-    options.threshold = o.number("threshold", options.threshold, 0, kBig, /*openLow=*/true);
-    options.threads = o.integer("threads", 0, 0, 1024);
-    options.backend = o.choice("backend", raster::Backend::OSMesa, raster::kBackends);
-    static constexpr Shading kRasterModes[] = {Shading::Flat, Shading::Gouraud, Shading::Phong};
-    options.modes = choices(o, "modes", options.modes, kRasterModes);
-    options.msaa = o.integer("msaa", 0, 0, 16);
-    options.referenceSpp = o.integer("spp", options.referenceSpp, 1, 1024);
-    options.failTwin = o.number("fail_twin", options.failTwin, 0, kBig);
+    options.threshold = o.number(opt::kRunThreshold, options.threshold);
+    options.threads = o.integer(opt::kThreads, 0);
+    options.backend = o.choice(opt::kGlBackend, raster::Backend::OSMesa, raster::kBackends);
+    options.modes = choices(o, "modes", options.modes, pipeline::kRasterModes);
+    options.msaa = o.integer(opt::kMsaa, 0);
+    options.referenceSpp = o.integer(opt::kRunSpp, options.referenceSpp);
+    options.failTwin = o.number(opt::kFailTwin, options.failTwin);
     std::vector<std::string> bounds;
-    const py::object failReference = o.object("fail_reference");
+    const py::object failReference = o.object(opt::kFailReference);
     if (py::isinstance<py::float_>(failReference) || py::isinstance<py::int_>(failReference))
         bounds.push_back(std::to_string(failReference.cast<double>()));
     else if (py::isinstance<py::str>(failReference))
@@ -134,8 +135,8 @@ void runJob(std::shared_ptr<const PyScene> scene, const std::string& dir,
     else if (!failReference.is_none())
         for (const py::handle& b : failReference) bounds.push_back(py::str(b));
     options.failReference = pipeline::parseModeBounds(bounds, options.modes, "fail_reference");
-    options.silhouetteDepth = o.number("silhouette_depth", options.silhouetteDepth, 0, 0.999999);
-    options.flip = o.flag("flip");
+    options.silhouetteDepth = o.number(opt::kSilhouetteDepth, options.silhouetteDepth);
+    options.flip = o.flag(opt::kRunFlip);
     const py::object progress = o.object("progress");
     o.finish();
     options.progress = progressOf(progress);
@@ -144,47 +145,35 @@ void runJob(std::shared_ptr<const PyScene> scene, const std::string& dir,
     report::writeRunReport(r, dir, commandLine);
 }
 
+// vary={key: [values]} as sweep's --vary KEY=V1,V2,... (pipeline/sweep_axes.h
+// checks them); a size is "WxH" or (w, h).
 pipeline::SweepAxes sweepAxes(Options& o) {
     pipeline::SweepAxes axes;
-    const py::object vary = o.object("vary");
+    const py::object vary = o.object(opt::kVary);
     if (vary.is_none()) return axes;
     if (!py::isinstance<py::dict>(vary))
         o.fail("vary",
                "expected a dict {key: [values]} (keys: renderer, shading, reflection, "
                "tessellation, msaa, spp, size)");
+    std::vector<std::string> args;
     for (const auto& [k, values] : vary.cast<py::dict>()) {
-        const std::string key = py::str(k);
+        std::string arg = std::string(py::str(k)) + "=";
         py::list list = py::isinstance<py::str>(values) || !py::hasattr(values, "__iter__")
                             ? py::list(py::make_tuple(values))
                             : py::list(py::reinterpret_borrow<py::object>(values));
-        if (list.empty()) o.fail("vary", key + ": no values");
-        for (const py::handle& v : list) {
-            py::dict one;
-            one[key.c_str()] = v;
-            Options value("sweep: vary", one);
-            if (key == "renderer")
-                axes.renderer.push_back(
-                    value.choice(key, pipeline::Renderer::Raster, pipeline::kRenderers));
-            else if (key == "shading")
-                axes.shading.push_back(value.choice(key, Shading::Phong, kShadings));
-            else if (key == "reflection")
-                axes.reflection.push_back(value.choice(key, Reflection::Phong, kReflections));
-            else if (key == "tessellation")
-                axes.tessellation.push_back(value.number(key, 1, 0, kBig, /*openLow=*/true));
-            else if (key == "msaa")
-                axes.msaa.push_back(value.integer(key, 1, 1, 16));
-            else if (key == "spp")
-                axes.spp.push_back(value.integer(key, 1, 1, 256));
-            else if (key == "size") {
-                glm::ivec2 s;
-                sizeArgument(v, s.x, s.y);
-                axes.size.push_back(s);
-            } else
-                o.fail("vary", "unknown key \"" + key +
-                                   "\" (keys: renderer, shading, reflection, tessellation, msaa, "
-                                   "spp, size)");
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            const py::handle v = list[i];
+            std::string text = py::str(v);
+            if (py::isinstance<py::tuple>(v) || py::isinstance<py::list>(v)) {
+                int w = 0, h = 0;
+                sizeArgument(py::reinterpret_borrow<py::object>(v), w, h);
+                text = std::to_string(w) + "x" + std::to_string(h);
+            }
+            arg += (i ? "," : "") + text;
         }
+        args.push_back(arg);
     }
+    pipeline::addSweepAxes(axes, args);
     return axes;
 }
 
@@ -197,17 +186,17 @@ void sweepJob(std::shared_ptr<const PyScene> scene, const std::string& dir,
     options.dir = dir;
     options.axes = sweepAxes(o);
     if (o.has("size")) sizeArgument(o.object("size"), options.width, options.height);
-    options.repeat = o.integer("repeat", options.repeat, 1, 1000);
-    options.referenceSpp = o.integer("reference_spp", options.referenceSpp, 1, 256);
-    options.referenceTessellation =
-        o.number("reference_tessellation", 0, 0, kBig, /*openLow=*/false);
-    options.threshold = o.number("threshold", options.threshold, 0, kBig, /*openLow=*/true);
-    options.silhouetteDepth = o.number("silhouette_depth", options.silhouetteDepth, 0, 0.999999);
-    options.backend = o.choice("backend", raster::Backend::OSMesa, raster::kBackends);
-    options.threads = o.integer("threads", 0, 0, 1024);
-    if (o.has("target_error")) options.targetError = o.number("target_error", 0, 0, kBig);
-    options.targetMetric = o.choice("target_metric", options.targetMetric, pipeline::kSweepMetrics);
-    options.flip = o.flag("flip");
+    options.repeat = o.integer(opt::kRepeat, options.repeat);
+    options.referenceSpp = o.integer(opt::kReferenceSpp, options.referenceSpp);
+    options.referenceTessellation = o.number(opt::kReferenceTessellation, 0);
+    options.threshold = o.number(opt::kSweepThreshold, options.threshold);
+    options.silhouetteDepth = o.number(opt::kSilhouetteDepth, options.silhouetteDepth);
+    options.backend = o.choice(opt::kGlBackend, raster::Backend::OSMesa, raster::kBackends);
+    options.threads = o.integer(opt::kThreads, 0);
+    if (o.has(opt::kTargetError)) options.targetError = o.number(opt::kTargetError, 0);
+    options.targetMetric =
+        o.choice(opt::kTargetMetric, options.targetMetric, pipeline::kSweepMetrics);
+    options.flip = o.flag(opt::kSweepFlip);
     const py::object progress = o.object("progress");
     o.finish();
     options.progress = progressOf(progress);
@@ -230,8 +219,8 @@ py::tuple validateJob(std::shared_ptr<const PyScene> scene, const std::string& c
                       py::kwargs kwargs) {
     Options o("validate", kwargs);
     pipeline::ValidateOptions options;
-    const std::string fragment = o.text("fragment", "");
-    const std::string vertex = o.text("vertex", "");
+    const std::string fragment = o.text(opt::kFragment, "");
+    const std::string vertex = o.text(opt::kVertex, "");
     options.shader.fragment = o.has("fragment_source") ? o.text("fragment_source", "")
                               : fragment.empty()       ? ""
                                                        : readTextFile(fragment);
@@ -243,15 +232,16 @@ py::tuple validateJob(std::shared_ptr<const PyScene> scene, const std::string& c
         options.shader.vertexFile = vertex.empty() ? "<vertex_source>" : vertex;
     if (options.shader.fragment.empty())
         usage("validate: give fragment=PATH or fragment_source=TEXT (the fragment stage)");
-    options.reflection = o.choice("reflection", scene->scene.render.reflection, kReflections);
+    options.reflection =
+        o.choice(opt::kValidateReflection, scene->scene.render.reflection, kReflections);
     if (options.reflection != Reflection::Phong && options.reflection != Reflection::BlinnPhong)
         throw Error(ExitCode::Usage, std::string("validate: the reflection is ") +
                                          toString(options.reflection) +
                                          "; the shader interface has phong and blinn-phong");
     options.twoSided = scene->scene.render.twoSided;
-    options.probeSize = o.integer("probe_size", options.probeSize, 16, 512);
-    options.backend = o.choice("backend", raster::Backend::OSMesa, raster::kBackends);
-    const std::string dir = o.text("out_dir", "");
+    options.probeSize = o.integer(opt::kProbeSize, options.probeSize);
+    options.backend = o.choice(opt::kGlBackend, raster::Backend::OSMesa, raster::kBackends);
+    const std::string dir = o.text(opt::kValidateOutput, "");
     const py::object progress = o.object("progress");
     o.finish();
     options.progress = progressOf(progress);

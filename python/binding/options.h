@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "pipeline/command_options.h"
 #include "python/binding/binding.h"
 
 namespace shadediff::python {
@@ -25,9 +26,18 @@ public:
     py::object object(const std::string& name) {
         return has(name) ? py::object(kwargs_[name.c_str()]) : py::none();
     }
-    // A number in [lo, hi] (lo excluded when `openLow`); infinity only when `allowInfinity`.
-    double number(const std::string& name, double fallback, double lo, double hi,
-                  bool openLow = false, bool allowInfinity = false) {
+    // The keyword of a table entry (pipeline/command_options.h).
+    static std::string keyword(const pipeline::OptionSpec& spec) {
+        if (spec.keyword) return spec.keyword;
+        std::string k = spec.name;
+        for (char& c : k)
+            if (c == '-') c = '_';
+        return k;
+    }
+    bool has(const pipeline::OptionSpec& spec) { return has(keyword(spec)); }
+    // A number in the entry's range, checked as the command line checks it.
+    double number(const pipeline::OptionSpec& spec, double fallback) {
+        const std::string name = keyword(spec);
         if (!has(name)) return fallback;
         double x = 0;
         try {
@@ -35,12 +45,13 @@ public:
         } catch (const py::cast_error&) {
             fail(name, "expected a number, got " + std::string(py::repr(kwargs_[name.c_str()])));
         }
-        if (std::isnan(x) || (std::isinf(x) && !allowInfinity) || x < lo || x > hi ||
-            (openLow && x == lo))
-            fail(name, "must be " + range(lo, hi, openLow) + ", got " + std::to_string(x));
+        if (std::isnan(x)) fail(name, "expected a number, got nan");
+        check(spec, name, x, std::string(py::str(kwargs_[name.c_str()])));
         return x;
     }
-    int integer(const std::string& name, int fallback, int lo, int hi) {
+    // A whole number in the entry's range.
+    int integer(const pipeline::OptionSpec& spec, int fallback) {
+        const std::string name = keyword(spec);
         if (!has(name)) return fallback;
         long long x = 0;
         try {
@@ -50,10 +61,19 @@ public:
             fail(name,
                  "expected a whole number, got " + std::string(py::repr(kwargs_[name.c_str()])));
         }
-        if (x < lo || x > hi)
-            fail(name, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
-                           std::to_string(x));
+        check(spec, name, double(x), std::to_string(x));
         return int(x);
+    }
+    bool flag(const pipeline::OptionSpec& spec, bool fallback = false) {
+        return flag(keyword(spec), fallback);
+    }
+    std::string text(const pipeline::OptionSpec& spec, const std::string& fallback) {
+        return text(keyword(spec), fallback);
+    }
+    py::object object(const pipeline::OptionSpec& spec) { return object(keyword(spec)); }
+    template <typename E, std::size_t N>
+    E choice(const pipeline::OptionSpec& spec, E fallback, const E (&values)[N]) {
+        return choice(keyword(spec), fallback, values);
     }
     bool flag(const std::string& name, bool fallback = false) {
         if (!has(name)) return fallback;
@@ -89,22 +109,17 @@ public:
     }
 
 private:
-    static std::string range(double lo, double hi, bool openLow) {
-        const double big = std::numeric_limits<double>::max();
-        auto num = [](double v) {
-            char b[32];
-            std::snprintf(b, sizeof b, "%g", v);
-            return std::string(b);
-        };
-        if (hi >= big) return (openLow ? "> " : ">= ") + num(lo);
-        return (openLow ? "in (" : "in [") + num(lo) + ", " + num(hi) + "]";
+    void check(const pipeline::OptionSpec& spec, const std::string& name, double x,
+               const std::string& text) const {
+        const std::string problem = pipeline::rangeProblem(spec, x, text);
+        if (!problem.empty()) fail(name, problem);
     }
     std::string command_;
     py::dict kwargs_;
     std::set<std::string> known_;
 };
 
-inline constexpr double kBig = std::numeric_limits<double>::max();
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+namespace opt = pipeline::options;
 
 }  // namespace shadediff::python

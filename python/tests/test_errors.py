@@ -12,7 +12,7 @@ import shadediff as sd
     ({"size": (0, 10)}, "size"),
     ({"size": (1e9, 1e9)}, "size"),
     ({"size": "64x48"}, "size"),
-    ({"spp": 0}, "spp: must be in 1..4096"),
+    ({"spp": 0}, "spp: must be [1..4096], got 0"),
     ({"msaa": 3}, "msaa: expected 1, 2, 4, 8 or 16"),
     ({"threads": "two"}, "threads: expected a whole number"),
     ({"sizes": (4, 4)}, "unknown option \"sizes\""),
