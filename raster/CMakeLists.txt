@@ -16,6 +16,7 @@ add_library(shadediff_glad STATIC ${glad_dir}/src/gl.c)
 target_include_directories(shadediff_glad SYSTEM PUBLIC ${glad_dir}/include)
 set_target_properties(shadediff_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+find_package(TBB REQUIRED)  # the readback's pass over the pixels
 add_library(shadediff_raster STATIC
     gl_context.cpp osmesa_context.cpp egl_context.cpp gl_check.cpp program.cpp rasterizer.cpp
     model_eval.cpp user_program.cpp bound_program.cpp)
@@ -23,5 +24,5 @@ add_library(shadediff::raster ALIAS shadediff_raster)
 shadediff_export_folder(shadediff_raster raster)
 target_link_libraries(shadediff_raster
     PUBLIC shadediff::core
-    PRIVATE shadediff::warnings shadediff_glad PkgConfig::OSMESA PkgConfig::EGL
+    PRIVATE shadediff::warnings shadediff_glad PkgConfig::OSMESA PkgConfig::EGL TBB::tbb
             ${CMAKE_DL_LIBS})

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <limits>
 
+#include <tbb/task_group.h>
+
 #include "raster/gl_check.h"
 #include "raster/gl_context.h"
 #include "raster/program.h"
@@ -369,17 +371,16 @@ struct Rasterizer::Impl {
     void drawScene(GLuint fbo, bool clearAovs) {
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
         glViewport(0, 0, width, height);
-        const glm::vec4 background(scene.image.background, idInAlpha && clearAovs ? -1.0f : 1.0f);
-        glClearNamedFramebufferfv(fbo, GL_COLOR, kColour, &background.x);
-        if (clearAovs) {
+        const glm::vec4 background(scene.image.background, 1.0f);
+        if (!(idInAlpha && clearAovs))
+            glClearNamedFramebufferfv(fbo, GL_COLOR, kColour, &background.x);
+        // The depth and normal targets are not cleared: where nothing is
+        // drawn the id says so, and the readback writes the frame's "no hit"
+        // values there (depth +inf, normal 0) in place of what the target
+        // held. Only the ids (in the colour's alpha, or their own target) are.
+        if (clearAovs && !idInAlpha) {
             const GLuint noHit[4] = {kNoHit, kNoHit, kNoHit, kNoHit};
-            const float far[4] = {std::numeric_limits<float>::infinity(), 0, 0, 0};
-            const float normalFar[4] = {0, 0, 0, far[0]};  // no normal, depth +inf
             glClearNamedFramebufferuiv(fbo, GL_COLOR, kId, noHit);
-            if (options.normals)
-                glClearNamedFramebufferfv(fbo, GL_COLOR, kNormal, normalFar);
-            else
-                glClearNamedFramebufferfv(fbo, GL_COLOR, kDepth, far);
         }
         const float one = 1.0f;
         glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
@@ -447,49 +448,77 @@ struct Rasterizer::Impl {
         glCheck("glDrawElements");
     }
 
-    // Reads one attachment (GL_DEPTH_ATTACHMENT: the depth buffer) straight
-    // into `out` (width*height*components elements, already sized), rows top
-    // first: GL's row 0 is the bottom, shadediff's the top. With
-    // GL_MESA_pack_invert the GL writes them so; else they are flipped in
-    // place. No per-frame allocation: on this kind of machine first-touching
-    // 16 MB costs more than the readback itself.
+    // Reads rows [y0, y1) (shadediff's: top first) of one attachment (-1:
+    // the depth buffer) straight into `out` (width*height*components
+    // elements, already sized; the rows land at their place in it). GL's row
+    // 0 is the bottom: with GL_MESA_pack_invert the GL writes them top
+    // first; else they are flipped in place. No per-frame allocation: on
+    // this kind of machine first-touching 16 MB costs more than the readback.
     template <typename T>
-    void readFlipped(GLuint fbo, int attachment, GLenum format, GLenum type, int components,
-                     T* out) {
+    void readRows(GLuint fbo, int attachment, GLenum format, GLenum type, int components, T* out,
+                  int y0, int y1) {
         if (attachment >= 0) glNamedFramebufferReadBuffer(fbo, GL_COLOR_ATTACHMENT0 + attachment);
         glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
         glPixelStorei(GL_PACK_ALIGNMENT, 4);
         if (packInvert) glPixelStorei(kPackInvertMesa, GL_TRUE);
-        glReadPixels(0, 0, width, height, format, type, out);
+        const std::size_t stride = std::size_t(width) * components;
+        T* first = out + std::size_t(y0) * stride;
+        glReadPixels(0, height - y1, width, y1 - y0, format, type, first);
         if (packInvert) glPixelStorei(kPackInvertMesa, GL_FALSE);
         glCheck("glReadPixels");
         if (packInvert) return;
-        const std::size_t stride = std::size_t(width) * components;
         rowScratch.resize(stride * sizeof(T));
-        for (int y = 0; y < height / 2; ++y) {
-            T* top = out + std::size_t(y) * stride;
-            T* bottom = out + std::size_t(height - 1 - y) * stride;
+        for (int a = 0, b = y1 - y0 - 1; a < b; ++a, --b) {
+            T* top = first + std::size_t(a) * stride;
+            T* bottom = first + std::size_t(b) * stride;
             std::memcpy(rowScratch.data(), top, stride * sizeof(T));
             std::memcpy(top, bottom, stride * sizeof(T));
             std::memcpy(bottom, rowScratch.data(), stride * sizeof(T));
         }
     }
 
-    // The id AOV as read (scene-wide triangle ids, in `primitive`) split into
-    // object and primitive within it.
-    void splitIds(std::uint32_t* object, std::uint32_t* primitive, std::size_t n) const {
+    // The AOVs of pixels [begin, end) as read, made the frame's in one pass:
+    // the scene-wide triangle id (the colour's alpha as a float where
+    // `depthBuffer` says a fragment was drawn, alpha then 1; or
+    // frame.primitiveId as read, kNoHit where nothing was) split into object
+    // and primitive within it; `normalDepth` (the normal target: xyz, depth)
+    // into normal and depth, or null where frame.depth was read by itself.
+    // Where nothing was hit: ids kNoHit, depth +inf, normal 0, and with the
+    // id in the alpha the background colour (the targets other than the
+    // ids' and the depth buffer are not cleared: what they hold there is
+    // stale).
+    void unpackAovs(Frame& frame, const float* normalDepth, const float* depthBuffer,
+                    std::size_t begin, std::size_t end) const {
+        const glm::vec4 background(scene.image.background, 1.0f);
+        const float far = std::numeric_limits<float>::infinity();
         std::uint32_t o = 0;  // the object of the last pixel: neighbours mostly share it
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::uint32_t id = primitive[i];
+        for (std::size_t i = begin; i < end; ++i) {
+            std::uint32_t id = frame.primitiveId[i];
+            if (idInAlpha) {
+                if (depthBuffer[i] < 1.0f) {
+                    id = std::uint32_t(frame.rgba[i].w);
+                    frame.rgba[i].w = 1.0f;
+                } else {
+                    id = kNoHit;
+                    frame.rgba[i] = background;
+                }
+            }
             if (id == kNoHit) {
-                object[i] = kNoHit;
+                frame.objectId[i] = frame.primitiveId[i] = kNoHit;
+                frame.depth[i] = far;
+                if (normalDepth) frame.normal[i] = glm::vec3(0.0f);
                 continue;
             }
             if (id < idBase[o] || id >= idBase[o + 1])
                 o = std::uint32_t(std::upper_bound(idBase.begin(), idBase.end(), id) -
                                   idBase.begin() - 1);
-            object[i] = o;
-            primitive[i] = id - idBase[o];
+            frame.objectId[i] = o;
+            frame.primitiveId[i] = id - idBase[o];
+            if (normalDepth) {
+                const float* n4 = normalDepth + 4 * i;
+                frame.normal[i] = glm::vec3(n4[0], n4[1], n4[2]);
+                frame.depth[i] = n4[3];
+            }
         }
     }
     std::vector<unsigned char> rowScratch;
@@ -611,41 +640,46 @@ void Rasterizer::draw(Frame& frame) {
     if (r.warmingUp) return;  // no readback: what it needs is made in the first frame's
     const GLuint colourFbo = r.resolveTarget.fbo ? r.resolveTarget.fbo : r.aovTarget.fbo;
     static_assert(sizeof(glm::vec4) == 4 * sizeof(float), "rgba is read as packed floats");
-    r.readFlipped(colourFbo, kColour, GL_RGBA, GL_FLOAT, 4, &frame.rgba[0].x);
-    timings_.aovValuesRead = 0;
-    if (!aovs) {
-        timings_.readbackSeconds = secondsSince(start);
-        return;
-    }
-    if (r.idInAlpha) {
-        // Alpha: the scene-wide triangle id as a float, -1 where nothing was hit.
-        for (std::size_t i = 0; i < frame.pixelCount(); ++i) {
-            const float a = frame.rgba[i].w;
-            frame.primitiveId[i] = a < 0.0f ? kNoHit : std::uint32_t(a);
-            frame.rgba[i].w = 1.0f;
+    // The normal target as read (normal xyz, depth w) and the depth buffer
+    // (coverage, with the id in the alpha), kept on the thread across
+    // Rasterizers as its context is: fresh, they page-fault in.
+    thread_local std::vector<float> normalDepth, depthBuffer;
+    if (normals) normalDepth.resize(frame.pixelCount() * 4);
+    if (aovs && r.idInAlpha) depthBuffer.resize(frame.pixelCount());
+    // In bands of rows: while the GL copies out one band, a worker thread
+    // unpacks the one before (both passes are bound by memory traffic).
+    const std::size_t w = std::size_t(r.width);
+    const int bands = aovs ? std::min(8, r.height) : 1;
+    tbb::task_group unpacking;
+    try {
+        for (int b = 0; b < bands; ++b) {
+            const int y0 = r.height * b / bands, y1 = r.height * (b + 1) / bands;
+            r.readRows(colourFbo, kColour, GL_RGBA, GL_FLOAT, 4, &frame.rgba[0].x, y0, y1);
+            if (!aovs) break;
+            if (r.idInAlpha)
+                r.readRows(r.aovTarget.fbo, -1, GL_DEPTH_COMPONENT, GL_FLOAT, 1, depthBuffer.data(),
+                           y0, y1);
+            else
+                r.readRows(r.aovTarget.fbo, kId, GL_RED_INTEGER, GL_UNSIGNED_INT, 1,
+                           frame.primitiveId.data(), y0, y1);
+            if (normals)
+                r.readRows(r.aovTarget.fbo, kNormal, GL_RGBA, GL_FLOAT, 4, normalDepth.data(), y0,
+                           y1);
+            else
+                r.readRows(r.aovTarget.fbo, kDepth, GL_RED, GL_FLOAT, 1, frame.depth.data(), y0,
+                           y1);
+            // Pointers, not the thread_local vectors: the task runs on another thread.
+            const float* nd = normals ? normalDepth.data() : nullptr;
+            const float* db = depthBuffer.data();
+            unpacking.run(
+                [&r, &frame, nd, db, y0, y1, w] { r.unpackAovs(frame, nd, db, y0 * w, y1 * w); });
         }
-    } else {
-        r.readFlipped(r.aovTarget.fbo, kId, GL_RED_INTEGER, GL_UNSIGNED_INT, 1,
-                      frame.primitiveId.data());
+    } catch (...) {
+        unpacking.wait();
+        throw;
     }
-    r.splitIds(frame.objectId.data(), frame.primitiveId.data(), frame.pixelCount());
-    if (normals) {
-        // The normal target as read (normal xyz, depth w), kept on the thread
-        // across Rasterizers as its context is: fresh, it page-faults in.
-        thread_local std::vector<float> scratch;
-        scratch.resize(frame.pixelCount() * 4);
-        r.readFlipped(r.aovTarget.fbo, kNormal, GL_RGBA, GL_FLOAT, 4, scratch.data());
-        const float* n = scratch.data();
-        for (std::size_t i = 0; i < frame.pixelCount(); ++i, n += 4) {
-            frame.normal[i] = glm::vec3(n[0], n[1], n[2]);
-            frame.depth[i] = n[3];
-        }
-    } else {
-        r.readFlipped(r.aovTarget.fbo, kDepth, GL_RED, GL_FLOAT, 1, frame.depth.data());
-    }
-    // The program writes alpha 1 everywhere and the background is cleared
-    // with alpha 1, as in the ray tracer (coverage is in the ids).
-    timings_.aovValuesRead = frame.pixelCount() * (normals ? 3 : 2);  // ids, depth, normal
+    unpacking.wait();
+    timings_.aovValuesRead = aovs ? frame.pixelCount() * (normals ? 3 : 2) : 0;
     timings_.readbackSeconds = secondsSince(start);
 }
 
