@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <thread>
 
 #include "raster/rasterizer.h"
 #include "raytrace/raytracer.h"
@@ -327,6 +328,56 @@ TEST(Raster, EveryAovLayoutGivesTheSameAovs) {
     const Frame colour = raster::render(scene, o);
     EXPECT_FALSE(colour.hasIds() || colour.hasDepth() || colour.hasNormal());
     EXPECT_EQ(std::memcmp(colour.rgba.data(), all.rgba.data(), all.rgba.size() * 16), 0);
+}
+
+// The AOV pass clears only the ids (with the id in the alpha, only the
+// depth buffer): where nothing is drawn, the readback writes the background,
+// depth +inf and normal 0 over whatever the other targets hold. A second
+// Rasterizer on the thread takes the first one's framebuffers, holding a
+// frame that covers the pixels this one leaves empty; it must give what a
+// fresh context (a thread of its own) gives, to the bit, in every layout.
+TEST(Raster, BackgroundIsWrittenOverAnEarlierFrameInEveryLayout) {
+    Scene near = loadScene("builtin:teapot.json");
+    Scene far = near;
+    far.camera.position = near.camera.target + 3.0f * (near.camera.position - near.camera.target);
+    struct Layout {
+        int msaa;
+        bool normals;
+    };
+    for (const Layout layout : {Layout{1, true}, Layout{1, false}, Layout{4, true}}) {
+        SCOPED_TRACE("msaa " + std::to_string(layout.msaa) +
+                     (layout.normals ? ", normals" : ", no normals"));
+        raster::Options o = rasterOptions(far, Shading::Phong, 48);
+        o.render.msaa = layout.msaa;
+        o.normals = layout.normals;
+        Frame fresh;
+        std::thread([&] {
+            try {
+                fresh = raster::render(far, o);
+            } catch (const Error&) {  // no GL here: the skip below says so
+            }
+        }).join();
+        RASTER_OR_SKIP(cover, near, o);  // fills most of the pixels far leaves empty
+        const Frame after = raster::render(far, o);
+        ASSERT_EQ(fresh.pixelCount(), after.pixelCount());
+        std::size_t background = 0;
+        for (std::size_t i = 0; i < after.pixelCount(); ++i) {
+            const bool hit = after.objectId[i] != kNoHit;
+            background += !hit && cover.objectId[i] != kNoHit;
+            if (hit) continue;
+            if (layout.msaa == 1)  // with MSAA an edge's samples may hit where its centre misses
+                ASSERT_EQ(after.rgba[i], glm::vec4(far.image.background, 1.0f)) << i;
+            ASSERT_EQ(after.primitiveId[i], kNoHit) << i;
+            ASSERT_TRUE(std::isinf(after.depth[i])) << i;
+            if (layout.normals) ASSERT_EQ(after.normal[i], glm::vec3(0.0f)) << i;
+        }
+        EXPECT_GT(background, after.pixelCount() / 8);  // the earlier frame was there
+        EXPECT_EQ(std::memcmp(fresh.rgba.data(), after.rgba.data(), after.rgba.size() * 16), 0);
+        EXPECT_EQ(fresh.objectId, after.objectId);
+        EXPECT_EQ(fresh.primitiveId, after.primitiveId);
+        EXPECT_EQ(std::memcmp(fresh.depth.data(), after.depth.data(), after.depth.size() * 4), 0);
+        EXPECT_EQ(fresh.normal, after.normal);
+    }
 }
 
 // A scene whose one material is folded into the program as literals (no
