@@ -327,6 +327,13 @@ ExactShape::Piece ExactShape::makePiece(std::uint32_t patch, glm::dvec2 origin, 
     for (std::size_t q = 0; q < 16; ++q) s.power[q] = net[q] - s.base;
     for (int col = 0; col < 4; ++col) toPowerBasis(&s.power[std::size_t(col)], 4);
     for (int row = 0; row < 4; ++row) toPowerBasis(&s.power[std::size_t(4 * row)], 1);
+    // The corners relative to P(0, 0) from the power basis: P(1, 0) = sum_i
+    // a_i0, P(0, 1) = sum_j a_0j, P(1, 1) = sum of all (in this order: the
+    // chord seed's bits depend on it).
+    for (int i = 0; i < 4; ++i) {
+        s.c10 += s.power[std::size_t(4 * i)], s.c01 += s.power[std::size_t(i)];
+        for (int j = 0; j < 4; ++j) s.c11 += s.power[std::size_t(4 * i + j)];
+    }
     const Collapsed& c = collapsed_[patch];
     s.pole = (c.u0 && origin.x == 0.0) || (c.u1 && origin.x + size == 1.0) ||
              (c.v0 && origin.y == 0.0) || (c.v1 && origin.y + size == 1.0);
@@ -667,15 +674,8 @@ bool ExactShape::hitPiece(const Piece& s, const RayD& ray, double tMin, double t
         // (s, t) of the triangle's corners: (0,0) (1,0) (1,1), or (0,0) (1,1) (0,1).
         seed = lower ? glm::dvec2(beta + gamma, gamma) : glm::dvec2(beta, beta + gamma);
     };
-    // The corners relative to P(0, 0) from the power basis: P(1, 0) = sum_i
-    // a_i0, P(0, 1) = sum_j a_0j, P(1, 1) = sum of all.
-    glm::dvec3 c10(0.0), c01(0.0), c11(0.0);
-    for (int i = 0; i < 4; ++i) {
-        c10 += s.power[std::size_t(4 * i)], c01 += s.power[std::size_t(i)];
-        for (int j = 0; j < 4; ++j) c11 += s.power[std::size_t(4 * i + j)];
-    }
-    chord(c10, c11, true);
-    chord(c11, c01, false);
+    chord(s.c10, s.c11, true);
+    chord(s.c11, s.c01, false);
 
     // Newton on F(s, t) = (n1.P - e1, n2.P - e2). Converged when F is at
     // the rounding of P itself, or after a step below 1e-5 of the piece:

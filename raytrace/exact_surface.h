@@ -101,6 +101,8 @@ private:
         // weighs s^i t^j, (s, t) in [0, 1]^2 the piece's own parameters.
         BezierPatch power;
         glm::dvec3 base{0.0};  // P(0, 0)
+        // P(1, 0), P(0, 1), P(1, 1) relative to base: the chord seed's corners.
+        glm::dvec3 c10{0.0}, c01{0.0}, c11{0.0};
         // An oriented box around the control points: rows of `axes` are its
         // unit axes (the mean normal first), lower/upper the control
         // points' extent along each.
