@@ -4,7 +4,10 @@
 // measured in the same run; then the same mesh written as binary PLY, binary
 // STL and GLB and read back through loadModel (the scans and assimp), and
 // the whole scene a bare model gets (loadScene: framing, the rig).
-// Figures are milliseconds per million triangles, medians of kRuns.
+// Figures are milliseconds per million triangles, medians of kRuns rounds,
+// each round one load of every kind in turns (so a slow spell of the host
+// falls on all of them); loadModel's ratio to tinyobjloader is taken per
+// round and given as the median with its spread.
 //
 // Usage: model_bench [MODELS_DIR]   (default: models/ of the source tree)
 // Prints a table and, as its last line, one JSON object for bench/run.
@@ -38,15 +41,19 @@ namespace fs = std::filesystem;
 
 constexpr int kRuns = 7;
 
-double medianSeconds(const std::function<void()>& f) {
-    std::vector<double> t;
-    f();  // warm the page cache and the allocator
-    for (int i = 0; i < kRuns; ++i) {
-        const auto start = std::chrono::steady_clock::now();
-        f();
-        t.push_back(secondsSince(start));
-    }
-    return shadediff::bench::median(t);
+// The seconds of each of `loads` in kRuns alternated rounds (after one
+// warm-up of each: the page cache and the allocator), by load and round.
+std::vector<std::vector<double>> alternatedSeconds(
+    const std::vector<std::function<void()>>& loads) {
+    std::vector<std::vector<double>> t(loads.size());
+    for (const auto& f : loads) f();
+    for (int round = 0; round < kRuns; ++round)
+        for (std::size_t k = 0; k < loads.size(); ++k) {
+            const auto start = std::chrono::steady_clock::now();
+            loads[k]();
+            t[k].push_back(secondsSince(start));
+        }
+    return t;
 }
 
 template <typename T>
@@ -122,7 +129,8 @@ std::string glb(const shadediff::Mesh& m) {
 struct Row {
     std::string name;
     std::size_t triangles = 0;
-    double tinyobj = 0, obj = 0, scene = 0, ply = 0, stl = 0, glb = 0;  // seconds
+    double tinyobj = 0, obj = 0, scene = 0, ply = 0, stl = 0, glb = 0;  // seconds, medians
+    std::vector<double> tinyobjRounds, objRounds;                       // seconds, by round
 };
 
 double perMillion(double seconds, std::size_t triangles) {
@@ -152,23 +160,30 @@ int main(int argc, char** argv) {
             r.name = obj.filename().string();
             const shadediff::Model model = shadediff::loadModel(obj.string());
             r.triangles = model.mesh.triangles.size();
-            r.tinyobj = medianSeconds([&] {
-                tinyobj::attrib_t attrib;
-                std::vector<tinyobj::shape_t> shapes;
-                std::vector<tinyobj::material_t> materials;
-                std::string warn, err;
-                tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, obj.c_str(),
-                                 obj.parent_path().c_str(), true);
-            });
-            r.obj = medianSeconds([&] { shadediff::loadModel(obj.string()); });
-            r.scene = medianSeconds([&] { shadediff::loadScene(obj.string()); });
             const fs::path stem = scratch / obj.stem();
             writeFile(stem.string() + ".ply", binaryPly(model.mesh));
             writeFile(stem.string() + ".stl", binaryStl(model.mesh));
             writeFile(stem.string() + ".glb", glb(model.mesh));
-            r.ply = medianSeconds([&] { shadediff::loadModel(stem.string() + ".ply"); });
-            r.stl = medianSeconds([&] { shadediff::loadModel(stem.string() + ".stl"); });
-            r.glb = medianSeconds([&] { shadediff::loadModel(stem.string() + ".glb"); });
+            const std::vector<std::vector<double>> t = alternatedSeconds({
+                [&] {
+                    tinyobj::attrib_t attrib;
+                    std::vector<tinyobj::shape_t> shapes;
+                    std::vector<tinyobj::material_t> materials;
+                    std::string warn, err;
+                    tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, obj.c_str(),
+                                     obj.parent_path().c_str(), true);
+                },
+                [&] { shadediff::loadModel(obj.string()); },
+                [&] { shadediff::loadScene(obj.string()); },
+                [&] { shadediff::loadModel(stem.string() + ".ply"); },
+                [&] { shadediff::loadModel(stem.string() + ".stl"); },
+                [&] { shadediff::loadModel(stem.string() + ".glb"); },
+            });
+            using shadediff::bench::median;
+            r.tinyobjRounds = t[0];
+            r.objRounds = t[1];
+            r.tinyobj = median(t[0]), r.obj = median(t[1]), r.scene = median(t[2]);
+            r.ply = median(t[3]), r.stl = median(t[4]), r.glb = median(t[5]);
             rows.push_back(r);
         }
     } catch (const shadediff::Error& e) {
@@ -178,11 +193,20 @@ int main(int argc, char** argv) {
     }
     fs::remove_all(scratch);
 
-    std::printf("model loading, ms per million triangles (median of %d), %s\n", kRuns, dir.c_str());
+    std::printf("model loading, ms per million triangles (median of %d alternated rounds), %s\n",
+                kRuns, dir.c_str());
     std::printf("%-20s %9s %9s %9s %6s %9s %9s %9s %9s\n", "model", "triangles", "tinyobj",
                 "loadModel", "ratio", "as scene", "PLY", "STL", "GLB");
     double tiny = 0, ours = 0;
     std::size_t total = 0;
+    // All the models' loads of one round, against tinyobjloader's of the same round.
+    std::vector<double> roundRatios(kRuns);
+    for (int round = 0; round < kRuns; ++round) {
+        double a = 0, b = 0;
+        for (const Row& r : rows)
+            a += r.objRounds[std::size_t(round)], b += r.tinyobjRounds[std::size_t(round)];
+        roundRatios[std::size_t(round)] = a / b;
+    }
     for (const Row& r : rows) {
         std::printf("%-20s %9zu %9.0f %9.0f %6.2f %9.0f %9.0f %9.0f %9.0f\n", r.name.c_str(),
                     r.triangles, perMillion(r.tinyobj, r.triangles), perMillion(r.obj, r.triangles),
@@ -193,14 +217,20 @@ int main(int argc, char** argv) {
         ours += r.obj;
         total += r.triangles;
     }
+    const double ratio = shadediff::bench::median(roundRatios);
     std::printf(
         "all %zu models, %zu triangles: tinyobjloader alone %.0f ms/Mtri, loadModel %.0f "
-        "ms/Mtri (%.2fx)\n",
-        rows.size(), total, perMillion(tiny, total), perMillion(ours, total), ours / tiny);
+        "ms/Mtri; loadModel / tinyobjloader %.2fx (%.2f-%.2f over %d alternated rounds)\n",
+        rows.size(), total, perMillion(tiny, total), perMillion(ours, total), ratio,
+        *std::min_element(roundRatios.begin(), roundRatios.end()),
+        *std::max_element(roundRatios.begin(), roundRatios.end()), kRuns);
     std::printf(
         "{\"benchmark\": \"model_load\", \"models\": %zu, \"triangles\": %zu, "
-        "\"tinyobj_ms_per_mtri\": %.1f, \"load_model_ms_per_mtri\": %.1f, \"ratio\": %.3f",
-        rows.size(), total, perMillion(tiny, total), perMillion(ours, total), ours / tiny);
+        "\"tinyobj_ms_per_mtri\": %.1f, \"load_model_ms_per_mtri\": %.1f, \"ratio\": %.3f, "
+        "\"ratio_min\": %.3f, \"ratio_max\": %.3f, \"rounds\": %d",
+        rows.size(), total, perMillion(tiny, total), perMillion(ours, total), ratio,
+        *std::min_element(roundRatios.begin(), roundRatios.end()),
+        *std::max_element(roundRatios.begin(), roundRatios.end()), kRuns);
     for (const Row& r : rows)
         std::printf(
             ", \"%s\": {\"triangles\": %zu, \"tinyobj\": %.1f, \"obj\": %.1f, \"scene\": "
