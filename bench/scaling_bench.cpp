@@ -6,6 +6,7 @@
 // Usage: scaling_bench [OUTPUT_DIR]   (default: bench) — writes
 // OUTPUT_DIR/scaling-triangles.{svg,png} and scaling-pixels.{svg,png};
 // prints a table, then one JSON line.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,7 +23,9 @@
 
 namespace {
 
-constexpr int kWarmup = 1, kFrames = 3;
+// Rounds: one raster frame and one ray-traced frame in turns, so a slow
+// spell of the host falls on both; the ratio is taken per round.
+constexpr int kWarmup = 1, kFrames = 5;
 
 // A sphere filling about 40% of the image, one point light, phong shading
 // (per pixel on the triangles in both renderers: the ray tracer's `exact`
@@ -38,10 +41,11 @@ const char* const kScene = R"({"image": {"width": 512, "height": 512},
 
 struct Point {
     std::size_t triangles = 0;
-    int size = 0;                             // width = height, pixels
-    double rasterSetup = 0, rasterFrame = 0;  // seconds (frame: draw + readback, colour only)
-    double raySetup = 0, rayFrame = 0;        // seconds (setup: Embree build; frame: casting,
-                                              // colour only)
+    int size = 0;                                  // width = height, pixels
+    double rasterSetup = 0, rasterFrame = 0;       // seconds (frame: draw + readback, colour only)
+    double raySetup = 0, rayFrame = 0;             // seconds (setup: Embree build; frame: casting,
+                                                   // colour only)
+    double ratio = 0, ratioMin = 0, ratioMax = 0;  // raster / ray frame: median over the rounds
 };
 
 Point measure(double tessellation, int size) {
@@ -51,37 +55,35 @@ Point measure(double tessellation, int size) {
     Point p;
     p.triangles = scene.triangleCount();
     p.size = size;
-    {
-        shadediff::raster::Options o;
-        o.render = scene.render;
-        o.width = o.height = size;
-        o.aovs = false;
-        shadediff::raster::Rasterizer r(scene, o);
-        p.rasterSetup = r.timings().setupSeconds;
-        shadediff::Frame frame;
-        std::vector<double> t;
-        for (int i = 0; i < kWarmup + kFrames; ++i) {
-            r.draw(frame);
-            if (i >= kWarmup) t.push_back(r.timings().drawSeconds + r.timings().readbackSeconds);
-        }
-        p.rasterFrame = shadediff::bench::median(t);
+    shadediff::raster::Options ro;
+    ro.render = scene.render;
+    ro.width = ro.height = size;
+    ro.aovs = false;
+    shadediff::raster::Rasterizer r(scene, ro);
+    p.rasterSetup = r.timings().setupSeconds;
+    shadediff::raytrace::Options o;
+    o.render = scene.render;
+    o.width = o.height = size;
+    o.aovs = false;  // colour only, like the rasterizer's: the method's own frame
+    shadediff::Frame frame;
+    std::vector<double> raster, build, ray, ratio;
+    for (int i = 0; i < kWarmup + kFrames; ++i) {
+        r.draw(frame);
+        shadediff::raytrace::Timings t;
+        shadediff::raytrace::render(scene, o, &t);
+        if (i < kWarmup) continue;
+        raster.push_back(r.timings().drawSeconds + r.timings().readbackSeconds);
+        build.push_back(t.sceneBuildSeconds);
+        ray.push_back(t.renderSeconds);
+        ratio.push_back(raster.back() / ray.back());
     }
-    {
-        shadediff::raytrace::Options o;
-        o.render = scene.render;
-        o.width = o.height = size;
-        o.aovs = false;  // colour only, like the rasterizer's: the method's own frame
-        std::vector<double> build, frame;
-        for (int i = 0; i < kWarmup + kFrames; ++i) {
-            shadediff::raytrace::Timings t;
-            shadediff::raytrace::render(scene, o, &t);
-            if (i < kWarmup) continue;
-            build.push_back(t.sceneBuildSeconds);
-            frame.push_back(t.renderSeconds);
-        }
-        p.raySetup = shadediff::bench::median(build);
-        p.rayFrame = shadediff::bench::median(frame);
-    }
+    using shadediff::bench::median;
+    p.rasterFrame = median(raster);
+    p.raySetup = median(build);
+    p.rayFrame = median(ray);
+    p.ratio = median(ratio);
+    p.ratioMin = *std::min_element(ratio.begin(), ratio.end());
+    p.ratioMax = *std::max_element(ratio.begin(), ratio.end());
     return p;
 }
 
@@ -147,7 +149,7 @@ void plotSeries(const std::vector<Point>& pts, bool byPixels, const std::string&
     p.title = byPixels ? "Frame time against pixel count (16k triangles)"
                        : "Frame time against triangle count (512x512)";
     p.xLabel = byPixels ? "pixels" : "triangles";
-    p.yLabel = "time, ms (median of 3)";
+    p.yLabel = "time, ms (median of 5)";
     const char* names[] = {"raster frame", "raytrace frame", "raster setup", "raytrace setup"};
     const char* colours[] = {"#0072B2", "#D55E00", "#0072B2", "#D55E00"};
     for (int s = 0; s < 4; ++s) {
@@ -190,12 +192,16 @@ int main(int argc, char** argv) {
         std::printf(
             "scaling: one sphere, phong shading, colour-only raster frame (draw + "
             "readback) vs ray-traced frame (casting + shading)\n");
-        std::printf("%10s %6s %12s %12s %12s %12s %8s\n", "triangles", "size", "raster ms",
+        std::printf(
+            "  medians of %d alternated rounds; ratio raster / ray per round: median "
+            "(min-max)\n",
+            kFrames);
+        std::printf("%10s %6s %12s %12s %12s %12s %18s\n", "triangles", "size", "raster ms",
                     "raytrace ms", "raster setup", "embree build", "ratio");
         auto row = [](const Point& p) {
-            std::printf("%10zu %6d %12.2f %12.2f %12.2f %12.2f %8.2f\n", p.triangles, p.size,
-                        1e3 * p.rasterFrame, 1e3 * p.rayFrame, 1e3 * p.rasterSetup,
-                        1e3 * p.raySetup, p.rasterFrame / p.rayFrame);
+            std::printf("%10zu %6d %12.2f %12.2f %12.2f %12.2f %6.2f (%.2f-%.2f)\n", p.triangles,
+                        p.size, 1e3 * p.rasterFrame, 1e3 * p.rayFrame, 1e3 * p.rasterSetup,
+                        1e3 * p.raySetup, p.ratio, p.ratioMin, p.ratioMax);
             std::fflush(stdout);
         };
         for (double f : {1.0, 2.0, 4.0, 8.0, 16.0, 32.0}) {
