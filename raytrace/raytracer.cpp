@@ -674,6 +674,9 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
             // Written by trace16 before they are read; made once per range of tiles.
             Sample samples[16], extra[16];
             const Sample* centre = centreInPattern ? samples : extra;
+            // Counted here and added once: an atomic add per block from every
+            // thread would pass its cache line between the cores.
+            std::size_t rangeAovPixels = 0;
             for (int tile = r.begin(); tile != r.end(); ++tile) {
                 const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
                 const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
@@ -702,7 +705,7 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
                                     glm::vec4(sum[i] / float(pattern.size()), 1.0f);
                             continue;
                         }
-                        aovPixels += std::size_t(count);
+                        rangeAovPixels += std::size_t(count);
                         if (!centreInPattern) {
                             for (int i = 0; i < count; ++i) at[i] = glm::vec2(pixels[i]) + 0.5f;
                             tracer.trace16(at, count, extra);
@@ -723,6 +726,7 @@ Frame render(const Scene& scene, const Options& options, Timings* timings) {
                     options.progress(double(finished) / double(tileCount));
                 }
             }
+            aovPixels += rangeAovPixels;
         });
     embree.check("tracing rays");
     if (timings) {
