@@ -377,7 +377,9 @@ struct Rasterizer::Impl {
         // The depth and normal targets are not cleared: where nothing is
         // drawn the id says so, and the readback writes the frame's "no hit"
         // values there (depth +inf, normal 0) in place of what the target
-        // held. Only the ids (in the colour's alpha, or their own target) are.
+        // held. Only the ids' own target is; with the id in the colour's
+        // alpha not even the colour (coverage is the depth buffer's, and the
+        // readback writes the background where nothing was drawn).
         if (clearAovs && !idInAlpha) {
             const GLuint noHit[4] = {kNoHit, kNoHit, kNoHit, kNoHit};
             glClearNamedFramebufferuiv(fbo, GL_COLOR, kId, noHit);
