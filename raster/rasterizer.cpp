@@ -207,7 +207,11 @@ struct Rasterizer::Impl {
             // and the triangle the vertex provokes (program.cpp, a_triangle).
             constexpr std::size_t kWords = 10;
             const std::vector<std::uint32_t> vertexMaterial = vertexMaterials(mesh);
-            std::vector<std::uint32_t> vertices(mesh.positions.size() * kWords, 0u);
+            // Kept on the thread across Rasterizers (as its context is): a fresh
+            // buffer of the bunny's size page-faults in for longer than it takes
+            // to fill.
+            thread_local std::vector<std::uint32_t> vertices;
+            vertices.assign(mesh.positions.size() * kWords, 0u);
             const bool uv = mesh.texcoords.size() == mesh.positions.size();
             for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
                 std::memcpy(&vertices[kWords * i], &mesh.positions[i], 12);
@@ -221,10 +225,14 @@ struct Rasterizer::Impl {
             // its index: a copy of its last vertex where an earlier triangle
             // has that one. The triangle's vertices keep their values
             // and their order, so what is drawn is the same to the bit.
-            std::vector<std::uint32_t> indices(mesh.triangles.size() * 3);
+            thread_local std::vector<std::uint32_t> indices;  // as `vertices`
+            indices.resize(mesh.triangles.size() * 3);
             static_assert(sizeof(glm::uvec3) == 12, "triangles are read as packed indices");
             if (!indices.empty())
                 std::memcpy(indices.data(), mesh.triangles.data(), indices.size() * 4);
+            // At most one copy per triangle: one allocation, not a growth per doubling.
+            if (source.triangleInput)
+                vertices.reserve(vertices.size() + mesh.triangles.size() * kWords);
             for (std::size_t t = 0; t < mesh.triangles.size() && source.triangleInput; ++t) {
                 const glm::uvec3& tri = mesh.triangles[t];
                 std::uint32_t last = tri.z;
