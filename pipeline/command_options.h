@@ -36,7 +36,6 @@ std::string rangeProblem(const OptionSpec& spec, double x, const std::string& te
 
 namespace options {
 using Spec = OptionSpec;
-inline constexpr double kBig = OptionSpec::kBig;
 
 // ---- Shared by several commands.
 inline constexpr Spec kGlBackend{.name = "gl-backend",

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 
+#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include "raster/gl_check.h"
@@ -660,35 +661,41 @@ void Rasterizer::draw(Frame& frame) {
     // unpacks the one before (both passes are bound by memory traffic).
     const std::size_t w = std::size_t(r.width);
     const int bands = aovs ? std::min(8, r.height) : 1;
-    tbb::task_group unpacking;
-    try {
-        for (int b = 0; b < bands; ++b) {
-            const int y0 = r.height * b / bands, y1 = r.height * (b + 1) / bands;
-            r.readRows(colourFbo, kColour, GL_RGBA, GL_FLOAT, 4, &frame.rgba[0].x, y0, y1);
-            if (!aovs) break;
-            if (r.idInAlpha)
-                r.readRows(r.aovTarget.fbo, -1, GL_DEPTH_COMPONENT, GL_FLOAT, 1, depthBuffer.data(),
-                           y0, y1);
-            else
-                r.readRows(r.aovTarget.fbo, kId, GL_RED_INTEGER, GL_UNSIGNED_INT, 1,
-                           frame.primitiveId.data(), y0, y1);
-            if (normals)
-                r.readRows(r.aovTarget.fbo, kNormal, GL_RGBA, GL_FLOAT, 4, normalDepth.data(), y0,
-                           y1);
-            else
-                r.readRows(r.aovTarget.fbo, kDepth, GL_RED, GL_FLOAT, 1, frame.depth.data(), y0,
-                           y1);
-            // Pointers, not the thread_local vectors: the task runs on another thread.
-            const float* nd = normals ? normalDepth.data() : nullptr;
-            const float* db = depthBuffer.data();
-            unpacking.run(
-                [&r, &frame, nd, db, y0, y1, w] { r.unpackAovs(frame, nd, db, y0 * w, y1 * w); });
+    // Isolated: while it waits, this thread runs only the unpacking, never a
+    // task of the caller's (run's comparisons), which would land in this
+    // frame's readback time.
+    tbb::this_task_arena::isolate([&] {
+        tbb::task_group unpacking;
+        try {
+            for (int b = 0; b < bands; ++b) {
+                const int y0 = r.height * b / bands, y1 = r.height * (b + 1) / bands;
+                r.readRows(colourFbo, kColour, GL_RGBA, GL_FLOAT, 4, &frame.rgba[0].x, y0, y1);
+                if (!aovs) break;
+                if (r.idInAlpha)
+                    r.readRows(r.aovTarget.fbo, -1, GL_DEPTH_COMPONENT, GL_FLOAT, 1,
+                               depthBuffer.data(), y0, y1);
+                else
+                    r.readRows(r.aovTarget.fbo, kId, GL_RED_INTEGER, GL_UNSIGNED_INT, 1,
+                               frame.primitiveId.data(), y0, y1);
+                if (normals)
+                    r.readRows(r.aovTarget.fbo, kNormal, GL_RGBA, GL_FLOAT, 4, normalDepth.data(),
+                               y0, y1);
+                else
+                    r.readRows(r.aovTarget.fbo, kDepth, GL_RED, GL_FLOAT, 1, frame.depth.data(), y0,
+                               y1);
+                // Pointers, not the thread_local vectors: the task runs on another thread.
+                const float* nd = normals ? normalDepth.data() : nullptr;
+                const float* db = depthBuffer.data();
+                unpacking.run([&r, &frame, nd, db, y0, y1, w] {
+                    r.unpackAovs(frame, nd, db, y0 * w, y1 * w);
+                });
+            }
+        } catch (...) {
+            unpacking.wait();
+            throw;
         }
-    } catch (...) {
         unpacking.wait();
-        throw;
-    }
-    unpacking.wait();
+    });
     timings_.aovValuesRead = aovs ? frame.pixelCount() * (normals ? 3 : 2) : 0;
     timings_.readbackSeconds = secondsSince(start);
 }
