@@ -21,6 +21,9 @@ target_link_libraries(shadediff_raytrace
 # (ExactShape::hitPiece, ...) out of line in case another definition
 # replaced it at load time, so the exact surfaces' flattened, cloned
 # intersection called the baseline x86-64 Newton instead of inlining it.
+# GCC notes that a function taking a 256-bit vector (exact_surface.cpp's
+# lanes) passes it differently with and without AVX: those functions are
+# internal and inlined into the clones, so no call crosses the two.
 target_compile_options(shadediff_raytrace PRIVATE
     $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-fno-math-errno -ffp-contract=off>
-    $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+    $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition -Wno-psabi>)

@@ -164,19 +164,114 @@ glm::dvec3 evaluatePoint(const BezierPatch& net, double u, double v) {
     return p;
 }
 
-// P(s, t) = sum a[4 i + j] s^i t^j and its partial derivatives, by Horner's rule.
-void evaluatePower(const BezierPatch& a, double s, double t, glm::dvec3& p, glm::dvec3& ps,
-                   glm::dvec3& pt) {
-    glm::dvec3 row[4], drow[4];  // at each power j of t: the polynomial in s and its derivative
-    for (int j = 0; j < 4; ++j) {
-        const glm::dvec3 &a0 = a[std::size_t(j)], &a1 = a[std::size_t(4 + j)],
-                         &a2 = a[std::size_t(8 + j)], &a3 = a[std::size_t(12 + j)];
-        row[j] = ((a3 * s + a2) * s + a1) * s + a0;
-        drow[j] = (3.0 * a3 * s + 2.0 * a2) * s + a1;
+// ---- lanes: kWidth doubles in GCC's vector types -----------------------------
+// Lane-wise IEEE operations, the same in every clone (no contraction:
+// CMakeLists.txt), so a lane computes what the scalar expression would.
+
+constexpr int kWidth = 4;
+using V = double __attribute__((vector_size(8 * kWidth)));
+using M = std::int64_t __attribute__((vector_size(8 * kWidth)));  // lanes: -1 true, 0 false
+
+V splat(double x) { return V{} + x; }
+bool any(const M& m) {
+    std::int64_t bits = 0;
+    for (int i = 0; i < kWidth; ++i) bits |= m[i];
+    return bits != 0;
+}
+// std::abs: the sign bit cleared.
+V abs(V x) {
+    M bits;
+    std::memcpy(&bits, &x, sizeof x);
+    bits &= std::numeric_limits<std::int64_t>::max();
+    std::memcpy(&x, &bits, sizeof x);
+    return x;
+}
+V sqrt(V x) {
+    for (int i = 0; i < kWidth; ++i) x[i] = std::sqrt(x[i]);
+    return x;
+}
+
+struct V3 {
+    V x, y, z;
+};
+V3 splat(const glm::dvec3& v) { return {splat(v.x), splat(v.y), splat(v.z)}; }
+V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+V3 select(const M& m, const V3& a, const V3& b) {
+    return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
+}
+// glm's dot, cross and normalize, in their order.
+V dot(const V3& a, const V3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+V3 cross(const V3& a, const V3& b) {
+    return {a.y * b.z - b.y * a.z, a.z * b.x - b.z * a.x, a.x * b.y - b.x * a.y};
+}
+V3 normalize(const V3& v) {
+    const V inverse = 1.0 / sqrt(dot(v, v));
+    return {v.x * inverse, v.y * inverse, v.z * inverse};
+}
+
+// Up to kWidth rays, one a lane.
+struct PieceRays {
+    V3 origin, direction;
+    V tMin, tMax;
+    M active;  // the lanes holding a ray
+};
+
+// Lanes lane[0 .. count) of `rays` (count <= kWidth); the lanes after them
+// repeat the first (inactive, and their arithmetic harmless).
+PieceRays gatherLanes(const RayLanes& rays, const int* lane, int count) {
+    PieceRays r;
+    for (int k = 0; k < kWidth; ++k) {
+        const int i = lane[k < count ? k : 0];
+        r.origin.x[k] = rays.ox[i], r.origin.y[k] = rays.oy[i], r.origin.z[k] = rays.oz[i];
+        r.direction.x[k] = rays.dx[i], r.direction.y[k] = rays.dy[i];
+        r.direction.z[k] = rays.dz[i];
+        r.tMin[k] = rays.tMin[i], r.tMax[k] = rays.tMax[i];
+        r.active[k] = k < count ? -1 : 0;
     }
-    p = ((row[3] * t + row[2]) * t + row[1]) * t + row[0];
-    ps = ((drow[3] * t + drow[2]) * t + drow[1]) * t + drow[0];
-    pt = (3.0 * row[3] * t + 2.0 * row[2]) * t + row[1];
+    return r;
+}
+
+// The rays of a search as Newton sees them: relative to the piece's corner
+// (o, d), and as the intersection of the planes n1.p = e1, n2.p = e2.
+struct Line {
+    V3 o, d, n1, n2;
+    V e1, e2, tMin, tMax;
+};
+
+// Lane i of `line` on every lane.
+Line broadcast(const Line& line, int i) {
+    auto one = [i](const V& x) { return splat(x[i]); };
+    auto three = [&](const V3& v) { return V3{one(v.x), one(v.y), one(v.z)}; };
+    return {three(line.o), three(line.d), three(line.n1), three(line.n2),
+            one(line.e1),  one(line.e2),  one(line.tMin), one(line.tMax)};
+}
+
+// Newton's roots on each lane: the piece's (s, t) (clamped to it) and the ray's t.
+struct Roots {
+    V s, t, distance;
+    M found, converged;
+};
+
+// P(s, t) = sum a[4 i + j] s^i t^j and its partial derivatives on every lane,
+// by Horner's rule; ds[j] = 3 a[12 + j], ds[4 + j] = 2 a[8 + j].
+void evaluatePower(const BezierPatch& a, const glm::dvec3* ds, const V& s, const V& t, V3& p,
+                   V3& ps, V3& pt) {
+    auto component = [&](int c, V& pc, V& psc, V& ptc) {
+        V row[4], drow[4];  // at each power j of t: the polynomial in s and its derivative
+        for (int j = 0; j < 4; ++j) {
+            const double a0 = a[std::size_t(j)][c], a1 = a[std::size_t(4 + j)][c],
+                         a2 = a[std::size_t(8 + j)][c], a3 = a[std::size_t(12 + j)][c];
+            row[j] = ((a3 * s + a2) * s + a1) * s + a0;
+            drow[j] = (ds[j][c] * s + ds[4 + j][c]) * s + a1;
+        }
+        pc = ((row[3] * t + row[2]) * t + row[1]) * t + row[0];
+        psc = ((drow[3] * t + drow[2]) * t + drow[1]) * t + drow[0];
+        ptc = ((3.0 * row[3]) * t + 2.0 * row[2]) * t + row[1];
+    };
+    component(0, p.x, ps.x, pt.x);
+    component(1, p.y, ps.y, pt.y);
+    component(2, p.z, ps.z, pt.z);
 }
 
 void addPoint(BoundsD& b, const glm::dvec3& p, bool first) {
@@ -202,27 +297,6 @@ BoundsD transformedBox(const glm::dmat4& worldFromObject, glm::dvec3 lo, glm::dv
         addPoint(b, glm::dvec3(worldFromObject * glm::dvec4(p, 1.0)), k == 0);
     }
     return padded(b);
-}
-
-// Whether the ray (o, d) crosses the box of slabs
-// lower[k] <= axes[k].p <= upper[k] (rows of `axes`) for some t in (tMin, tMax).
-bool raySlabs(const glm::dvec3& o, const glm::dvec3& d, const glm::dmat3& axes,
-              const glm::dvec3& lower, const glm::dvec3& upper, double tMin, double tMax) {
-    for (int k = 0; k < 3; ++k) {
-        const glm::dvec3 axis(axes[0][k], axes[1][k], axes[2][k]);  // row k
-        const double po = glm::dot(axis, o), pd = glm::dot(axis, d);
-        if (pd == 0.0) {
-            if (po < lower[k] || po > upper[k]) return false;
-            continue;
-        }
-        const double inv = 1.0 / pd;
-        double t0 = (lower[k] - po) * inv, t1 = (upper[k] - po) * inv;
-        if (t0 > t1) std::swap(t0, t1);
-        tMin = std::max(tMin, t0);
-        tMax = std::min(tMax, t1);
-        if (tMin > tMax) return false;
-    }
-    return true;
 }
 
 }  // namespace
@@ -322,11 +396,19 @@ ExactShape::Piece ExactShape::makePiece(std::uint32_t patch, glm::dvec2 origin, 
     s.lower -= glm::dvec3(margin);
     s.upper += glm::dvec3(margin);
     s.extent = glm::length(s.upper - s.lower);
+    // Grown by more than the farthest a hit may lie outside the piece (a
+    // grazing ray's nearest iterate, within 1e-7 of the extent: hitPiece).
+    for (std::size_t q = 0; q < 16; ++q) addPoint(s.points, net[q], q == 0);
+    s.points = padded(s.points);
+    s.points.lower -= glm::dvec3(1e-6 * s.extent);
+    s.points.upper += glm::dvec3(1e-6 * s.extent);
     // Relative to P(0, 0), in the power basis, for Newton.
     s.base = net[0];
     for (std::size_t q = 0; q < 16; ++q) s.power[q] = net[q] - s.base;
     for (int col = 0; col < 4; ++col) toPowerBasis(&s.power[std::size_t(col)], 4);
     for (int row = 0; row < 4; ++row) toPowerBasis(&s.power[std::size_t(4 * row)], 1);
+    for (std::size_t j = 0; j < 4; ++j)
+        s.ds[j] = 3.0 * s.power[12 + j], s.ds[4 + j] = 2.0 * s.power[8 + j];
     // The corners relative to P(0, 0) from the power basis: P(1, 0) = sum_i
     // a_i0, P(0, 1) = sum_j a_0j, P(1, 1) = sum of all (in this order: the
     // chord seed's bits depend on it).
@@ -370,7 +452,8 @@ BoundsD ExactShape::bounds(std::size_t primitive) const {
             return transformedBox(m, {-outer, -r, -outer}, {outer, r, outer});
         }
         case ExactKind::Teapot: {
-            // The corners of the oriented box.
+            // The corners of the oriented box, cut to the control points' box
+            // (the piece lies in both).
             const Piece& p = pieces_[primitive];
             const glm::dmat3 world = glm::transpose(p.axes);  // columns: the axes
             BoundsD b;
@@ -379,7 +462,8 @@ BoundsD ExactShape::bounds(std::size_t primitive) const {
                                    (k & 4) ? p.upper.z : p.lower.z);
                 addPoint(b, world * x, k == 0);
             }
-            return padded(b);
+            b = padded(b);
+            return {glm::max(b.lower, p.points.lower), glm::min(b.upper, p.points.upper)};
         }
         case ExactKind::Faces:
             break;
@@ -389,35 +473,55 @@ BoundsD ExactShape::bounds(std::size_t primitive) const {
 
 bool ExactShape::intersect(std::size_t primitive, const RayD& ray, double tMin, double tMax,
                            ExactHit& hit) const {
-    return intersect(primitive, ray, tMin, tMax, hit, false);
+    switch (surface_.kind) {
+        case ExactKind::Sphere:
+            return hitSphere(ray, tMin, tMax, hit);
+        case ExactKind::Cylinder:
+            return hitCylinder(primitive, ray, tMin, tMax, hit);
+        case ExactKind::Torus:
+            return hitTorus(ray, tMin, tMax, hit);
+        case ExactKind::Teapot:
+            break;
+        case ExactKind::Faces:
+            return false;
+    }
+    // A piece: the packet test on one lane.
+    RayLanes one;
+    one.count = 1;
+    for (int k = 0; k < RayLanes::kLanes; ++k)
+        one.ox[k] = one.oy[k] = one.oz[k] = one.dx[k] = one.dy[k] = one.dz[k] = one.tMin[k] =
+            one.tMax[k] = 0.0;
+    one.ox[0] = ray.origin.x, one.oy[0] = ray.origin.y, one.oz[0] = ray.origin.z;
+    one.dx[0] = ray.direction.x, one.dy[0] = ray.direction.y, one.dz[0] = ray.direction.z;
+    one.tMin[0] = tMin, one.tMax[0] = tMax;
+    bool may = false, found = false;
+    mayHit(primitive, one, &may);
+    if (may) intersect(primitive, one, &may, &hit, &found);
+    return found;
 }
 
-// raySlabs on every lane, branch-free so that it vectorises across them:
-// each lane computes what raySlabs computes, in its order (glm::dot is
-// (x + y) + z; std::max(a, b) is a < b ? b : a; std::min(a, b) b < a ? b :
-// a), so each answer is raySlabs' own. An axis the ray runs parallel to
-// (pd == 0) leaves the interval as it is and rejects the ray when its
-// origin lies outside the slab; an interval emptied by any axis stays empty
-// (tMin only grows, tMax only shrinks), so testing it after each axis, as
-// raySlabs does, or at the end gives the same answer.
+// The slab test of a piece's oriented box, lane-wise: along each axis k
+// (a row of `axes`) the ray's interval (tMin, tMax) is cut to where
+// lower[k] <= axis.p <= upper[k]; an axis the ray runs parallel to (pd ==
+// 0) leaves the interval as it is and rejects the ray when its origin lies
+// outside the slab. An interval emptied by any axis stays empty (tMin only
+// grows, tMax only shrinks), so it is tested once, at the end.
 SHADEDIFF_CLONES void ExactShape::mayHit(std::size_t primitive, const RayLanes& rays,
                                          bool* out) const {
     if (surface_.kind != ExactKind::Teapot) {
         for (int i = 0; i < rays.count; ++i) out[i] = true;
         return;
     }
-    // Four lanes at a time in GCC's vector types (lane-wise IEEE operations,
-    // the same in every clone); RayLanes pads its lanes to a multiple of 4.
-    using V = double __attribute__((vector_size(32)));
-    using M = std::int64_t __attribute__((vector_size(32)));
+    // kWidth lanes at a time; RayLanes pads its lanes to a multiple of kWidth.
+    static_assert(RayLanes::kLanes % kWidth == 0);
     const Piece& s = pieces_[primitive];
-    for (int g = 0; g < rays.count; g += 4) {
+    for (int g = 0; g < rays.count; g += kWidth) {
         V ox, oy, oz, dx, dy, dz, lo, hi;
         std::memcpy(&ox, rays.ox + g, sizeof ox), std::memcpy(&oy, rays.oy + g, sizeof oy);
         std::memcpy(&oz, rays.oz + g, sizeof oz), std::memcpy(&dx, rays.dx + g, sizeof dx);
         std::memcpy(&dy, rays.dy + g, sizeof dy), std::memcpy(&dz, rays.dz + g, sizeof dz);
         std::memcpy(&lo, rays.tMin + g, sizeof lo), std::memcpy(&hi, rays.tMax + g, sizeof hi);
-        M reject = {0, 0, 0, 0};
+        M reject = splat(0.0) < 0.0;
         for (int k = 0; k < 3; ++k) {
             const double ax = s.axes[0][k], ay = s.axes[1][k], az = s.axes[2][k];  // row k
             const double lower = s.lower[k], upper = s.upper[k];
@@ -434,29 +538,33 @@ SHADEDIFF_CLONES void ExactShape::mayHit(std::size_t primitive, const RayLanes& 
             const M outsideSlab = (po < lower) | (po > upper), empty = lo > hi;
             reject |= parallel ? outsideSlab : empty;
         }
-        for (int i = g; i < std::min(g + 4, rays.count); ++i) out[i] = reject[i - g] == 0;
+        for (int i = g; i < std::min(g + kWidth, rays.count); ++i) out[i] = reject[i - g] == 0;
     }
 }
 
-// Every ray's test against an exact primitive: the Newton iteration
-// (hitPiece) and the polynomial solves inlined into the clones.
-SHADEDIFF_FLATTEN SHADEDIFF_CLONES bool ExactShape::intersect(std::size_t primitive,
-                                                              const RayD& ray, double tMin,
-                                                              double tMax, ExactHit& hit,
-                                                              bool culled) const {
-    switch (surface_.kind) {
-        case ExactKind::Sphere:
-            return hitSphere(ray, tMin, tMax, hit);
-        case ExactKind::Cylinder:
-            return hitCylinder(primitive, ray, tMin, tMax, hit);
-        case ExactKind::Torus:
-            return hitTorus(ray, tMin, tMax, hit);
-        case ExactKind::Teapot:
-            return hitPiece(pieces_[primitive], ray, tMin, tMax, hit, culled);
-        case ExactKind::Faces:
-            break;
+// The pieces' Newton iteration on kWidth lanes at a time, inlined into
+// the clones.
+SHADEDIFF_FLATTEN SHADEDIFF_CLONES void ExactShape::intersect(std::size_t primitive,
+                                                              const RayLanes& rays, const bool* may,
+                                                              ExactHit* hits, bool* found) const {
+    if (surface_.kind != ExactKind::Teapot) {
+        for (int i = 0; i < rays.count; ++i)
+            found[i] = may[i] && intersect(primitive,
+                                           {{rays.ox[i], rays.oy[i], rays.oz[i]},
+                                            {rays.dx[i], rays.dy[i], rays.dz[i]}},
+                                           rays.tMin[i], rays.tMax[i], hits[i]);
+        return;
     }
-    return false;
+    int lane[kWidth];
+    int count = 0;
+    for (int i = 0; i < rays.count; ++i) {
+        found[i] = false;
+        if (!may[i]) continue;
+        lane[count++] = i;
+        if (count == kWidth)
+            hitPiece(pieces_[primitive], rays, lane, count, hits, found), count = 0;
+    }
+    if (count > 0) hitPiece(pieces_[primitive], rays, lane, count, hits, found);
 }
 
 void ExactShape::finish(const RayD& ray, double t, const glm::dvec3& objectNormal,
@@ -641,38 +749,45 @@ glm::dvec3 ExactShape::patchNormal(std::uint32_t patch, double u, double v) cons
     return glm::cross(pu, pv);
 }
 
-bool ExactShape::hitPiece(const Piece& s, const RayD& ray, double tMin, double tMax, ExactHit& hit,
-                          bool culled) const {
-    // Outside the control points' oriented box, the ray misses the piece.
-    if (!culled && !raySlabs(ray.origin, ray.direction, s.axes, s.lower, s.upper, tMin, tMax))
-        return false;
-    // From here on, coordinates relative to the piece's corner P(0, 0).
-    const glm::dvec3 o = ray.origin - s.base, &d = ray.direction;
+// The piece test on up to kWidth rays at once, each lane computing, in
+// Lanes' lane-wise IEEE operations, what a test of its ray alone computes,
+// in the same order (glm::dot is (x + y) + z, glm::normalize v * (1 /
+// sqrt(v.v)), std::max(a, b) a < b ? b : a): a lane's hit is the same to
+// the bit whichever rays share its group. Lanes whose iteration has ended
+// keep their state while the others go on.
+void ExactShape::hitPiece(const Piece& s, const RayLanes& rays, const int* lane, int count,
+                          ExactHit* hits, bool* found) const {
+    const PieceRays r = gatherLanes(rays, lane, count);
+    const V3 o = r.origin - splat(s.base), &d = r.direction;
     // The ray as the intersection of two planes n1.p = e1, n2.p = e2: Newton
     // then solves two equations in (s, t), the piece's own parameters.
-    glm::dvec3 n1 = std::abs(d.x) > std::abs(d.y) && std::abs(d.x) > std::abs(d.z)
-                        ? glm::dvec3(d.y, -d.x, 0.0)
-                        : glm::dvec3(0.0, d.z, -d.y);
-    n1 = glm::normalize(n1);
-    const glm::dvec3 n2 = glm::normalize(glm::cross(n1, d));
-    const double e1 = glm::dot(n1, o), e2 = glm::dot(n2, o);
+    const V ax = abs(d.x), ay = abs(d.y), az = abs(d.z);
+    const M alongX = (ax > ay) & (ax > az);
+    const V zero = splat(0.0);
+    const V3 n1 = normalize(V3{alongX ? d.y : zero, alongX ? -d.x : d.z, alongX ? zero : -d.y});
+    const V3 n2 = normalize(cross(n1, d));
+    const V e1 = dot(n1, o), e2 = dot(n2, o);
+    const Line line{o, d, n1, n2, e1, e2, r.tMin, r.tMax};
 
     // The seed: where the ray meets the chord triangles (00, 10, 11) and
     // (00, 11, 01) of the piece's corners, extended beyond their edges.
-    glm::dvec2 seed(0.5);
-    double inside = -kInf;  // how far inside its triangle the chord hit is
+    V seedS = splat(0.5), seedT = splat(0.5);
+    V inside = splat(-kInf);  // how far inside its triangle the chord hit is
     auto chord = [&](const glm::dvec3& ea, const glm::dvec3& eb, bool lower) {
-        const glm::dvec3 pv = glm::cross(d, eb);
-        const double det = glm::dot(ea, pv);
-        if (!(std::abs(det) > 0.0)) return;
-        const glm::dvec3 qv = glm::cross(o, ea);
-        const double inv = 1.0 / det;
-        const double beta = glm::dot(o, pv) * inv, gamma = glm::dot(d, qv) * inv;
-        const double margin = std::min({1.0 - beta - gamma, beta, gamma});
-        if (margin <= inside) return;
-        inside = margin;
+        const V3 pv = cross(d, splat(eb));
+        const V det = dot(splat(ea), pv);
+        const V3 qv = cross(o, splat(ea));
+        const V inv = 1.0 / det;
+        const V beta = dot(o, pv) * inv, gamma = dot(d, qv) * inv;
+        // std::min({a, b, c}): the first of the smallest
+        V margin = 1.0 - beta - gamma;
+        margin = beta < margin ? beta : margin;
+        margin = gamma < margin ? gamma : margin;
+        const M take = (abs(det) > 0.0) & ~(margin <= inside);
+        inside = take ? margin : inside;
         // (s, t) of the triangle's corners: (0,0) (1,0) (1,1), or (0,0) (1,1) (0,1).
-        seed = lower ? glm::dvec2(beta + gamma, gamma) : glm::dvec2(beta, beta + gamma);
+        seedS = take ? (lower ? beta + gamma : beta) : seedS;
+        seedT = take ? (lower ? gamma : beta + gamma) : seedT;
     };
     chord(s.c10, s.c11, true);
     chord(s.c11, s.c01, false);
@@ -684,97 +799,138 @@ bool ExactShape::hitPiece(const Piece& s, const RayD& ray, double tMin, double t
     // nearly bilinear, |P''| / |P'| < 1: below 1e-10 of the piece.
     const double tolerance = 1e-14 * s.extent;
     constexpr double kOverlap = 1e-9;  // neighbouring pieces share their edges
-    auto inDomain = [&](glm::dvec2 x) {
-        return x.x >= -kOverlap && x.x <= 1.0 + kOverlap && x.y >= -kOverlap &&
-               x.y <= 1.0 + kOverlap;
+    auto inDomain = [&](const V& x, const V& y) {
+        return (x >= -kOverlap) & (x <= 1.0 + kOverlap) & (y >= -kOverlap) & (y <= 1.0 + kOverlap);
     };
-    struct Root {
-        glm::dvec2 st;
-        double t;
-        bool converged;
-    };
-    // The root Newton reaches from `start`, if it lies in the piece. A grazing
-    // ray (a double root) converges slowly: its iterate nearest the ray in
-    // the piece stands in where it comes within kNear of the piece.
-    auto solve = [&](glm::dvec2 st) -> std::optional<Root> {
+    // The roots Newton reaches from (s0, t0) on the lanes of `active`, where
+    // they lie in the piece (found). A grazing ray (a double root) converges
+    // slowly: its iterate nearest the ray in the piece stands in where it
+    // comes within kNear of the piece.
+    auto solve = [&](const Line& l, V s0, V t0, M active) {
         constexpr double kNear = 1e-7;
-        glm::dvec3 p(0.0), ps, pt;
-        glm::dvec2 bestSt(0.0);
-        glm::dvec3 bestP(0.0);
-        double bestF = kInf;
-        bool converged = false;
-        for (int it = 0; it < 16 && !converged; ++it) {
-            evaluatePower(s.power, st.x, st.y, p, ps, pt);
-            const double f1 = glm::dot(n1, p) - e1, f2 = glm::dot(n2, p) - e2;
-            const double f = std::max(std::abs(f1), std::abs(f2));
-            if (f <= tolerance) {
-                converged = true;
-                break;
-            }
-            if (inDomain(st) && f < bestF) bestF = f, bestSt = st, bestP = p;
-            const double j11 = glm::dot(n1, ps), j12 = glm::dot(n1, pt);
-            const double j21 = glm::dot(n2, ps), j22 = glm::dot(n2, pt);
-            const double det = j11 * j22 - j12 * j21;
-            if (!(std::abs(det) > 0.0)) break;
-            glm::dvec2 step((j22 * f1 - j12 * f2) / det, (j11 * f2 - j21 * f1) / det);
-            const double len = std::max(std::abs(step.x), std::abs(step.y));
-            if (len < 1e-5) {
-                p -= step.x * ps + step.y * pt;  // to first order, like the step
-                converged = true;
-            }
+        Roots root;
+        V3 p = splat(glm::dvec3(0.0));
+        V bestS = zero, bestT = zero, bestF = splat(kInf);
+        V3 bestP = p;
+        M converged = zero < zero, live = active;
+        V st = s0, tt = t0;
+        for (int it = 0; it < 16 && any(live); ++it) {
+            V3 q, ps, pt;
+            evaluatePower(s.power, s.ds, st, tt, q, ps, pt);
+            p = select(live, q, p);
+            const V f1 = dot(l.n1, q) - l.e1, f2 = dot(l.n2, q) - l.e2;
+            const V fa = abs(f1), fb = abs(f2);
+            const V f = fa < fb ? fb : fa;
+            const M atRoot = live & (f <= tolerance);
+            converged |= atRoot;
+            live &= ~atRoot;
+            const M better = live & inDomain(st, tt) & (f < bestF);
+            bestF = better ? f : bestF, bestS = better ? st : bestS, bestT = better ? tt : bestT;
+            bestP = select(better, q, bestP);
+            const V j11 = dot(l.n1, ps), j12 = dot(l.n1, pt);
+            const V j21 = dot(l.n2, ps), j22 = dot(l.n2, pt);
+            const V det = j11 * j22 - j12 * j21;
+            live &= abs(det) > 0.0;
+            V stepS = (j22 * f1 - j12 * f2) / det, stepT = (j11 * f2 - j21 * f1) / det;
+            const V as = abs(stepS), at = abs(stepT);
+            const V len = as < at ? at : as;
+            const M small = live & (len < 1e-5);
+            // to first order, like the step
+            p = select(small,
+                       p - (V3{stepS * ps.x, stepS * ps.y, stepS * ps.z} +
+                            V3{stepT * pt.x, stepT * pt.y, stepT * pt.z}),
+                       p);
+            converged |= small;
             // At most half the piece per step: a grazing seed does not jump
             // to a far-off root of the extended surface.
-            if (len > 0.5) step *= 0.5 / len;
-            st -= step;
-            if (st.x < -0.5 || st.x > 1.5 || st.y < -0.5 || st.y > 1.5) break;  // left the piece
+            const M far = len > 0.5;
+            const V shrink = 0.5 / len;
+            stepS = far ? stepS * shrink : stepS, stepT = far ? stepT * shrink : stepT;
+            st = live ? st - stepS : st, tt = live ? tt - stepT : tt;
+            const M left = (st < -0.5) | (st > 1.5) | (tt < -0.5) | (tt > 1.5);  // left the piece
+            live &= ~(small | left);
         }
-        if (!converged) {
-            if (!(bestF < kNear * s.extent)) return std::nullopt;
-            st = bestSt, p = bestP;
-        } else if (!inDomain(st)) {
-            return std::nullopt;  // the root lies in a neighbour, which finds it itself
-        }
-        const double t = glm::dot(p - o, d) / glm::dot(d, d);
-        if (!(t > tMin && t < tMax)) return std::nullopt;
-        return Root{glm::clamp(st, 0.0, 1.0), t, converged};
+        // Not converged: the nearest iterate, if near enough. Converged
+        // outside the piece: the root lies in a neighbour, which finds it itself.
+        const M near = ~converged & (bestF < kNear * s.extent);
+        st = near ? bestS : st, tt = near ? bestT : tt;
+        p = select(near, bestP, p);
+        const V t = dot(p - l.o, l.d) / dot(l.d, l.d);
+        root.found = active & (near | (converged & inDomain(st, tt))) & (t > l.tMin) & (t < l.tMax);
+        // glm::clamp(x, 0, 1): min(max(x, 0), 1)
+        st = st < 0.0 ? zero : st, tt = tt < 0.0 ? zero : tt;
+        root.s = 1.0 < st ? splat(1.0) : st, root.t = 1.0 < tt ? splat(1.0) : tt;
+        root.distance = t;
+        root.converged = converged;
+        return root;
     };
-    // The outward normal direction at a root (not unit).
-    auto normalAt = [&](const Root& r) {
+    // The outward normal direction at each root (not unit) on the lanes of `lanes`.
+    auto normalAt = [&](const Roots& root, M lanes) {
         if (s.pole) {
-            const glm::dvec2 uv = s.origin + s.size * r.st;
-            return orientation_ * patchNormal(s.patch, uv.x, uv.y);
+            V3 n = splat(glm::dvec3(0.0));
+            for (int i = 0; i < kWidth; ++i) {
+                if (!lanes[i]) continue;
+                const glm::dvec2 uv = s.origin + s.size * glm::dvec2(root.s[i], root.t[i]);
+                const glm::dvec3 m = orientation_ * patchNormal(s.patch, uv.x, uv.y);
+                n.x[i] = m.x, n.y[i] = m.y, n.z[i] = m.z;
+            }
+            return n;
         }
         // dP/ds x dP/dt of the piece points as the patch's dP/du x dP/dv.
-        glm::dvec3 p, ps, pt;
-        evaluatePower(s.power, r.st.x, r.st.y, p, ps, pt);
-        return orientation_ * glm::cross(ps, pt);
+        V3 p, ps, pt;
+        evaluatePower(s.power, s.ds, root.s, root.t, p, ps, pt);
+        const V3 c = cross(ps, pt);
+        return V3{orientation_ * c.x, orientation_ * c.y, orientation_ * c.z};
     };
-    std::optional<Root> root = solve(seed);
-    glm::dvec3 n = root ? normalAt(*root) : glm::dvec3(0.0);
+    Roots root = solve(line, seedS, seedT, r.active);
     // A ray within the piece's normal cone of its tangent plane may cross it
     // twice. The piece is a graph over the plane of its mean normal n0, so
     // from an origin on the n0 side of all of it the first crossing is the
     // one where the ray goes against the normal (from the far side, with
     // it): such a root is the nearest. Otherwise Newton also starts in each
     // quarter, and the nearest root wins.
-    const glm::dvec3 axis(s.axes[0][0], s.axes[1][0], s.axes[2][0]);  // row 0: n0
-    if (std::abs(glm::dot(axis, d)) < s.sinCone * glm::length(d)) {
-        const double side = glm::dot(axis, ray.origin);
-        const bool first = root && ((side > s.upper.x && glm::dot(n, d) < 0.0) ||
-                                    (side < s.lower.x && glm::dot(n, d) > 0.0));
-        for (int k = 0; k < 4 && !first; ++k) {
-            const std::optional<Root> r =
-                solve(glm::dvec2(0.25 + 0.5 * (k & 1), 0.25 + 0.5 * (k >> 1)));
-            if (r && (!root || r->t < root->t)) root = r, n = normalAt(*r);
+    const V3 axis = splat(glm::dvec3(s.axes[0][0], s.axes[1][0], s.axes[2][0]));  // row 0: n0
+    const M grazing = r.active & (abs(dot(axis, d)) < s.sinCone * sqrt(dot(d, d)));
+    if (any(grazing)) {
+        const V3 n = normalAt(root, grazing & root.found);
+        const V side = dot(axis, r.origin), facing = dot(n, d);
+        const M first = root.found & (((side > s.upper.x) & (facing < 0.0)) |
+                                      ((side < s.lower.x) & (facing > 0.0)));
+        const M again = grazing & ~first;
+        // Each such ray's four starts at once, a lane each; the nearest root
+        // wins, taken in the quarters' order.
+        static_assert(kWidth == 4, "one lane a quarter");
+        const V quarterS = {0.25, 0.75, 0.25, 0.75}, quarterT = {0.25, 0.25, 0.75, 0.75};
+        for (int i = 0; i < kWidth; ++i) {
+            if (!again[i]) continue;
+            const Roots q = solve(broadcast(line, i), quarterS, quarterT, zero == zero);
+            for (int k = 0; k < kWidth; ++k) {
+                if (!q.found[k] || (root.found[i] && !(q.distance[k] < root.distance[i]))) continue;
+                root.s[i] = q.s[k], root.t[i] = q.t[k], root.distance[i] = q.distance[k];
+                root.converged[i] = q.converged[k], root.found[i] = -1;
+            }
         }
     }
-    if (!root) return false;
-    const glm::dvec2 uv = s.origin + s.size * root->st;
-    finishWorld(ray, root->t, n, hit);
-    hit.uv = uv;
-    hit.primitive = s.patch;
-    hit.converged = root->converged;
-    return true;
+    const V3 n = normalAt(root, root.found);
+    // finishWorld's operations on every lane: unit normal, position, (u, v).
+    const V length = sqrt(dot(n, n));
+    const M degenerate = ~(length > 0.0);
+    const V3 unit = {degenerate ? zero : n.x / length, degenerate ? splat(1.0) : n.y / length,
+                     degenerate ? zero : n.z / length};
+    const V3 position =
+        r.origin + V3{root.distance * d.x, root.distance * d.y, root.distance * d.z};
+    const V u = s.origin.x + s.size * root.s, v = s.origin.y + s.size * root.t;
+    for (int i = 0; i < count; ++i) {
+        found[lane[i]] = root.found[i] != 0;
+        if (!found[lane[i]]) continue;
+        ExactHit& hit = hits[lane[i]];
+        hit.t = root.distance[i];
+        hit.position = {position.x[i], position.y[i], position.z[i]};
+        hit.normal = {unit.x[i], unit.y[i], unit.z[i]};
+        hit.uv = {u[i], v[i]};
+        hit.primitive = s.patch;
+        hit.converged = root.converged[i] != 0;
+    }
 }
 
 }  // namespace shadediff::raytrace

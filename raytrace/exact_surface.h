@@ -69,14 +69,17 @@ public:
     // The nearest hit of `primitive` with t in (tMin, tMax), into `hit`.
     bool intersect(std::size_t primitive, const RayD& ray, double tMin, double tMax,
                    ExactHit& hit) const;
-    // Whether each ray of `rays` may hit `primitive` (out[i] for lane i): the
-    // test intersect() begins with, on every lane at once (teapot pieces:
-    // the ray crosses the piece's oriented box; other kinds: true). Where it
-    // says false, intersect() would return false; where true, pass
-    // culled = true to skip the test that was made here.
+    // Whether each ray of `rays` may hit `primitive` (out[i] for lane i):
+    // teapot pieces: the ray crosses the piece's oriented box, the test that
+    // a piece's search begins with; other kinds: true. Where it says false,
+    // intersect() would return false.
     void mayHit(std::size_t primitive, const RayLanes& rays, bool* out) const;
-    bool intersect(std::size_t primitive, const RayD& ray, double tMin, double tMax, ExactHit& hit,
-                   bool culled) const;
+    // The nearest hit of `primitive` on each lane i of `rays` where may[i]
+    // (mayHit's answer), into found[i] and hits[i]; a lane's hit is, to the
+    // bit, what intersect() gives its ray alone. The teapot's pieces are
+    // searched several lanes at once.
+    void intersect(std::size_t primitive, const RayLanes& rays, const bool* may, ExactHit* hits,
+                   bool* found) const;
 
     // The teapot's patches are cut into pieces (exactly: the pieces' control
     // nets are the patch's blossoms) until each spans at most kPieceSize of
@@ -100,6 +103,9 @@ private:
         // Its control net relative to `base`, in the power basis: [4 i + j]
         // weighs s^i t^j, (s, t) in [0, 1]^2 the piece's own parameters.
         BezierPatch power;
+        // dP/ds's coefficients that are products of them: [j] = 3 power[12 + j],
+        // [4 + j] = 2 power[8 + j] (made once; the same products, to the bit).
+        glm::dvec3 ds[8];
         glm::dvec3 base{0.0};  // P(0, 0)
         // P(1, 0), P(0, 1), P(1, 1) relative to base: the chord seed's corners.
         glm::dvec3 c10{0.0}, c01{0.0}, c11{0.0};
@@ -109,6 +115,7 @@ private:
         glm::dmat3 axes{1.0};
         glm::dvec3 lower{0.0}, upper{0.0};
         double extent = 0.0;     // the box's diagonal
+        BoundsD points;          // the control points' axis-aligned box
         double sinCone = 1.0;    // sine of the normals' largest angle from axes' first row
         glm::dvec2 origin{0.0};  // its (u, v) domain in the patch: origin + size [0,1]^2
         double size = 1.0;
@@ -124,9 +131,10 @@ private:
     bool hitCylinder(std::size_t primitive, const RayD& ray, double tMin, double tMax,
                      ExactHit& hit) const;
     bool hitTorus(const RayD& ray, double tMin, double tMax, ExactHit& hit) const;
-    // `culled`: the ray is known to cross the piece's box (mayHit).
-    bool hitPiece(const Piece& piece, const RayD& ray, double tMin, double tMax, ExactHit& hit,
-                  bool culled) const;
+    // The rays lane[0 .. count) of `rays` (count <= 4), known to cross the
+    // piece's box (mayHit), searched at once: found[lane[k]], hits[lane[k]].
+    void hitPiece(const Piece& piece, const RayLanes& rays, const int* lane, int count,
+                  ExactHit* hits, bool* found) const;
     // The hit's position from the world ray; its normal from object space
     // through the inverse transpose (finish), or already in world space.
     void finish(const RayD& ray, double t, const glm::dvec3& objectNormal, ExactHit& hit) const;
