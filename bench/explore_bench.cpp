@@ -12,6 +12,7 @@
 // render (session.flip(), which the server computes after answering, when
 // no change waits): the most a change arriving then waits for before its
 // own render starts.
+#include <algorithm>
 #include <cstdio>
 #include <vector>
 
@@ -60,13 +61,19 @@ int main() {
     const double s = bench::median(shading), t = bench::median(tessellation),
                  m = bench::median(material), l = bench::median(light),
                  a = bench::median(afterLight), f = bench::median(flip);
-    std::printf("explore, teapot at 320x240, %d rounds (median ms; target)\n", kRounds);
-    std::printf("  shading mode   %7.1f   150\n", s);
-    std::printf("  tessellation   %7.1f   150\n", t);
-    std::printf("  material ns    %7.1f   150\n", m);
-    std::printf("  light move     %7.1f   250\n", l);
-    std::printf("  shading mode after a light move  %7.1f   150\n", a);
-    std::printf("  FLIP of a render (after the answer)  %7.1f\n", f);
+    auto row = [](const char* what, double median, const std::vector<double>& v, const char* goal) {
+        std::printf("  %-34s %7.1f  (%.1f-%.1f)  %s\n", what, median,
+                    *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end()),
+                    goal);
+    };
+    std::printf("explore, teapot at 320x240, %d changes of each kind (median ms (range); target)\n",
+                kRounds);
+    row("shading mode", s, shading, "150");
+    row("tessellation", t, tessellation, "150");
+    row("material ns", m, material, "150");
+    row("light move", l, light, "250");
+    row("shading mode after a light move", a, afterLight, "150");
+    row("FLIP of a render (after the answer)", f, flip, "");
     std::printf(
         "{\"bench\": \"explore\", \"shading_ms\": %.2f, \"tessellation_ms\": %.2f, "
         "\"material_ms\": %.2f, \"light_ms\": %.2f, \"shading_after_light_ms\": %.2f, "
