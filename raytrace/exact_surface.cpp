@@ -843,9 +843,12 @@ void ExactShape::hitPiece(const Piece& s, const RayLanes& rays, const int* lane,
             converged |= small;
             // At most half the piece per step: a grazing seed does not jump
             // to a far-off root of the extended surface.
+            // (rarely: a branch keeps the division off the usual path)
             const M far = len > 0.5;
-            const V shrink = 0.5 / len;
-            stepS = far ? stepS * shrink : stepS, stepT = far ? stepT * shrink : stepT;
+            if (any(far)) {
+                const V shrink = 0.5 / len;
+                stepS = far ? stepS * shrink : stepS, stepT = far ? stepT * shrink : stepT;
+            }
             st = live ? st - stepS : st, tt = live ? tt - stepT : tt;
             const M left = (st < -0.5) | (st > 1.5) | (tt < -0.5) | (tt > 1.5);  // left the piece
             live &= ~(small | left);
