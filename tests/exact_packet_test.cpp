@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <random>
+#include <string>
 
 #include "raytrace/exact_surface.h"
 #include "src/load/scene_loader.h"
@@ -29,17 +30,23 @@ void setLane(raytrace::RayLanes& lanes, int k, const raytrace::RayD& ray, double
     lanes.tMin[k] = tMin, lanes.tMax[k] = tMax;
 }
 
-TEST(ExactPacket, EveryLaneGetsWhatItsRayAloneGets) {
-    // A rotated, squashed and mirrored teapot (the pieces' boxes oblique to
-    // every axis, the normals' orientation flipped).
+// The exact teapot under `transform` (a scene file's transform object).
+raytrace::ExactShape teapot(const std::string& transform) {
     const Scene scene = loadSceneFromText("teapot.json", R"({
       "image": {"width": 8, "height": 8}, "camera": {"position": [0, 2, 8], "target": [0, 1, 0]},
       "lights": [{"type": "point", "position": [3, 5, 4]}],
       "materials": {"m": {"kd": [0.8, 0.8, 0.8]}},
-      "objects": [{"type": "teapot", "material": "m",
-                   "transform": {"rotate_deg": [10, 35, 0], "scale": [-1, 0.8, 1.2]}}]})");
-    ASSERT_TRUE(scene.objects[0].exact);
-    const raytrace::ExactShape shape(*scene.objects[0].exact);
+      "objects": [{"type": "teapot", "material": "m", "transform": )" +
+                                                             transform + "}]}");
+    EXPECT_TRUE(scene.objects[0].exact);
+    return raytrace::ExactShape(*scene.objects[0].exact);
+}
+
+TEST(ExactPacket, EveryLaneGetsWhatItsRayAloneGets) {
+    // A rotated, squashed and mirrored teapot (the pieces' boxes oblique to
+    // every axis, the normals' orientation flipped).
+    const raytrace::ExactShape shape =
+        teapot(R"({"rotate_deg": [10, 35, 0], "scale": [-1, 0.8, 1.2]})");
     std::mt19937 rng(38);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     std::size_t searched = 0, hits = 0, grazingHits = 0, tested = 0;
@@ -107,13 +114,8 @@ TEST(ExactPacket, EveryLaneGetsWhatItsRayAloneGets) {
 // The box test says no only where the search finds nothing: rays from
 // every side through the piece's box, searched whatever the box test says.
 TEST(ExactPacket, TheBoxTestSkipsOnlyMisses) {
-    const Scene scene = loadSceneFromText("teapot.json", R"({
-      "image": {"width": 8, "height": 8}, "camera": {"position": [0, 2, 8], "target": [0, 1, 0]},
-      "lights": [{"type": "point", "position": [3, 5, 4]}],
-      "materials": {"m": {"kd": [0.8, 0.8, 0.8]}},
-      "objects": [{"type": "teapot", "material": "m",
-                   "transform": {"rotate_deg": [0, 20, 15], "scale": [1, 1.3, 0.9]}}]})");
-    const raytrace::ExactShape shape(*scene.objects[0].exact);
+    const raytrace::ExactShape shape =
+        teapot(R"({"rotate_deg": [0, 20, 15], "scale": [1, 1.3, 0.9]})");
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     std::size_t rejected = 0, kept = 0;
