@@ -77,6 +77,8 @@ struct SweepOverhead {
     std::size_t withReferences = 0;  // how many those are
     double medianMs = 0;             // median over the rest
     double medianByMedianMs = 0;     // the same with repeat x the median frame subtracted
+    double medianAovPassMs = 0;      // the untimed AOV pass's frame (sweep.json's aov_pass_ms)
+    double medianBesidesAovMs = 0;   // the overhead less that frame: sweep's own work
     double maxMs = 0;                // the largest of the others
     double medianSetupMs = 0;        // the rasterizer's setup, median over the others
     double medianFrameMs = 0;        // median frame, over the others
@@ -96,7 +98,7 @@ SweepOverhead sweepOverhead(const shadediff::Scene& scene,
     const pl::SweepResult r = pl::sweep(scene, o);
     SweepOverhead out;
     out.configs = r.configs.size();
-    std::vector<double> overheads, byMedian, setups, frames, referenced;
+    std::vector<double> overheads, byMedian, setups, frames, referenced, aovPass, besidesAov;
     // The references are per reflection model and size (pipeline/sweep.cpp).
     std::set<std::tuple<int, int, int>> seen;
     for (std::size_t i = 0; i < r.measured.size() && i < ends.size(); ++i) {
@@ -113,6 +115,8 @@ SweepOverhead sweepOverhead(const shadediff::Scene& scene,
             continue;
         }
         overheads.push_back(overhead);
+        aovPass.push_back(r.measured[i].instrument.aovPassMs);
+        besidesAov.push_back(overhead - r.measured[i].instrument.aovPassMs);
         byMedian.push_back(wallMs - o.repeat * r.measured[i].frameMedianMs);
         setups.push_back(r.measured[i].setupMs);
         frames.push_back(r.measured[i].frameMedianMs);
@@ -120,6 +124,8 @@ SweepOverhead sweepOverhead(const shadediff::Scene& scene,
     }
     out.medianMs = median(overheads);
     out.medianByMedianMs = median(byMedian);
+    out.medianAovPassMs = median(aovPass);
+    out.medianBesidesAovMs = median(besidesAov);
     out.withReferences = referenced.size();
     if (!referenced.empty()) out.referencesMs = median(referenced);
     out.medianSetupMs = median(setups);
@@ -220,10 +226,11 @@ int main(int argc, char** argv) {
         std::printf(
             "  %-34s %2zu configs: first %.1f ms; %zu more render new references (median "
             "%.1f ms); the rest median %.1f ms (max %.1f; setup %.1f, frame %.1f; wall - 5 x "
-            "median frame %.1f)   goal %.0f ms: ratio %.2f\n",
+            "median frame %.1f; the untimed AOV pass's frame %.1f, the rest besides it %.1f)   "
+            "goal %.0f ms: ratio %.2f\n",
             name, s.configs, s.firstMs, s.withReferences, s.referencesMs, s.medianMs, s.maxMs,
-            s.medianSetupMs, s.medianFrameMs, s.medianByMedianMs, kSweepGoalMs,
-            s.medianMs / kSweepGoalMs);
+            s.medianSetupMs, s.medianFrameMs, s.medianByMedianMs, s.medianAovPassMs,
+            s.medianBesidesAovMs, kSweepGoalMs, s.medianMs / kSweepGoalMs);
     };
     sweepLine("shading x reflection (one scene)", same);
     sweepLine("shading x tessellation 1, 2", tess);
@@ -237,9 +244,10 @@ int main(int argc, char** argv) {
         std::printf("%s\"%s\": %.1f", s ? ", " : "", kStages[s], median(stages[s]));
     std::printf(
         ", \"report_ms\": %.1f}, \"sweep_overhead_ms\": %.2f, "
-        "\"sweep_overhead_tessellation_ms\": %.2f, \"sweep_goal_ms\": %.0f, "
+        "\"sweep_overhead_tessellation_ms\": %.2f, \"sweep_aov_pass_ms\": %.2f, "
+        "\"sweep_overhead_besides_aov_pass_ms\": %.2f, \"sweep_goal_ms\": %.0f, "
         "\"sweep_ratio_to_goal\": %.2f, \"failures\": %d}\n",
-        median(reportMs), same.medianMs, tess.medianMs, kSweepGoalMs, same.medianMs / kSweepGoalMs,
-        failures);
+        median(reportMs), same.medianMs, tess.medianMs, same.medianAovPassMs,
+        same.medianBesidesAovMs, kSweepGoalMs, same.medianMs / kSweepGoalMs, failures);
     return failures ? 1 : 0;
 }
