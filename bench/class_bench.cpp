@@ -31,7 +31,8 @@ std::string read(const fs::path& p) {
 }
 
 // One class validated: its wall time, exit code and rows' figures; false
-// with `why` when validate left no class.json to read.
+// with `why` when validate left no class.json to read, or no passing
+// submission to time.
 struct ClassRun {
     double wall = 0.0;
     int exitCode = 0, passed = 0, failed = 0;
@@ -60,6 +61,12 @@ bool validateClass(const fs::path& lab, const fs::path& dir, int jobs, ClassRun&
                 out.passing.push_back(row["seconds"].get<double>());
         }
         if (row["verdict"] == "fail") ++out.failed;
+    }
+    if (out.passing.empty()) {  // no time to report: not a 0
+        why = "no submission after the first passed (" + std::to_string(out.passed) + " pass, " +
+              std::to_string(out.failed) + " fail; validate exited " +
+              std::to_string(run.exitCode) + ")";
+        return false;
     }
     return true;
 }
@@ -95,8 +102,7 @@ int main(int argc, char** argv) {
             fs::remove_all(dir);
             return 1;
         }
-        const double most =
-            c.passing.empty() ? 0 : *std::max_element(c.passing.begin(), c.passing.end());
+        const double most = *std::max_element(c.passing.begin(), c.passing.end());
         std::printf(
             "class of %d (%d pass, %d fail), --jobs %d: %.1f s wall (exit %d); a passing "
             "submission's process: median %.2f s, largest %.2f s; bound: 600 s, 2 s\n",

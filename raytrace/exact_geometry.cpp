@@ -75,7 +75,8 @@ void gather(const RTCIntersectFunctionNArguments* args, RTCRayN* rays, Unscale u
 
 // Embree's contract: for each valid ray, a hit in (tnear, tfar) updates
 // tfar and the whole hit (u, v, Ng, ids, instID from the context); a miss
-// leaves both untouched. Cloned for the gathering.
+// leaves both untouched. Compiled in the clones and flattened, so that the
+// gathering vectorises there.
 SHADEDIFF_FLATTEN SHADEDIFF_CLONES void intersect(const RTCIntersectFunctionNArguments* args) {
     const auto& geometry = *static_cast<const ExactGeometry*>(args->geometryUserPtr);
     const float scale = geometry.scale;

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <optional>
 #include <utility>
 
 #include "raytrace/codegen.h"
@@ -749,9 +748,9 @@ glm::dvec3 ExactShape::patchNormal(std::uint32_t patch, double u, double v) cons
     return glm::cross(pu, pv);
 }
 
-// The piece test on up to kWidth rays at once, each lane computing, in
-// Lanes' lane-wise IEEE operations, what a test of its ray alone computes,
-// in the same order (glm::dot is (x + y) + z, glm::normalize v * (1 /
+// The piece test on up to kWidth rays at once, each lane computing, in the
+// vector types' lane-wise IEEE operations, what a test of its ray alone
+// computes, in the same order (glm::dot is (x + y) + z, glm::normalize v * (1 /
 // sqrt(v.v)), std::max(a, b) a < b ? b : a): a lane's hit is the same to
 // the bit whichever rays share its group. Lanes whose iteration has ended
 // keep their state while the others go on.

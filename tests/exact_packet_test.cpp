@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "raytrace/exact_surface.h"
@@ -38,7 +39,8 @@ raytrace::ExactShape teapot(const std::string& transform) {
       "materials": {"m": {"kd": [0.8, 0.8, 0.8]}},
       "objects": [{"type": "teapot", "material": "m", "transform": )" +
                                                              transform + "}]}");
-    EXPECT_TRUE(scene.objects[0].exact);
+    // (a helper cannot ASSERT; the test fails on the exception instead)
+    if (!scene.objects[0].exact) throw std::runtime_error("the teapot has no exact surface");
     return raytrace::ExactShape(*scene.objects[0].exact);
 }
 
